@@ -1,0 +1,140 @@
+//! Raw little-endian binary: interleaved frames of `channels` values of one numeric type.
+
+use super::{warn, ColumnSelector, ReadReport, ReaderOptions};
+use crate::OptionError;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BinaryFormat {
+    F32Le,
+    F64Le,
+    I16Le,
+    I32Le,
+}
+
+impl BinaryFormat {
+    fn width(self) -> usize {
+        match self {
+            Self::I16Le => 2,
+            Self::F32Le | Self::I32Le => 4,
+            Self::F64Le => 8,
+        }
+    }
+
+    fn decode(self, b: &[u8]) -> f64 {
+        match self {
+            Self::F32Le => f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
+            Self::F64Le => f64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]),
+            Self::I16Le => i16::from_le_bytes([b[0], b[1]]) as f64,
+            Self::I32Le => i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
+        }
+    }
+}
+
+pub(super) struct BinaryDecoder {
+    format: BinaryFormat,
+    channel: usize,
+    frame: usize,
+    scale: f64,
+    /// Bytes of the frame cut by the chunk boundary.
+    carry: Vec<u8>,
+    frames: u64,
+}
+
+impl BinaryDecoder {
+    pub fn new(format: BinaryFormat, options: &ReaderOptions) -> Result<Self, OptionError> {
+        let channel = match &options.column {
+            ColumnSelector::Index(i) if *i < options.channels => *i,
+            ColumnSelector::Index(i) => {
+                return Err(OptionError::new(
+                    "column",
+                    format!("channel {i} does not exist in {} channel(s) (channels count from 0)", options.channels),
+                ))
+            }
+            ColumnSelector::Name(name) => {
+                return Err(OptionError::new("column", format!("binary files have no header; give a channel index, not \"{name}\"")))
+            }
+        };
+        let frame = format.width() * options.channels;
+        Ok(Self { format, channel, frame, scale: options.scale, carry: Vec::with_capacity(frame), frames: 0 })
+    }
+
+    pub fn push(&mut self, mut bytes: &[u8], out: &mut Vec<f64>, report: &mut ReadReport) {
+        if !self.carry.is_empty() {
+            let need = (self.frame - self.carry.len()).min(bytes.len());
+            self.carry.extend_from_slice(&bytes[..need]);
+            bytes = &bytes[need..];
+            if self.carry.len() < self.frame {
+                return;
+            }
+            let frame = std::mem::take(&mut self.carry);
+            self.frame_value(&frame, out, report);
+        }
+        let whole = bytes.len() / self.frame * self.frame;
+        for frame in bytes[..whole].chunks_exact(self.frame) {
+            self.frame_value(frame, out, report);
+        }
+        self.carry.extend_from_slice(&bytes[whole..]);
+    }
+
+    pub fn finish(&mut self, report: &mut ReadReport) {
+        if !self.carry.is_empty() {
+            warn(report, format!("the file ends inside frame {} ({} of {} bytes); that frame was dropped", self.frames, self.carry.len(), self.frame));
+            self.carry.clear();
+        }
+    }
+
+    fn frame_value(&mut self, frame: &[u8], out: &mut Vec<f64>, report: &mut ReadReport) {
+        let width = self.format.width();
+        let value = self.format.decode(&frame[self.channel * width..(self.channel + 1) * width]);
+        if value.is_finite() {
+            out.push(value * self.scale);
+        } else {
+            report.unreadable += 1;
+            warn(report, format!("frame {} (byte {}): non-finite value taken as missing", self.frames, self.frames * self.frame as u64));
+            out.push(f64::NAN);
+        }
+        self.frames += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Format, Reader, ReaderOptions};
+    use super::*;
+
+    #[test]
+    fn interleaved_channels_with_frames_cut_anywhere() {
+        let mut bytes = Vec::new();
+        for j in 0..10i16 {
+            for ch in 0..3i16 {
+                bytes.extend_from_slice(&(j * 10 + ch).to_le_bytes());
+            }
+        }
+        bytes.push(0); // a truncated last frame
+        for chunk in [1, 2, 5, 7, 64] {
+            let opts = ReaderOptions { format: Format::Binary(BinaryFormat::I16Le), column: ColumnSelector::Index(2), channels: 3, scale: 0.5, ..Default::default() };
+            let mut reader = Reader::new(opts).unwrap();
+            let mut out = Vec::new();
+            for part in bytes.chunks(chunk) {
+                out.extend(reader.push(part).unwrap());
+            }
+            out.extend(reader.finish().unwrap());
+            assert_eq!(out, (0..10).map(|j| (j * 10 + 2) as f64 * 0.5).collect::<Vec<_>>(), "chunk {chunk}");
+            assert!(reader.report().warnings[0].contains("frame 10"));
+        }
+    }
+
+    #[test]
+    fn non_finite_floats_are_missing_and_bad_channels_are_option_errors() {
+        let mut bytes = Vec::new();
+        for v in [1.0f32, f32::NAN, f32::INFINITY, 2.0] {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+        let mut reader = Reader::new(ReaderOptions { format: Format::Binary(BinaryFormat::F32Le), ..Default::default() }).unwrap();
+        let out = reader.push(&bytes).unwrap();
+        assert_eq!((out[0], out[3], reader.report().unreadable), (1.0, 2.0, 2));
+        assert!(out[1].is_nan() && out[2].is_nan());
+        let e = Reader::new(ReaderOptions { format: Format::Binary(BinaryFormat::F64Le), column: ColumnSelector::Index(3), channels: 2, ..Default::default() }).err().unwrap();
+        assert_eq!(e.option, "column");
+    }
+}

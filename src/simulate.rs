@@ -1,0 +1,78 @@
+//! Seeded noise generator for tests, benchmarks and the bundled example recordings.
+//!
+//! Reproduces the three signals of Wang et al. (2016): x1 stationary white noise, x2 white noise whose σ
+//! grows linearly with time, x3 white noise with two stretches of lost data.
+
+use rand::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+/// A reproducible stream of standard normal numbers.
+pub struct Gaussian {
+    rng: Xoshiro256PlusPlus,
+}
+
+impl Gaussian {
+    pub fn new(seed: u64) -> Self {
+        Self { rng: Xoshiro256PlusPlus::seed_from_u64(seed) }
+    }
+
+    pub fn next(&mut self) -> f64 {
+        StandardNormal.sample(&mut self.rng)
+    }
+}
+
+/// White rate noise of standard deviation `sigma`: its ADEV is `σ·√(τ0/τ)`.
+pub fn white(samples: usize, sigma: f64, seed: u64) -> Vec<f64> {
+    let mut g = Gaussian::new(seed);
+    (0..samples).map(|_| sigma * g.next()).collect()
+}
+
+/// White noise whose σ grows linearly from `sigma_start` to `sigma_end` over the record (the paper's x2).
+pub fn white_growing(samples: usize, sigma_start: f64, sigma_end: f64, seed: u64) -> Vec<f64> {
+    let mut g = Gaussian::new(seed);
+    let span = (samples.max(2) - 1) as f64;
+    (0..samples).map(|j| (sigma_start + (sigma_end - sigma_start) * j as f64 / span) * g.next()).collect()
+}
+
+/// Marks samples whose time `j·tau0` falls in any `[from, to)` interval (seconds) as missing (the paper's x3).
+pub fn with_gaps(mut rate: Vec<f64>, tau0: f64, gaps: &[(f64, f64)]) -> Vec<f64> {
+    for (j, w) in rate.iter_mut().enumerate() {
+        let t = j as f64 * tau0;
+        if gaps.iter().any(|&(from, to)| t >= from && t < to) {
+            *w = f64::NAN;
+        }
+    }
+    rate
+}
+
+/// The paper's example x1: white noise σ = 1 °/h, τ0 = 0.01 s, 6000 samples (DAVAR window 1000, step 30).
+pub fn paper_x1(seed: u64) -> Vec<f64> {
+    white(6000, 1.0, seed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seeded_streams_repeat_and_differ_by_seed() {
+        assert_eq!(white(100, 1.0, 7), white(100, 1.0, 7));
+        assert_ne!(white(100, 1.0, 7), white(100, 1.0, 8));
+    }
+
+    #[test]
+    fn white_noise_has_the_requested_spread() {
+        let x = white(200_000, 2.5, 1);
+        let mean = x.iter().sum::<f64>() / x.len() as f64;
+        let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / x.len() as f64;
+        assert!(mean.abs() < 0.03 && (var.sqrt() - 2.5).abs() < 0.02, "mean {mean} sd {}", var.sqrt());
+    }
+
+    #[test]
+    fn gaps_cover_exactly_their_intervals() {
+        let x = with_gaps(vec![1.0; 1000], 0.5, &[(10.0, 20.0)]);
+        let missing: Vec<usize> = (0..1000).filter(|&j| x[j].is_nan()).collect();
+        assert_eq!(missing, (20..40).collect::<Vec<_>>());
+    }
+}

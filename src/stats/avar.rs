@@ -1,0 +1,139 @@
+//! The overlapping Allan variance of a whole record (DESIGN §1), with gap policies and confidence intervals.
+
+use super::edf::{adev_interval, edf_white_rate};
+use super::integrated::Integrated;
+use super::taus::TauGrid;
+use crate::OptionError;
+
+pub use super::integrated::TermSums;
+
+/// What a term that uses a missing sample does to the variance (DESIGN §1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GapPolicy {
+    /// Invalid terms are left out and `C` counts the valid ones: unbiased wherever enough data remain.
+    #[default]
+    Omit,
+    /// Invalid terms add 0 while `C` keeps the full count: Wang et al.'s improved fast DAVAR ("canyons").
+    Zero,
+}
+
+impl GapPolicy {
+    pub fn from_name(name: &str) -> Result<Self, OptionError> {
+        match name {
+            "omit" => Ok(Self::Omit),
+            "zero" => Ok(Self::Zero),
+            other => Err(OptionError::new("gaps", format!("unknown policy \"{other}\"; expected \"omit\" or \"zero\""))),
+        }
+    }
+}
+
+/// The gap policy with its coverage threshold, validated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coverage {
+    policy: GapPolicy,
+    min_coverage: f64,
+}
+
+impl Coverage {
+    pub const DEFAULT_MIN_COVERAGE: f64 = 0.5;
+
+    pub fn new(policy: GapPolicy, min_coverage: f64) -> Result<Self, OptionError> {
+        if !(0.0..=1.0).contains(&min_coverage) {
+            return Err(OptionError::new("minCoverage", format!("must be between 0 and 1 (got {min_coverage})")));
+        }
+        Ok(Self { policy, min_coverage })
+    }
+
+    pub fn policy(&self) -> GapPolicy {
+        self.policy
+    }
+
+    /// `AVAR(m) = Σ D_m[i]² / (2 (m τ0)² C)` (DESIGN §1), with `C` and the NaN rule set by the gap policy.
+    pub fn avar(&self, sum_d2: f64, tau: f64, valid: u64, total: u64) -> f64 {
+        let c = match self.policy {
+            GapPolicy::Omit => {
+                if valid == 0 || (valid as f64) < self.min_coverage * total as f64 {
+                    return f64::NAN;
+                }
+                valid
+            }
+            GapPolicy::Zero => total,
+        };
+        if c == 0 {
+            return f64::NAN;
+        }
+        sum_d2 / (2.0 * tau * tau * c as f64)
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct AllanOptions {
+    pub tau0: f64,
+    pub taus: TauGrid,
+    pub gaps: GapPolicy,
+    pub min_coverage: f64,
+    pub ci: bool,
+}
+
+impl AllanOptions {
+    pub fn new(tau0: f64) -> Self {
+        Self { tau0, taus: TauGrid::Octave, gaps: GapPolicy::Omit, min_coverage: Coverage::DEFAULT_MIN_COVERAGE, ci: true }
+    }
+}
+
+/// Arrays indexed like `m`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AllanResult {
+    pub m: Vec<u32>,
+    pub tau: Vec<f64>,
+    pub avar: Vec<f64>,
+    pub adev: Vec<f64>,
+    /// valid terms `C` of each m.
+    pub terms: Vec<u32>,
+    pub edf: Vec<f64>,
+    pub adev_lo: Vec<f64>,
+    pub adev_hi: Vec<f64>,
+}
+
+pub fn validate_tau0(tau0: f64) -> Result<f64, OptionError> {
+    if tau0.is_finite() && tau0 > 0.0 {
+        Ok(tau0)
+    } else {
+        Err(OptionError::new("tau0", format!("must be a positive, finite sampling interval in seconds (got {tau0})")))
+    }
+}
+
+/// The largest allowed m for a block of `samples` (DESIGN §1: `W/2 − 1`, so that every τ has ≥ 3 terms).
+pub fn max_m(samples: usize) -> u32 {
+    (samples / 2).saturating_sub(1).min(u32::MAX as usize) as u32
+}
+
+/// Overlapping Allan variance of the whole record at each m of the grid.
+pub fn allan(rate: &[f64], opts: &AllanOptions) -> Result<AllanResult, OptionError> {
+    let tau0 = validate_tau0(opts.tau0)?;
+    let coverage = Coverage::new(opts.gaps, opts.min_coverage)?;
+    let m = opts.taus.resolve(max_m(rate.len()))?;
+    let integrated = Integrated::new(rate, tau0);
+    let sums: Vec<TermSums> = m.iter().map(|&m| integrated.term_sums(m as usize)).collect();
+    Ok(allan_from_sums(&m, tau0, &sums, coverage, opts.ci))
+}
+
+/// Assembles an [`AllanResult`] from per-m term sums (shared by [`allan`] and the streaming estimator).
+pub(crate) fn allan_from_sums(m: &[u32], tau0: f64, sums: &[TermSums], coverage: Coverage, ci: bool) -> AllanResult {
+    let mut out = AllanResult::default();
+    for (&m, s) in m.iter().zip(sums) {
+        let tau = m as f64 * tau0;
+        let avar = coverage.avar(s.sum_sq, tau, s.valid, s.total);
+        let edf = if ci && avar.is_finite() { edf_white_rate(m, s.valid) } else { f64::NAN };
+        let (lo, hi) = adev_interval(avar, edf);
+        out.m.push(m);
+        out.tau.push(tau);
+        out.avar.push(avar);
+        out.adev.push(avar.sqrt());
+        out.terms.push(s.valid.min(u32::MAX as u64) as u32);
+        out.edf.push(edf);
+        out.adev_lo.push(lo);
+        out.adev_hi.push(hi);
+    }
+    out
+}

@@ -1,0 +1,198 @@
+//! Dynamic Allan variance (DESIGN §1): the overlapping AVAR in a window sliding by `step` samples.
+//!
+//! Two engines share the configuration, the gap policy and the output: [`classical`] recomputes every window
+//! and is the readable reference; [`fast`] updates each τ's sum of squared second differences recursively
+//! (Wang et al. 2016). Both stream: `push` accepts any chunk size and memory does not grow with the record.
+
+mod classical;
+mod fast;
+
+use super::avar::{max_m, validate_tau0, Coverage, GapPolicy};
+use super::taus::TauGrid;
+use crate::OptionError;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Algorithm {
+    #[default]
+    Fast,
+    Classical,
+}
+
+impl Algorithm {
+    pub fn from_name(name: &str) -> Result<Self, OptionError> {
+        match name {
+            "fast" => Ok(Self::Fast),
+            "classical" => Ok(Self::Classical),
+            other => Err(OptionError::new(
+                "algorithm",
+                format!("unknown algorithm \"{other}\"; expected \"fast\" or \"classical\""),
+            )),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct DavarConfig {
+    pub tau0: f64,
+    pub window: usize,
+    pub step: usize,
+    pub taus: TauGrid,
+    pub algorithm: Algorithm,
+    pub gaps: GapPolicy,
+    pub min_coverage: f64,
+}
+
+impl DavarConfig {
+    pub fn new(tau0: f64, window: usize, step: usize) -> Self {
+        Self {
+            tau0,
+            window,
+            step,
+            taus: TauGrid::Octave,
+            algorithm: Algorithm::Fast,
+            gaps: GapPolicy::Omit,
+            min_coverage: Coverage::DEFAULT_MIN_COVERAGE,
+        }
+    }
+}
+
+/// The largest window accepted: its state is about 12 bytes a sample, and wasm32 has 4 GiB in all.
+pub const MAX_WINDOW: usize = 1 << 26;
+
+/// A validated configuration with its resolved τ grid.
+#[derive(Debug, Clone)]
+pub(crate) struct Plan {
+    pub tau0: f64,
+    pub window: usize,
+    pub step: usize,
+    pub m: Vec<u32>,
+    pub coverage: Coverage,
+}
+
+impl Plan {
+    fn new(cfg: &DavarConfig) -> Result<Self, OptionError> {
+        let tau0 = validate_tau0(cfg.tau0)?;
+        if cfg.window < 4 || cfg.window > MAX_WINDOW {
+            return Err(OptionError::new(
+                "window",
+                format!("must be between 4 and {MAX_WINDOW} samples (got {})", cfg.window),
+            ));
+        }
+        if cfg.step == 0 {
+            return Err(OptionError::new("step", "must be at least 1 sample (got 0)"));
+        }
+        let coverage = Coverage::new(cfg.gaps, cfg.min_coverage)?;
+        let m = cfg.taus.resolve(max_m(cfg.window))?;
+        Ok(Self { tau0, window: cfg.window, step: cfg.step, m, coverage })
+    }
+
+    /// First sample of window `k`: `s = k·step`.
+    pub fn start(&self, k: u64) -> u64 {
+        k * self.step as u64
+    }
+
+    /// Terms of one m in a full window: `W − 2m + 1`.
+    pub fn total_terms(&self, m: u32) -> u64 {
+        (self.window - 2 * m as usize + 1) as u64
+    }
+
+    /// Appends window `k` given, for each m, `Σ D_m²` and the valid-term count.
+    pub fn emit(&self, k: u64, sums: impl Iterator<Item = (f64, u64)>, out: &mut DavarWindows) {
+        out.k.push(k as u32);
+        out.t_centre.push((self.start(k) as f64 + self.window as f64 / 2.0) * self.tau0);
+        for (&m, (sum_d2, valid)) in self.m.iter().zip(sums) {
+            let tau = m as f64 * self.tau0;
+            out.avar.push(self.coverage.avar(sum_d2, tau, valid, self.total_terms(m)));
+            out.terms_valid.push(valid as u32);
+        }
+    }
+}
+
+/// Completed windows, row-major `[window][tau]`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DavarWindows {
+    pub k: Vec<u32>,
+    pub t_centre: Vec<f64>,
+    pub avar: Vec<f64>,
+    pub terms_valid: Vec<u32>,
+}
+
+impl DavarWindows {
+    pub fn count(&self) -> usize {
+        self.k.len()
+    }
+}
+
+/// A streaming window engine: consumes samples and appends every window they complete.
+trait WindowEngine {
+    fn push(&mut self, plan: &Plan, rate: &[f64], out: &mut DavarWindows);
+}
+
+/// Push after finish is a usage error, reported rather than silently ignored.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FinishedError;
+
+impl std::fmt::Display for FinishedError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("this Davar has finished; create a new one for more data")
+    }
+}
+
+impl std::error::Error for FinishedError {}
+
+pub struct Davar {
+    plan: Plan,
+    engine: Box<dyn WindowEngine + Send>,
+    pending: DavarWindows,
+    completed: u64,
+    finished: bool,
+}
+
+impl Davar {
+    pub fn new(cfg: &DavarConfig) -> Result<Self, OptionError> {
+        let plan = Plan::new(cfg)?;
+        let engine: Box<dyn WindowEngine + Send> = match cfg.algorithm {
+            Algorithm::Classical => Box::new(classical::ClassicalDavar::new(&plan)),
+            Algorithm::Fast => Box::new(fast::FastDavar::new(&plan)),
+        };
+        Ok(Self { plan, engine, pending: DavarWindows::default(), completed: 0, finished: false })
+    }
+
+    /// The grid's m values.
+    pub fn m(&self) -> &[u32] {
+        &self.plan.m
+    }
+
+    pub fn tau(&self) -> Vec<f64> {
+        self.plan.m.iter().map(|&m| m as f64 * self.plan.tau0).collect()
+    }
+
+    /// Feeds samples (any chunk size); returns the number of windows completed so far.
+    pub fn push(&mut self, rate: &[f64]) -> Result<u64, FinishedError> {
+        if self.finished {
+            return Err(FinishedError);
+        }
+        let before = self.pending.count();
+        self.engine.push(&self.plan, rate, &mut self.pending);
+        self.completed += (self.pending.count() - before) as u64;
+        Ok(self.completed)
+    }
+
+    /// Windows completed since the last `take`.
+    pub fn take(&mut self) -> DavarWindows {
+        std::mem::take(&mut self.pending)
+    }
+
+    /// The windows not yet taken. Only complete windows exist (`k ≤ ⌊(M−W)/step⌋`), so nothing else is left.
+    pub fn finish(&mut self) -> DavarWindows {
+        self.finished = true;
+        self.take()
+    }
+
+    /// Runs a whole record through a new engine.
+    pub fn run(cfg: &DavarConfig, rate: &[f64]) -> Result<DavarWindows, OptionError> {
+        let mut davar = Self::new(cfg)?;
+        davar.push(rate).expect("a new Davar accepts samples");
+        Ok(davar.finish())
+    }
+}

@@ -1,0 +1,15 @@
+//! Statistics: τ grids, the overlapping Allan variance, confidence intervals and the dynamic Allan variance.
+
+pub mod avar;
+pub mod davar;
+pub mod edf;
+mod integrated;
+mod ring;
+pub mod stream;
+mod summation;
+pub mod taus;
+
+pub use avar::{allan, AllanOptions, AllanResult, GapPolicy};
+pub use davar::{Algorithm, Davar, DavarConfig, DavarWindows};
+pub use stream::AllanStream;
+pub use taus::TauGrid;
