@@ -100,6 +100,10 @@ impl FastDavar {
                     self.valid[mi] -= 1;
                 }
             }
+            if self.valid[mi] == 0 {
+                // No valid term left: the sum is exactly zero, not the rounding left by the ones removed.
+                self.sums[mi] = CompensatedSum::default();
+            }
         }
         self.start = next_start;
         self.k += 1;
