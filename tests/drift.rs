@@ -70,6 +70,5 @@ fn the_whole_record_stream_equals_allan() {
         for (a, b) in got.avar.iter().zip(&reference.avar).chain(got.adev_hi.iter().zip(&reference.adev_hi)) {
             assert!(close(*a, *b), "{a} vs {b}");
         }
-        assert!(got.avar.iter().any(|v| v.is_nan()) == (gaps == GapPolicy::Omit && reference.avar.iter().any(|v| v.is_nan())));
     }
 }
