@@ -66,7 +66,7 @@ fn the_whole_record_stream_equals_allan() {
         let got = stream.result(true);
         assert_eq!(got.m, reference.m);
         assert_eq!(got.terms, reference.terms);
-        let close = |a: f64, b: f64| (a.is_nan() && b.is_nan()) || (a / b - 1.0).abs() < 1e-9;
+        let close = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan()) || (a / b - 1.0).abs() < 1e-9;
         for (a, b) in got.avar.iter().zip(&reference.avar).chain(got.adev_hi.iter().zip(&reference.adev_hi)) {
             assert!(close(*a, *b), "{a} vs {b}");
         }
