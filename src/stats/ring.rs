@@ -4,7 +4,9 @@
 //! missing samples, so that any term `D_m[i]/τ0 = S[i+2m] − 2 S[i+m] + S[i]` with `i ≥ len − span` can be
 //! evaluated. Two things keep it exact over hundreds of millions of samples:
 //! - the offset (first valid sample) removes a gyro's bias, which a second difference cancels anyway;
-//! - the sums are re-centred on the newest value once per turn of the ring, so they never grow with the record.
+//! - the owner re-centres the sums on the newest value now and then ([`SampleRing::recentre`]), so they never
+//!   grow with the record; it does so only when it recomputes every pending sum, so that a term removed from
+//!   a running sum is bit-identical to the one added.
 
 pub(crate) struct SampleRing {
     sums: Vec<f64>,
@@ -40,9 +42,11 @@ impl SampleRing {
         let slot = self.len as usize & self.mask;
         self.sums[slot] = sum;
         self.missing[slot] = missing;
-        if slot == 0 {
-            self.recentre();
-        }
+    }
+
+    /// True once per turn of the ring: a good moment for an owner without removals to re-centre.
+    pub fn turn_completed(&self) -> bool {
+        self.len as usize & self.mask == 0
     }
 
     /// `D_m[i]/τ0`, or `None` when one of the samples `w[i..i+2m-1]` is missing.
@@ -55,7 +59,8 @@ impl SampleRing {
         Some(self.sums[c] - 2.0 * self.sums[b] + self.sums[a])
     }
 
-    fn recentre(&mut self) {
+    /// Subtracts the newest value from every entry; terms are unchanged up to rounding.
+    pub fn recentre(&mut self) {
         let newest = self.sums[self.len as usize & self.mask];
         for s in &mut self.sums {
             *s -= newest;
@@ -73,6 +78,9 @@ mod tests {
         let mut ring = SampleRing::new(16);
         for (j, &x) in w.iter().enumerate() {
             ring.push(x);
+            if ring.turn_completed() {
+                ring.recentre();
+            }
             let c = j as u64 + 1;
             if c >= 8 {
                 let i = c - 8;

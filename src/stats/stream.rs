@@ -49,6 +49,9 @@ impl AllanStream {
     pub fn push(&mut self, rate: &[f64]) {
         for &w in rate {
             self.ring.push(w);
+            if self.ring.turn_completed() {
+                self.ring.recentre();
+            }
             let c = self.ring.len();
             for (mi, &m) in self.m.iter().enumerate() {
                 let span = 2 * m as u64;

@@ -7,9 +7,11 @@
 //! window k is emitted. Missing data (the paper's improved fast DAVAR): an invalid term adds nothing, and
 //! a valid-term counter per τ is kept beside the sum so that both gap policies come from the same pass.
 //!
-//! Drift: sums of squares use compensated summation, the integrated signal lives in a re-centred ring
-//! (see `ring.rs`), and every `REANCHOR_SAMPLES_PER_WINDOW·W` samples each sum is recomputed exactly from the
-//! ring, which bounds any residual error to that span at an amortised cost of 1/8 of the recursion.
+//! Drift: sums of squares use compensated summation; every `REANCHOR_SAMPLES_PER_WINDOW·W` samples the ring
+//! of the integrated signal is re-centred (so it never grows with the record) and each sum is recomputed
+//! exactly from it, at an amortised cost of 1/8 of the recursion. Because the ring changes only at those
+//! moments, every term subtracted is bit-identical to the one added, and the compensated sums cancel exactly
+//! enough to keep even a window whose variance is 10⁻¹⁰ of its predecessors' to 1e-12.
 
 use super::{DavarWindows, Plan, WindowEngine};
 use crate::stats::ring::SampleRing;
@@ -79,6 +81,7 @@ impl FastDavar {
     fn complete_window(&mut self, plan: &Plan, out: &mut DavarWindows) {
         self.windows_until_reanchor -= 1;
         if self.windows_until_reanchor == 0 {
+            self.ring.recentre();
             self.reanchor(plan);
             self.windows_until_reanchor = self.reanchor_period;
         }
