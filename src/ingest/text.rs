@@ -108,6 +108,8 @@ impl TextDecoder {
         };
         let fields = layout.delimiter.split(line);
         let value = match fields.get(layout.column) {
+            // An explicit NaN is a logger's mark for a lost sample: missing, but not unreadable.
+            Some(field) if field.eq_ignore_ascii_case("nan") => f64::NAN,
             Some(field) => match parse_number(field) {
                 Some(v) => v * self.scale,
                 None => {
@@ -196,10 +198,10 @@ mod tests {
 
     #[test]
     fn chunk_boundaries_anywhere_give_the_same_samples() {
-        let input = "time,gx,gy\r\n0,1.5,2\n0.01,-2e-3,3\n# note\n0.02,x@#,4\n0.03,7\n0.04,8,9";
+        let input = "time,gx,gy\r\n0,1.5,2\n0.01,-2e-3,3\n# note\n0.02,x@#,4\n0.03,7\n0.04,8,9\n0.05,NaN,1";
         let opts = ReaderOptions { column: ColumnSelector::Name("gx".into()), time_column: Some(ColumnSelector::Index(0)), ..Default::default() };
         let (whole, report) = read_in_chunks(input, opts.clone(), input.len());
-        assert!(same(&whole, &[1.5, -2e-3, f64::NAN, 7.0, 8.0]), "{whole:?}");
+        assert!(same(&whole, &[1.5, -2e-3, f64::NAN, 7.0, 8.0, f64::NAN]), "{whole:?}");
         for chunk in 1..8 {
             assert!(same(&read_in_chunks(input, opts.clone(), chunk).0, &whole), "chunk {chunk}");
         }

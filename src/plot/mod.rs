@@ -2,9 +2,11 @@
 
 mod adev;
 mod heatmap;
+mod slices;
 
 pub use adev::{draw_adev, AdevCurve};
 pub use heatmap::{draw_heatmap, Heatmap};
+pub use slices::draw_slices;
 
 /// A drawing failure, as text for the caller.
 pub type PlotResult = Result<(), String>;

@@ -1,0 +1,40 @@
+# README command 1: `make demo`   README command 2: `make test`
+SHELL := /bin/bash
+# Tools installed by scripts/setup.sh: cargo's bin for wasm-pack and wasm-bindgen, npm's for wasm-opt (binaryen).
+export PATH := $(CURDIR)/node_modules/.bin:$(HOME)/.cargo/bin:$(PATH)
+
+WASM_PACK_FLAGS := --release --target no-modules --out-dir pkg/no-modules
+
+.PHONY: setup dist examples demo test test-native test-wasm test-e2e bench
+
+setup:
+	bash scripts/setup.sh
+
+dist: setup
+	wasm-pack build $(WASM_PACK_FLAGS)
+	node scripts/build-dist.mjs
+	$(MAKE) --no-print-directory examples
+
+examples:
+	cargo build --quiet --bin davar-simulate
+	mkdir -p dist/examples
+	target/debug/davar-simulate x1 1 dist/examples/paper-x1.txt
+	target/debug/davar-simulate x3 3 dist/examples/paper-x3-gaps.txt
+
+demo: dist
+	node scripts/demo.mjs
+
+test: dist
+	$(MAKE) --no-print-directory test-native test-wasm test-e2e
+
+test-native:
+	cargo test
+
+test-wasm:
+	wasm-pack test --node
+
+test-e2e:
+	node --test --test-reporter=spec tests/e2e/
+
+bench:
+	cargo bench --bench speed

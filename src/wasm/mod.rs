@@ -1,0 +1,207 @@
+//! wasm-bindgen bindings (shared/DESIGN.md §2): convert JS values, call the engine, convert back.
+
+mod options;
+
+use js_sys::{Float64Array, Object, Reflect, Uint32Array};
+use plotters::prelude::IntoDrawingArea;
+use plotters_canvas::CanvasBackend;
+use wasm_bindgen::prelude::*;
+use web_sys::HtmlCanvasElement;
+
+use crate::ingest;
+use crate::plot::{self, AdevCurve, Heatmap};
+use crate::stats::{self, AllanResult, DavarWindows};
+
+fn error(message: impl std::fmt::Display) -> JsError {
+    JsError::new(&message.to_string())
+}
+
+/// A plain object from (key, value) pairs.
+fn object(entries: Vec<(&str, JsValue)>) -> JsValue {
+    let obj = Object::new();
+    for (key, value) in entries {
+        Reflect::set(&obj, &JsValue::from_str(key), &value).expect("setting a key on a fresh object");
+    }
+    obj.into()
+}
+
+fn f64s(v: &[f64]) -> JsValue {
+    Float64Array::from(v).into()
+}
+
+fn u32s(v: &[u32]) -> JsValue {
+    Uint32Array::from(v).into()
+}
+
+fn allan_result(r: &AllanResult) -> JsValue {
+    object(vec![
+        ("m", u32s(&r.m)),
+        ("tau", f64s(&r.tau)),
+        ("avar", f64s(&r.avar)),
+        ("adev", f64s(&r.adev)),
+        ("terms", u32s(&r.terms)),
+        ("edf", f64s(&r.edf)),
+        ("adevLo", f64s(&r.adev_lo)),
+        ("adevHi", f64s(&r.adev_hi)),
+    ])
+}
+
+fn davar_windows(w: &DavarWindows) -> JsValue {
+    object(vec![
+        ("count", JsValue::from(w.count() as u32)),
+        ("k", u32s(&w.k)),
+        ("tCentre", f64s(&w.t_centre)),
+        ("avar", f64s(&w.avar)),
+        ("termsValid", u32s(&w.terms_valid)),
+    ])
+}
+
+/// Overlapping Allan variance of a whole record.
+#[wasm_bindgen]
+pub fn allan(rate: &[f64], opts: JsValue) -> Result<JsValue, JsError> {
+    let opts = options::allan_options(opts).map_err(error)?;
+    stats::allan(rate, &opts).map(|r| allan_result(&r)).map_err(error)
+}
+
+/// Streaming dynamic Allan variance.
+#[wasm_bindgen(js_name = Davar)]
+pub struct DavarJs {
+    inner: stats::Davar,
+}
+
+#[wasm_bindgen(js_class = Davar)]
+impl DavarJs {
+    #[wasm_bindgen(constructor)]
+    pub fn new(opts: JsValue) -> Result<DavarJs, JsError> {
+        let cfg = options::davar_config(opts).map_err(error)?;
+        Ok(Self { inner: stats::Davar::new(&cfg).map_err(error)? })
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn m(&self) -> Vec<u32> {
+        self.inner.m().to_vec()
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn tau(&self) -> Vec<f64> {
+        self.inner.tau()
+    }
+
+    /// Feeds samples; returns the number of windows completed so far.
+    pub fn push(&mut self, rate: &[f64]) -> Result<f64, JsError> {
+        self.inner.push(rate).map(|n| n as f64).map_err(error)
+    }
+
+    pub fn take(&mut self) -> JsValue {
+        davar_windows(&self.inner.take())
+    }
+
+    pub fn finish(&mut self) -> JsValue {
+        davar_windows(&self.inner.finish())
+    }
+}
+
+/// The whole record's Allan variance, accumulated while it streams (state bounded by `maxM`).
+#[wasm_bindgen(js_name = AllanStream)]
+pub struct AllanStreamJs {
+    inner: stats::AllanStream,
+}
+
+#[wasm_bindgen(js_class = AllanStream)]
+impl AllanStreamJs {
+    #[wasm_bindgen(constructor)]
+    pub fn new(opts: JsValue) -> Result<AllanStreamJs, JsError> {
+        let o = options::allan_stream_options(opts).map_err(error)?;
+        let inner = stats::AllanStream::new(o.tau0, &o.taus, o.gaps, o.min_coverage, o.max_m).map_err(error)?;
+        Ok(Self { inner })
+    }
+
+    pub fn push(&mut self, rate: &[f64]) -> f64 {
+        self.inner.push(rate);
+        self.inner.samples() as f64
+    }
+
+    /// Same shape as `allan()`'s result.
+    pub fn result(&self) -> JsValue {
+        allan_result(&self.inner.result(true))
+    }
+}
+
+/// Streaming decoder of local recordings, chunk boundaries anywhere.
+#[wasm_bindgen(js_name = Reader)]
+pub struct ReaderJs {
+    inner: ingest::Reader,
+}
+
+#[wasm_bindgen(js_class = Reader)]
+impl ReaderJs {
+    #[wasm_bindgen(constructor)]
+    pub fn new(opts: JsValue) -> Result<ReaderJs, JsError> {
+        let o = options::reader_options(opts).map_err(error)?;
+        Ok(Self { inner: ingest::Reader::new(o).map_err(error)? })
+    }
+
+    pub fn push(&mut self, bytes: &[u8]) -> Result<Vec<f64>, JsError> {
+        self.inner.push(bytes).map_err(error)
+    }
+
+    pub fn finish(&mut self) -> Result<Vec<f64>, JsError> {
+        self.inner.finish().map_err(error)
+    }
+
+    pub fn report(&self) -> JsValue {
+        let r = self.inner.report();
+        let warnings: js_sys::Array = r.warnings.iter().map(|w| JsValue::from_str(w)).collect();
+        let mut entries = vec![
+            ("samples", JsValue::from(r.samples as f64)),
+            ("unreadable", JsValue::from(r.unreadable as f64)),
+            ("warnings", warnings.into()),
+        ];
+        if let Some(tau0) = r.tau0 {
+            entries.push(("tau0", JsValue::from(tau0)));
+        }
+        if let Some(columns) = &r.columns {
+            entries.push(("columns", columns.iter().map(|c| JsValue::from_str(c)).collect::<js_sys::Array>().into()));
+        }
+        object(entries)
+    }
+}
+
+type CanvasArea = plotters::drawing::DrawingArea<CanvasBackend, plotters::coord::Shift>;
+
+/// Runs one of the plot module's drawings on a canvas.
+fn on_canvas(canvas: HtmlCanvasElement, what: &str, draw: impl FnOnce(&CanvasArea) -> plot::PlotResult) -> Result<(), JsError> {
+    let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| error(format!("{what}: no 2-D context on the canvas")))?;
+    draw(&backend.into_drawing_area()).map_err(|e| error(format!("{what}: {e}")))
+}
+
+fn check_grid(what: &str, t_centre: &[f64], tau: &[f64], adev: &[f64]) -> Result<(), JsError> {
+    if adev.len() == t_centre.len() * tau.len() {
+        Ok(())
+    } else {
+        Err(error(format!("{what}: adev must hold tCentre.length × tau.length values")))
+    }
+}
+
+/// Draws the overall ADEV with its confidence interval on a canvas.
+#[wasm_bindgen(js_name = drawAdev)]
+pub fn draw_adev(canvas: HtmlCanvasElement, tau: &[f64], adev: &[f64], adev_lo: &[f64], adev_hi: &[f64], y_label: &str) -> Result<(), JsError> {
+    if adev.len() != tau.len() || adev_lo.len() != tau.len() || adev_hi.len() != tau.len() {
+        return Err(error("drawAdev: tau, adev, adevLo and adevHi must have the same length"));
+    }
+    on_canvas(canvas, "drawAdev", |area| plot::draw_adev(area, &AdevCurve { tau, adev, adev_lo, adev_hi, y_label }))
+}
+
+/// Draws the DAVAR heatmap (`adev` row-major `[window][tau]`) on a canvas.
+#[wasm_bindgen(js_name = drawHeatmap)]
+pub fn draw_heatmap(canvas: HtmlCanvasElement, t_centre: &[f64], tau: &[f64], adev: &[f64]) -> Result<(), JsError> {
+    check_grid("drawHeatmap", t_centre, tau, adev)?;
+    on_canvas(canvas, "drawHeatmap", |area| plot::draw_heatmap(area, &Heatmap { t_centre, tau, adev }))
+}
+
+/// Draws ADEV over time, one line per τ (`adev` row-major `[window][tau]`), on a canvas.
+#[wasm_bindgen(js_name = drawSlices)]
+pub fn draw_slices(canvas: HtmlCanvasElement, t_centre: &[f64], tau: &[f64], adev: &[f64]) -> Result<(), JsError> {
+    check_grid("drawSlices", t_centre, tau, adev)?;
+    on_canvas(canvas, "drawSlices", |area| plot::draw_slices(area, &Heatmap { t_centre, tau, adev }))
+}

@@ -1,0 +1,187 @@
+//! JS option objects → the engine's validated configurations. Errors name the option and say why.
+
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
+use serde::Deserialize;
+use wasm_bindgen::JsValue;
+
+use crate::ingest::{ColumnSelector, Format, ReaderOptions};
+use crate::stats::avar::Coverage;
+use crate::stats::{Algorithm, AllanOptions, DavarConfig, GapPolicy, TauGrid};
+use crate::OptionError;
+
+/// Reads a plain JS object into `T`; a wrong type or an unknown key is reported with the option's name.
+fn parse<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T, String> {
+    let value = if value.is_undefined() || value.is_null() { js_sys::Object::new().into() } else { value };
+    if !value.is_object() || js_sys::Array::is_array(&value) {
+        return Err(format!("{what} must be a plain object of options"));
+    }
+    serde_path_to_error::deserialize(serde_wasm_bindgen::Deserializer::from(value)).map_err(|e| {
+        let path = e.path().to_string();
+        if path == "." {
+            format!("{what}: {}", e.inner())
+        } else {
+            format!("option `{path}`: {}", e.inner())
+        }
+    })
+}
+
+fn option_error(e: OptionError) -> String {
+    e.to_string()
+}
+
+/// `taus`: a grid name or an explicit list of m.
+struct Taus(TauGrid);
+
+impl<'de> Deserialize<'de> for Taus {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct TausVisitor;
+        impl<'de> Visitor<'de> for TausVisitor {
+            type Value = Taus;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("\"octave\", \"decade\", \"all\" or an array of positive integers m")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Taus, E> {
+                TauGrid::from_name(v).map(Taus).map_err(|e| E::custom(e.reason))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Taus, A::Error> {
+                let mut m = Vec::new();
+                while let Some(v) = seq.next_element::<u32>()? {
+                    m.push(v);
+                }
+                Ok(Taus(TauGrid::Explicit(m)))
+            }
+        }
+        d.deserialize_any(TausVisitor)
+    }
+}
+
+/// `column` / `timeColumn`: a 0-based index or a header name.
+struct Column(ColumnSelector);
+
+impl<'de> Deserialize<'de> for Column {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct ColumnVisitor;
+        impl<'de> Visitor<'de> for ColumnVisitor {
+            type Value = Column;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a column index (0-based integer) or a header name")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Column, E> {
+                Ok(Column(ColumnSelector::Name(v.to_string())))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Column, E> {
+                Ok(Column(ColumnSelector::Index(v as usize)))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Column, E> {
+                usize::try_from(v).map(|v| Column(ColumnSelector::Index(v))).map_err(|_| E::custom(format!("must not be negative (got {v})")))
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Column, E> {
+                if v >= 0.0 && v.fract() == 0.0 && v < 1e9 {
+                    Ok(Column(ColumnSelector::Index(v as usize)))
+                } else {
+                    Err(E::custom(format!("must be a non-negative integer or a header name (got {v})")))
+                }
+            }
+        }
+        d.deserialize_any(ColumnVisitor)
+    }
+}
+
+fn gaps(name: Option<String>) -> Result<GapPolicy, String> {
+    name.map_or(Ok(GapPolicy::Omit), |n| GapPolicy::from_name(&n).map_err(option_error))
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+struct AllanJs {
+    tau0: f64,
+    taus: Option<Taus>,
+    gaps: Option<String>,
+    min_coverage: Option<f64>,
+    ci: Option<bool>,
+}
+
+pub fn allan_options(value: JsValue) -> Result<AllanOptions, String> {
+    let o: AllanJs = parse(value, "allan options")?;
+    Ok(AllanOptions {
+        tau0: o.tau0,
+        taus: o.taus.map_or(TauGrid::Octave, |t| t.0),
+        gaps: gaps(o.gaps)?,
+        min_coverage: o.min_coverage.unwrap_or(Coverage::DEFAULT_MIN_COVERAGE),
+        ci: o.ci.unwrap_or(true),
+    })
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+struct DavarJs {
+    tau0: f64,
+    window: usize,
+    step: usize,
+    taus: Option<Taus>,
+    algorithm: Option<String>,
+    gaps: Option<String>,
+    min_coverage: Option<f64>,
+}
+
+pub fn davar_config(value: JsValue) -> Result<DavarConfig, String> {
+    let o: DavarJs = parse(value, "Davar options")?;
+    Ok(DavarConfig {
+        taus: o.taus.map_or(TauGrid::Octave, |t| t.0),
+        algorithm: o.algorithm.map_or(Ok(Algorithm::Fast), |a| Algorithm::from_name(&a)).map_err(option_error)?,
+        gaps: gaps(o.gaps)?,
+        min_coverage: o.min_coverage.unwrap_or(Coverage::DEFAULT_MIN_COVERAGE),
+        ..DavarConfig::new(o.tau0, o.window, o.step)
+    })
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+struct AllanStreamJs {
+    tau0: f64,
+    max_m: u32,
+    taus: Option<Taus>,
+    gaps: Option<String>,
+    min_coverage: Option<f64>,
+}
+
+pub struct AllanStreamOptions {
+    pub tau0: f64,
+    pub max_m: u32,
+    pub taus: TauGrid,
+    pub gaps: GapPolicy,
+    pub min_coverage: f64,
+}
+
+pub fn allan_stream_options(value: JsValue) -> Result<AllanStreamOptions, String> {
+    let o: AllanStreamJs = parse(value, "AllanStream options")?;
+    Ok(AllanStreamOptions {
+        tau0: o.tau0,
+        max_m: o.max_m,
+        taus: o.taus.map_or(TauGrid::Octave, |t| t.0),
+        gaps: gaps(o.gaps)?,
+        min_coverage: o.min_coverage.unwrap_or(Coverage::DEFAULT_MIN_COVERAGE),
+    })
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+struct ReaderJs {
+    format: Option<String>,
+    column: Option<Column>,
+    time_column: Option<Column>,
+    channels: Option<usize>,
+    scale: Option<f64>,
+}
+
+pub fn reader_options(value: JsValue) -> Result<ReaderOptions, String> {
+    let o: ReaderJs = parse(value, "Reader options")?;
+    let defaults = ReaderOptions::default();
+    Ok(ReaderOptions {
+        format: o.format.map_or(Ok(Format::Auto), |f| Format::from_name(&f)).map_err(option_error)?,
+        column: o.column.map_or(defaults.column, |c| c.0),
+        time_column: o.time_column.map(|c| c.0),
+        channels: o.channels.unwrap_or(defaults.channels),
+        scale: o.scale.unwrap_or(defaults.scale),
+    })
+}

@@ -1,0 +1,69 @@
+// Headless Debian Chromium driven by playwright-core, with every background network feature off.
+import { chromium } from 'playwright-core';
+import { pathToFileURL } from 'node:url';
+import { join, dirname } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+export const root = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
+export const pageUrl = pathToFileURL(join(root, 'dist', 'index.html')).href;
+
+export async function launch() {
+  return chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    args: [
+      '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+      '--disable-component-update', '--disable-sync', '--disable-dev-shm-usage',
+    ],
+  });
+}
+
+/** Opens the page from disk; `requests` collects every URL the page asks for. */
+export async function openPage(browser) {
+  const context = await browser.newContext({ acceptDownloads: true, viewport: { width: 1360, height: 1280 } });
+  const page = await context.newPage();
+  const requests = [];
+  const problems = [];
+  page.on('request', (r) => requests.push(r.url()));
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
+  await page.goto(pageUrl);
+  await page.waitForFunction(() => !document.getElementById('run').disabled, null, { timeout: 30_000 });
+  return { page, requests, problems };
+}
+
+/** Fills the options, picks `file` and runs; resolves with the final state. */
+export async function analyse(page, file, options) {
+  await page.setInputFiles('[data-testid=file-input]', file);
+  for (const [key, value] of Object.entries(options)) {
+    const sel = `[data-testid=opt-${key}]`;
+    if (key === 'taus' || key === 'gaps') await page.selectOption(sel, String(value));
+    else await page.fill(sel, String(value));
+  }
+  await page.click('[data-testid=run]');
+  await page.waitForFunction(
+    () => ['done', 'error', 'cancelled'].includes(document.querySelector('[data-testid=status]').dataset.state),
+    null, { timeout: 120_000 },
+  );
+  return page.getAttribute('[data-testid=status]', 'data-state');
+}
+
+/** Clicks export and returns the CSV text. */
+export async function exportCsv(page) {
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid=export-csv]')]);
+  const stream = await download.createReadStream();
+  const parts = [];
+  for await (const chunk of stream) parts.push(chunk);
+  return Buffer.concat(parts).toString('utf8');
+}
+
+/** Share of a canvas's pixels that are not the white background. */
+export async function inkedFraction(page, testid) {
+  return page.$eval(`[data-testid=${testid}]`, (canvas) => {
+    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+    let inked = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      if (data[i] < 245 || data[i + 1] < 245 || data[i + 2] < 245) inked++;
+    }
+    return inked / (data.length / 4);
+  });
+}
