@@ -14,6 +14,6 @@ pub mod simulate;
 pub mod stats;
 
 #[cfg(target_arch = "wasm32")]
-mod wasm;
+pub mod wasm;
 
 pub use error::OptionError;

@@ -27,6 +27,7 @@ pub fn draw_slices<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &Heat
         .configure_mesh()
         .x_desc("window centre (s)")
         .y_desc("σ(τ)")
+        .y_labels(6)
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .draw()
         .map_err(plot_error)?;

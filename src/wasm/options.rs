@@ -2,7 +2,7 @@
 
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::Deserialize;
-use wasm_bindgen::JsValue;
+use wasm_bindgen::{JsCast, JsValue};
 
 use crate::ingest::{ColumnSelector, Format, ReaderOptions};
 use crate::stats::avar::Coverage;
@@ -10,10 +10,18 @@ use crate::stats::{Algorithm, AllanOptions, DavarConfig, GapPolicy, TauGrid};
 use crate::OptionError;
 
 /// Reads a plain JS object into `T`; a wrong type or an unknown key is reported with the option's name.
-fn parse<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T, String> {
+fn parse<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str, known: &[&str]) -> Result<T, String> {
     let value = if value.is_undefined() || value.is_null() { js_sys::Object::new().into() } else { value };
     if !value.is_object() || js_sys::Array::is_array(&value) {
         return Err(format!("{what} must be a plain object of options"));
+    }
+    // serde-wasm-bindgen reads only the fields it knows, so a misspelt option would pass unnoticed.
+    let object: &js_sys::Object = value.unchecked_ref();
+    for key in js_sys::Object::keys(object).iter() {
+        let key = key.as_string().unwrap_or_default();
+        if !known.contains(&key.as_str()) {
+            return Err(format!("option `{key}`: unknown option; {what} are {}", known.join(", ")));
+        }
     }
     serde_path_to_error::deserialize(serde_wasm_bindgen::Deserializer::from(value)).map_err(|e| {
         let path = e.path().to_string();
@@ -92,7 +100,7 @@ fn gaps(name: Option<String>) -> Result<GapPolicy, String> {
 }
 
 #[derive(Deserialize)]
-#[serde(rename_all = "camelCase", deny_unknown_fields)]
+#[serde(rename_all = "camelCase")]
 struct AllanJs {
     tau0: f64,
     taus: Option<Taus>,
@@ -102,7 +110,7 @@ struct AllanJs {
 }
 
 pub fn allan_options(value: JsValue) -> Result<AllanOptions, String> {
-    let o: AllanJs = parse(value, "allan options")?;
+    let o: AllanJs = parse(value, "allan options", &["tau0", "taus", "gaps", "minCoverage", "ci"])?;
     Ok(AllanOptions {
         tau0: o.tau0,
         taus: o.taus.map_or(TauGrid::Octave, |t| t.0),
@@ -113,7 +121,7 @@ pub fn allan_options(value: JsValue) -> Result<AllanOptions, String> {
 }
 
 #[derive(Deserialize)]
-#[serde(rename_all = "camelCase", deny_unknown_fields)]
+#[serde(rename_all = "camelCase")]
 struct DavarJs {
     tau0: f64,
     window: usize,
@@ -125,7 +133,7 @@ struct DavarJs {
 }
 
 pub fn davar_config(value: JsValue) -> Result<DavarConfig, String> {
-    let o: DavarJs = parse(value, "Davar options")?;
+    let o: DavarJs = parse(value, "Davar options", &["tau0", "window", "step", "taus", "algorithm", "gaps", "minCoverage"])?;
     Ok(DavarConfig {
         taus: o.taus.map_or(TauGrid::Octave, |t| t.0),
         algorithm: o.algorithm.map_or(Ok(Algorithm::Fast), |a| Algorithm::from_name(&a)).map_err(option_error)?,
@@ -136,7 +144,7 @@ pub fn davar_config(value: JsValue) -> Result<DavarConfig, String> {
 }
 
 #[derive(Deserialize)]
-#[serde(rename_all = "camelCase", deny_unknown_fields)]
+#[serde(rename_all = "camelCase")]
 struct AllanStreamJs {
     tau0: f64,
     max_m: u32,
@@ -154,7 +162,7 @@ pub struct AllanStreamOptions {
 }
 
 pub fn allan_stream_options(value: JsValue) -> Result<AllanStreamOptions, String> {
-    let o: AllanStreamJs = parse(value, "AllanStream options")?;
+    let o: AllanStreamJs = parse(value, "AllanStream options", &["tau0", "maxM", "taus", "gaps", "minCoverage"])?;
     Ok(AllanStreamOptions {
         tau0: o.tau0,
         max_m: o.max_m,
@@ -165,7 +173,7 @@ pub fn allan_stream_options(value: JsValue) -> Result<AllanStreamOptions, String
 }
 
 #[derive(Deserialize)]
-#[serde(rename_all = "camelCase", deny_unknown_fields)]
+#[serde(rename_all = "camelCase")]
 struct ReaderJs {
     format: Option<String>,
     column: Option<Column>,
@@ -175,7 +183,7 @@ struct ReaderJs {
 }
 
 pub fn reader_options(value: JsValue) -> Result<ReaderOptions, String> {
-    let o: ReaderJs = parse(value, "Reader options")?;
+    let o: ReaderJs = parse(value, "Reader options", &["format", "column", "timeColumn", "channels", "scale"])?;
     let defaults = ReaderOptions::default();
     Ok(ReaderOptions {
         format: o.format.map_or(Ok(Format::Auto), |f| Format::from_name(&f)).map_err(option_error)?,

@@ -1,0 +1,157 @@
+//! The JS API (shared/DESIGN.md §2) through wasm-bindgen, run by `wasm-pack test --node`.
+#![cfg(target_arch = "wasm32")]
+
+use davar::simulate;
+use davar::wasm::{allan, AllanStreamJs, DavarJs, ReaderJs};
+use js_sys::{Float64Array, Reflect, Uint32Array, JSON};
+use wasm_bindgen::{JsCast, JsValue};
+use wasm_bindgen_test::wasm_bindgen_test;
+
+fn opts(json: &str) -> JsValue {
+    JSON::parse(json).expect("test options are valid JSON")
+}
+
+fn get(obj: &JsValue, key: &str) -> JsValue {
+    Reflect::get(obj, &JsValue::from_str(key)).unwrap()
+}
+
+fn f64s(obj: &JsValue, key: &str) -> Vec<f64> {
+    get(obj, key).dyn_into::<Float64Array>().unwrap_or_else(|_| panic!("{key} is a Float64Array")).to_vec()
+}
+
+fn u32s(obj: &JsValue, key: &str) -> Vec<u32> {
+    get(obj, key).dyn_into::<Uint32Array>().unwrap_or_else(|_| panic!("{key} is a Uint32Array")).to_vec()
+}
+
+/// The JS `Error`'s message of a rejected call.
+fn message<T>(result: Result<T, wasm_bindgen::JsError>) -> String {
+    let Err(e) = result else { panic!("the call must be rejected") };
+    JsValue::from(e).dyn_into::<js_sys::Error>().expect("a JS Error").message().into()
+}
+
+fn same(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y || (x.is_nan() && y.is_nan()))
+}
+
+#[wasm_bindgen_test]
+fn allan_returns_typed_arrays_equal_to_the_engine() {
+    let w = simulate::white(1000, 1.0, 1);
+    let r = allan(&w, opts(r#"{"tau0": 0.1, "taus": "decade"}"#)).unwrap();
+    let native = davar::stats::allan(&w, &davar::stats::AllanOptions { taus: davar::stats::TauGrid::Decade, ..davar::stats::AllanOptions::new(0.1) }).unwrap();
+    assert_eq!(u32s(&r, "m"), native.m);
+    assert_eq!(u32s(&r, "terms"), native.terms);
+    for (key, want) in [("tau", &native.tau), ("avar", &native.avar), ("adev", &native.adev), ("edf", &native.edf), ("adevLo", &native.adev_lo), ("adevHi", &native.adev_hi)] {
+        assert!(same(&f64s(&r, key), want), "{key}");
+    }
+    let explicit = allan(&w, opts(r#"{"tau0": 1, "taus": [3, 1, 3], "gaps": "zero", "minCoverage": 0, "ci": false}"#)).unwrap();
+    assert_eq!(u32s(&explicit, "m"), vec![1, 3]);
+    assert!(f64s(&explicit, "adevLo").iter().all(|v| v.is_nan()), "ci: false leaves the interval out");
+}
+
+#[wasm_bindgen_test]
+fn allan_rejects_bad_options_by_name() {
+    let w = [1.0; 100];
+    let cases = [
+        (r#"{}"#, "tau0"),
+        (r#"{"tau0": "fast"}"#, "tau0"),
+        (r#"{"tau0": -1}"#, "tau0"),
+        (r#"{"tau0": 1, "taus": "weekly"}"#, "taus"),
+        (r#"{"tau0": 1, "taus": [0, 2]}"#, "taus"),
+        (r#"{"tau0": 1, "taus": [1.5]}"#, "taus"),
+        (r#"{"tau0": 1, "gaps": "fill"}"#, "gaps"),
+        (r#"{"tau0": 1, "minCoverage": 1.5}"#, "minCoverage"),
+        (r#"{"tau0": 1, "tauZero": 1}"#, "tauZero"),
+        (r#"[1, 2]"#, "plain object"),
+    ];
+    for (json, needle) in cases {
+        let result = allan(&w, opts(json));
+        assert!(result.is_err(), "{json} must be rejected");
+        let m = message(result);
+        assert!(m.contains(needle), "{json}: {m}");
+    }
+    assert!(message(allan(&[1.0, 2.0], opts(r#"{"tau0": 1}"#))).contains("too short"));
+}
+
+fn windows_of(d: &mut DavarJs, w: &[f64], chunk: usize) -> (Vec<u32>, Vec<f64>, Vec<u32>) {
+    let (mut k, mut avar, mut valid) = (Vec::new(), Vec::new(), Vec::new());
+    for part in w.chunks(chunk) {
+        d.push(part).unwrap();
+        let t = d.take();
+        k.extend(u32s(&t, "k"));
+        avar.extend(f64s(&t, "avar"));
+        valid.extend(u32s(&t, "termsValid"));
+    }
+    let rest = d.finish();
+    assert_eq!(get(&rest, "count").as_f64(), Some(0.0));
+    (k, avar, valid)
+}
+
+#[wasm_bindgen_test]
+fn davar_fast_and_classical_agree_for_both_policies_and_any_chunking() {
+    let mut w = simulate::white(3000, 1.0, 2);
+    for x in &mut w[1000..1300] {
+        *x = f64::NAN;
+    }
+    for gaps in ["omit", "zero"] {
+        let base = format!(r#""tau0": 0.01, "window": 400, "step": 25, "gaps": "{gaps}""#);
+        let mut fast = DavarJs::new(opts(&format!("{{{base}}}"))).unwrap();
+        let mut classical = DavarJs::new(opts(&format!(r#"{{{base}, "algorithm": "classical"}}"#))).unwrap();
+        assert_eq!(fast.m(), vec![1, 2, 4, 8, 16, 32, 64, 128]);
+        assert_eq!(fast.tau()[7], 1.28);
+        let a = windows_of(&mut fast, &w, 1);
+        let b = windows_of(&mut classical, &w, 3000);
+        assert_eq!(a.0.len(), (3000 - 400) / 25 + 1);
+        assert_eq!(a.0, b.0);
+        assert_eq!(a.2, b.2);
+        for (x, y) in a.1.iter().zip(&b.1) {
+            assert!((x.is_nan() && y.is_nan()) || (x - y).abs() <= 1e-9 * y.abs(), "{gaps}: {x} vs {y}");
+        }
+        assert_eq!(a.1.iter().any(|v| v.is_nan()), gaps == "omit", "{gaps}: NaN only where data are omitted");
+    }
+}
+
+#[wasm_bindgen_test]
+fn davar_rejects_bad_options_and_push_after_finish() {
+    for (json, needle) in [
+        (r#"{"tau0": 1, "window": 2, "step": 1}"#, "window"),
+        (r#"{"tau0": 1, "window": 100, "step": 0}"#, "step"),
+        (r#"{"tau0": 1, "window": 100, "step": 1.5}"#, "step"),
+        (r#"{"tau0": 1, "window": 100}"#, "step"),
+        (r#"{"tau0": 1, "window": 100, "step": 1, "algorithm": "slow"}"#, "algorithm"),
+        (r#"{"tau0": 1, "window": 100, "step": 1, "taus": [500]}"#, "taus"),
+    ] {
+        let m = message(DavarJs::new(opts(json)));
+        assert!(m.contains(needle), "{json}: {m}");
+    }
+    let mut d = DavarJs::new(opts(r#"{"tau0": 1, "window": 10, "step": 1}"#)).unwrap();
+    d.finish();
+    assert!(message(d.push(&[1.0])).contains("finished"));
+}
+
+#[wasm_bindgen_test]
+fn reader_and_allan_stream_through_the_api() {
+    let mut reader = ReaderJs::new(opts(r#"{"column": "gx"}"#)).unwrap();
+    let text = b"t,gx\n0,1\n1,bad\n2,3\n3,4";
+    let mut samples = Vec::new();
+    for part in text.chunks(4) {
+        samples.extend(reader.push(part).unwrap());
+    }
+    samples.extend(reader.finish().unwrap());
+    assert!(same(&samples, &[1.0, f64::NAN, 3.0, 4.0]));
+    let report = reader.report();
+    assert_eq!(get(&report, "unreadable").as_f64(), Some(1.0));
+    assert!(message(ReaderJs::new(opts(r#"{"format": "xml"}"#))).contains("format"));
+
+    let w = simulate::white(5000, 1.0, 3);
+    let mut stream = AllanStreamJs::new(opts(r#"{"tau0": 0.5, "maxM": 4096}"#)).unwrap();
+    for part in w.chunks(999) {
+        stream.push(part);
+    }
+    let got = stream.result();
+    let want = allan(&w, opts(r#"{"tau0": 0.5}"#)).unwrap();
+    assert_eq!(u32s(&got, "m"), u32s(&want, "m"));
+    for (x, y) in f64s(&got, "avar").iter().zip(f64s(&want, "avar")) {
+        assert!((x / y - 1.0).abs() < 1e-9);
+    }
+    assert!(message(AllanStreamJs::new(opts(r#"{"tau0": 0.5}"#))).contains("maxM"));
+}
