@@ -3,6 +3,7 @@
 'use strict';
 
 const CHUNK_BYTES = 4 << 20;
+const SLICE_SAMPLES = 1 << 16;
 const OVERALL_EVERY_MS = 300;
 // Largest m of the whole-record curve: its ring holds 2·m samples (about 24 MiB here).
 const OVERALL_MAX_M = 1 << 20;
@@ -28,23 +29,31 @@ async function analyse({ wasm, file, options }) {
 
   let samples = 0;
   let lastOverall = 0;
-  const feed = (rate) => {
-    samples += rate.length;
-    davar.push(rate);
-    overall.push(rate);
-    const windows = davar.take();
-    if (windows.count > 0) post(MSG.WINDOWS, windows);
+  // Engine work is fed in slices so that progress (and windows) flow even when a chunk is expensive.
+  const feed = (rate, bytesBefore, bytesAfter) => {
+    let at = 0;
+    do {
+      const slice = rate.subarray(at, at + SLICE_SAMPLES);
+      at += slice.length;
+      samples += slice.length;
+      davar.push(slice);
+      overall.push(slice);
+      const windows = davar.take();
+      if (windows.count > 0) post(MSG.WINDOWS, windows);
+      const done = rate.length ? at / rate.length : 1;
+      post(MSG.PROGRESS, { bytes: bytesBefore + done * (bytesAfter - bytesBefore), total: file.size, samples });
+      if (Date.now() - lastOverall > OVERALL_EVERY_MS) {
+        post(MSG.OVERALL, overall.result());
+        lastOverall = Date.now();
+      }
+    } while (at < rate.length);
   };
   for (let offset = 0; offset < file.size; offset += CHUNK_BYTES) {
-    const bytes = new Uint8Array(await file.slice(offset, offset + CHUNK_BYTES).arrayBuffer());
-    feed(reader.push(bytes));
-    post(MSG.PROGRESS, { bytes: Math.min(offset + CHUNK_BYTES, file.size), total: file.size, samples });
-    if (Date.now() - lastOverall > OVERALL_EVERY_MS) {
-      post(MSG.OVERALL, overall.result());
-      lastOverall = Date.now();
-    }
+    const end = Math.min(offset + CHUNK_BYTES, file.size);
+    const bytes = new Uint8Array(await file.slice(offset, end).arrayBuffer());
+    feed(reader.push(bytes), offset, end);
   }
-  feed(reader.finish());
+  feed(reader.finish(), file.size, file.size);
   const windows = davar.finish();
   if (windows.count > 0) post(MSG.WINDOWS, windows);
   post(MSG.OVERALL, overall.result());

@@ -1,0 +1,38 @@
+// The dist/ assembly: the page's wasm is the built module, inlined, and the worker source carries the glue.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdtempSync, readFileSync, writeFileSync, mkdirSync, readdirSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import vm from 'node:vm';
+import { assemble } from '../../scripts/build-dist.mjs';
+import { root } from './browser.mjs';
+
+test('assemble inlines the wasm byte for byte and builds the worker from glue, schema and worker', () => {
+  const dir = mkdtempSync(join(tmpdir(), 'davar-build-'));
+  const pkg = join(dir, 'pkg');
+  mkdirSync(pkg);
+  const wasm = Buffer.from([0, 97, 115, 109, 1, 0, 0, 0, 255, 254, 10]);
+  writeFileSync(join(pkg, 'davar_bg.wasm'), wasm);
+  writeFileSync(join(pkg, 'davar.js'), 'let wasm_bindgen = "glue";');
+  const out = join(dir, 'dist');
+  assemble({ pkgDir: pkg, wwwDir: join(root, 'www'), outDir: out });
+
+  const context = {};
+  vm.runInNewContext(`${readFileSync(join(out, 'bundle.js'), 'utf8')}; this.b64 = DAVAR_WASM_BASE64; this.worker = DAVAR_WORKER_SOURCE;`, context);
+  assert.deepEqual(Buffer.from(context.b64, 'base64'), wasm);
+  assert.ok(context.worker.startsWith('let wasm_bindgen = "glue";'));
+  assert.match(context.worker, /const MSG = Object\.freeze/);
+  assert.match(context.worker, /self\.onmessage/);
+  assert.deepEqual(readdirSync(out).sort(), ['app.js', 'bundle.js', 'davar.js', 'index.html', 'messages.js', 'style.css']);
+});
+
+test('the built page loads only its own files and the built wasm', () => {
+  const html = readFileSync(join(root, 'dist', 'index.html'), 'utf8');
+  const sources = [...html.matchAll(/(?:src|href)="([^"]+)"/g)].map((m) => m[1]);
+  assert.deepEqual(sources, ['style.css', 'davar.js', 'bundle.js', 'messages.js', 'app.js']);
+  assert.doesNotMatch(html, /type="module"/, 'module scripts are blocked from file://');
+  const bundle = readFileSync(join(root, 'dist', 'bundle.js'), 'utf8');
+  const b64 = bundle.match(/DAVAR_WASM_BASE64 = "([^"]+)"/)[1];
+  assert.deepEqual(Buffer.from(b64, 'base64'), readFileSync(join(root, 'pkg', 'no-modules', 'davar_bg.wasm')));
+});

@@ -1,0 +1,121 @@
+// End-to-end: dist/index.html opened from disk (file://) in headless Chromium, used through its controls.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdtempSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { launch, openPage, analyse, exportCsv, inkedFraction } from './browser.mjs';
+import { gaussian, davarRows, octave, decade } from './reference.mjs';
+
+const dir = mkdtempSync(join(tmpdir(), 'davar-e2e-'));
+let browser;
+before(async () => { browser = await launch(); });
+after(async () => { await browser.close(); });
+
+/** A recording with a header, a time column, a lost stretch (NaN) and unreadable words. */
+function recording(samples, seed) {
+  const next = gaussian(seed);
+  const w = Array.from({ length: samples }, (_, j) => 15 + (j > samples / 2 ? 3 : 1) * next());
+  for (let j = 900; j < 1200 && j < samples; j++) w[j] = NaN;
+  const lines = ['time_s,gyro_x'];
+  w.forEach((v, j) => {
+    const field = j === 2000 ? 'ERR#' : Number.isNaN(v) ? 'NaN' : String(v);
+    lines.push(`${(j * 0.01).toFixed(2)},${field}`);
+  });
+  if (samples > 2000) w[2000] = NaN;
+  return { w, text: lines.join('\n') + '\n' };
+}
+
+const HEADER = 'window,t_centre_s,m,tau_s,avar,adev,terms_valid,terms_total';
+
+function compareCsv(csv, expected) {
+  const lines = csv.trim().split('\n');
+  assert.equal(lines[0], HEADER);
+  assert.equal(lines.length - 1, expected.length, 'one row per (window, τ)');
+  let nan = 0;
+  expected.forEach((want, i) => {
+    const [k, t, m, tau, avar, adev, valid, total] = lines[i + 1].split(',');
+    const where = `row ${i + 1} (window ${want.window}, m ${want.m})`;
+    assert.equal(Number(k), want.window, where);
+    assert.ok(Math.abs(Number(t) - want.tCentre) < 1e-9, where);
+    assert.equal(Number(m), want.m, where);
+    assert.ok(Math.abs(Number(tau) - want.tau) < 1e-12, where);
+    assert.equal(Number(valid), want.termsValid, where);
+    assert.equal(Number(total), want.termsTotal, where);
+    if (Number.isNaN(want.avar)) {
+      assert.equal(avar, 'NaN', `${where}: NaN written as NaN`);
+      assert.equal(adev, 'NaN', where);
+      nan++;
+    } else {
+      assert.ok(Math.abs(Number(avar) - want.avar) <= 1e-9 * want.avar, `${where}: ${avar} vs ${want.avar}`);
+      assert.ok(Math.abs(Number(adev) - Math.sqrt(want.avar)) <= 1e-9 * Math.sqrt(want.avar), where);
+    }
+  });
+  return nan;
+}
+
+test('analyse a recording from file://, draw, export the CSV, run again, with no network request', async () => {
+  const { page, requests, problems } = await openPage(browser);
+  const { w, text } = recording(6000, 7);
+  const file = join(dir, 'gyro.csv');
+  writeFileSync(file, text);
+
+  const first = { tau0: 0.01, window: 500, step: 37, taus: 'octave', gaps: 'omit', column: 'gyro_x' };
+  assert.equal(await analyse(page, file, first), 'done', await page.textContent('[data-testid=error]'));
+  assert.match(await page.textContent('[data-testid=status]'), /6,000 samples/);
+  assert.match(await page.textContent('[data-testid=error]'), /line 2002: unreadable value "ERR#"/);
+  for (const canvas of ['plot-adev', 'plot-surface', 'plot-coeffs']) {
+    assert.ok((await inkedFraction(page, canvas)) > 0.05, `${canvas} has drawn`);
+  }
+  const nan = compareCsv(await exportCsv(page), davarRows(w, { ...first, grid: octave }));
+  assert.ok(nan > 0, 'windows inside the lost stretch are NaN under "omit"');
+
+  // A second run in the same page, other options.
+  const second = { tau0: 0.5, window: 300, step: 100, taus: 'decade', gaps: 'zero', column: '1' };
+  assert.equal(await analyse(page, file, second), 'done');
+  assert.equal(compareCsv(await exportCsv(page), davarRows(w, { ...second, grid: decade })), 0, '"zero" never gives NaN');
+
+  const external = requests.filter((u) => !/^(file|blob|data):/.test(u));
+  assert.deepEqual(external, [], 'the page asks for nothing outside the disk');
+  assert.deepEqual(problems, []);
+});
+
+test('bad options and a malformed file give a clear error and the page keeps working', async () => {
+  const { page } = await openPage(browser);
+  const file = join(dir, 'small.txt');
+  writeFileSync(file, Array.from({ length: 400 }, (_, j) => String(Math.sin(j))).join('\n'));
+  assert.equal(await analyse(page, file, { window: 2, step: 1 }), 'error');
+  assert.match(await page.textContent('[data-testid=error]'), /window/);
+  assert.equal(await analyse(page, file, { window: 100, step: 1.5 }), 'error');
+  assert.match(await page.textContent('[data-testid=error]'), /step/);
+  const binary = join(dir, 'binary.bin');
+  writeFileSync(binary, Buffer.from([0, 1, 2, 3, 255, 0, 7, 9]));
+  assert.equal(await analyse(page, binary, { window: 100, step: 10 }), 'error');
+  assert.match(await page.textContent('[data-testid=error]'), /binary format/);
+  assert.equal(await analyse(page, file, { window: 100, step: 10, column: 'gz' }), 'error');
+  assert.match(await page.textContent('[data-testid=error]'), /"gz"/);
+  assert.equal(await analyse(page, file, { window: 100, step: 10, column: '0' }), 'done');
+});
+
+test('cancel stops a long run promptly and the next run works', async () => {
+  const { page } = await openPage(browser);
+  const next = gaussian(3);
+  const big = join(dir, 'long.txt');
+  writeFileSync(big, Array.from({ length: 3_000_000 }, () => next().toFixed(6)).join('\n'));
+  await page.setInputFiles('[data-testid=file-input]', big);
+  // Every m of a long window: slow per sample, yet few windows to hold.
+  await page.fill('[data-testid=opt-window]', '20000');
+  await page.fill('[data-testid=opt-step]', '5000');
+  await page.selectOption('[data-testid=opt-taus]', 'all');
+  await page.click('[data-testid=run]');
+  await page.waitForFunction(() => document.querySelector('[data-testid=progress]').value > 0, null, { timeout: 60_000 });
+  await page.waitForTimeout(500);
+  assert.equal(await page.getAttribute('[data-testid=status]', 'data-state'), 'running');
+  const t0 = Date.now();
+  await page.click('[data-testid=cancel]');
+  await page.waitForFunction(() => document.querySelector('[data-testid=status]').dataset.state === 'cancelled', null, { timeout: 5_000 });
+  assert.ok(Date.now() - t0 < 2_000, 'cancelled within 2 s');
+  const small = join(dir, 'after-cancel.txt');
+  writeFileSync(small, Array.from({ length: 2000 }, () => next().toFixed(6)).join('\n'));
+  assert.equal(await analyse(page, small, { window: 200, step: 20, taus: 'octave' }), 'done');
+});
