@@ -1,1 +1,121 @@
-fn main() {}
+//! Fast against classical DAVAR, measured side by side in one run, and the long-run drift check.
+//!
+//! `cargo bench --bench speed` (or `make bench`). Each case times both algorithms alternately, three rounds,
+//! and reports the best of each; ratios are what to read, since absolute times vary with the machine's load.
+
+use std::time::Instant;
+
+use davar::simulate::{self, Gaussian};
+use davar::stats::{allan, Algorithm, AllanOptions, Davar, DavarConfig, TauGrid};
+
+struct Case {
+    name: &'static str,
+    rate: Vec<f64>,
+    window: usize,
+    step: usize,
+    taus: TauGrid,
+}
+
+fn time(cfg: &DavarConfig, rate: &[f64]) -> (f64, usize) {
+    let t = Instant::now();
+    let mut d = Davar::new(cfg).unwrap();
+    let mut cells = 0;
+    for chunk in rate.chunks(1 << 16) {
+        d.push(chunk).unwrap();
+        cells += d.take().avar.len();
+    }
+    cells += d.finish().avar.len();
+    (t.elapsed().as_secs_f64(), cells)
+}
+
+/// Term evaluations each algorithm needs (DESIGN §1 layout; the fast one's re-anchoring included).
+fn evaluations(m: &[u32], samples: usize, window: usize, step: usize) -> (f64, f64) {
+    let windows = ((samples - window) / step + 1) as f64;
+    let terms = |m: u32| (window - 2 * m as usize + 1) as f64;
+    let classical: f64 = m.iter().map(|&m| windows * terms(m)).sum();
+    let reanchors = windows / (8 * window).div_ceil(step) as f64;
+    let fast: f64 = m
+        .iter()
+        .map(|&m| (samples - 2 * m as usize + 1) as f64 + windows * (step as f64).min(terms(m)) + reanchors * terms(m))
+        .sum();
+    (classical, fast)
+}
+
+fn speed_cases() {
+    let x1 = simulate::paper_x1(1);
+    let x2 = simulate::white_growing(600_000, 1.0, 10.0, 2);
+    let cases = [
+        Case { name: "x1 octave", rate: x1.clone(), window: 1000, step: 30, taus: TauGrid::Octave },
+        Case { name: "x1 all m", rate: x1, window: 1000, step: 30, taus: TauGrid::All },
+        Case { name: "x2 octave", rate: x2.clone(), window: 2000, step: 300, taus: TauGrid::Octave },
+        Case { name: "x2 all m", rate: x2, window: 2000, step: 300, taus: TauGrid::All },
+    ];
+    println!("{:<10} {:>7} {:>6} {:>5} {:>12} {:>12} {:>9} {:>11} {:>14}", "case", "W", "step", "|τ|", "classical s", "fast s", "speed-up", "eval ratio", "fast evals/s");
+    for c in &cases {
+        let cfg = DavarConfig { taus: c.taus.clone(), ..DavarConfig::new(0.01, c.window, c.step) };
+        let classical_cfg = DavarConfig { algorithm: Algorithm::Classical, ..cfg.clone() };
+        let m = Davar::new(&cfg).unwrap().m().to_vec();
+        let (mut best_fast, mut best_classical) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..3 {
+            let (tc, cells_c) = time(&classical_cfg, &c.rate);
+            let (tf, cells_f) = time(&cfg, &c.rate);
+            assert_eq!(cells_c, cells_f);
+            best_classical = best_classical.min(tc);
+            best_fast = best_fast.min(tf);
+        }
+        let (ec, ef) = evaluations(&m, c.rate.len(), c.window, c.step);
+        println!(
+            "{:<10} {:>7} {:>6} {:>5} {:>12.4} {:>12.4} {:>8.1}× {:>10.1}× {:>14.3e}",
+            c.name, c.window, c.step, m.len(), best_classical, best_fast, best_classical / best_fast, ec / ef, ef / best_fast
+        );
+    }
+}
+
+/// 1e8 samples (a gyro at rest: bias 1e4 °/h, noise whose σ changes 100× back and forth) streamed through the
+/// fast engine; its last window is recomputed classically from the retained samples.
+fn drift_check(samples: usize) {
+    let (window, step, tau0) = (1000, 7, 0.01);
+    let taus = TauGrid::Explicit(vec![1, 4, 16, 64, 256, 499]);
+    let cfg = DavarConfig { taus: taus.clone(), ..DavarConfig::new(tau0, window, step) };
+    let mut fast = Davar::new(&cfg).unwrap();
+    let mut g = Gaussian::new(5);
+    // The last W + step samples, enough to hold the last window.
+    let mut tail = Vec::with_capacity(window + step + (1 << 20));
+    let mut last = Vec::new();
+    let chunk = 1 << 20;
+    let t = Instant::now();
+    let mut produced = 0;
+    while produced < samples {
+        let n = chunk.min(samples - produced);
+        let block: Vec<f64> = (produced..produced + n)
+            .map(|j| 1e4 + if (j / 10_000_000) % 2 == 0 { 100.0 } else { 1.0 } * g.next())
+            .collect();
+        fast.push(&block).unwrap();
+        let out = fast.take();
+        if out.count() > 0 {
+            last = out.avar[out.avar.len() - out.avar.len() / out.count()..].to_vec();
+        }
+        produced += n;
+        tail.extend_from_slice(&block);
+        let excess = tail.len().saturating_sub(window + step);
+        tail.drain(..excess);
+    }
+    let elapsed = t.elapsed().as_secs_f64();
+    // The last window starts at ⌊(M − W)/step⌋·step.
+    let start = (samples - window) / step * step;
+    let offset = samples - tail.len();
+    let reference = allan(&tail[start - offset..start - offset + window], &AllanOptions { taus, ..AllanOptions::new(tau0) }).unwrap();
+    let worst = last.iter().zip(&reference.avar).map(|(a, b)| (a / b - 1.0).abs()).fold(0.0, f64::max);
+    println!(
+        "drift check: {samples:.0e} samples (bias 1e4, σ switching 100×↔1×), W = {window}, step = {step}: \
+         {:.1} s, last window fast vs classical max relative difference {worst:.2e} ({})",
+        elapsed,
+        if worst <= 1e-9 { "≤ 1e-9, ok" } else { "EXCEEDS 1e-9" }
+    );
+}
+
+fn main() {
+    let samples = std::env::args().skip(1).find_map(|a| a.parse::<f64>().ok()).map_or(100_000_000, |v| v as usize);
+    speed_cases();
+    drift_check(samples);
+}

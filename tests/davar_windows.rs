@@ -83,7 +83,8 @@ fn chunked_pushes_and_take_deliver_every_window_once() {
     let rest = davar.finish();
     assert_eq!(rest.count(), 0);
     assert_eq!(k, whole.k);
-    assert_eq!(avar, whole.avar);
+    let first = avar.iter().zip(&whole.avar).position(|(a, b)| a != b);
+    assert!(first.is_none(), "first difference at {first:?}: {:?} vs {:?}", first.map(|i| avar[i]), first.map(|i| whole.avar[i]));
     assert!(davar.push(&[1.0]).is_err(), "push after finish must be refused");
 }
 

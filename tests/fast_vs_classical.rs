@@ -75,9 +75,8 @@ fn run(c: &Case, algorithm: Algorithm, chunk: usize, w: &[f64]) -> DavarWindows 
     for part in w.chunks(chunk) {
         davar.push(part).unwrap();
     }
-    let mut out = davar.take();
+    let out = davar.take();
     assert_eq!(davar.finish().count(), 0);
-    out.k.shrink_to_fit();
     out
 }
 
@@ -89,6 +88,9 @@ proptest! {
         let w = series(&c);
         let classical = run(&c, Algorithm::Classical, c.samples, &w);
         let fast = run(&c, Algorithm::Fast, c.chunk, &w);
+        // Any chunking gives bit-identical results.
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        prop_assert_eq!(bits(&run(&c, Algorithm::Fast, c.samples, &w).avar), bits(&fast.avar));
         prop_assert_eq!(&fast.k, &classical.k);
         prop_assert_eq!(&fast.t_centre, &classical.t_centre);
         prop_assert_eq!(&fast.terms_valid, &classical.terms_valid);

@@ -4,7 +4,7 @@ pub mod avar;
 pub mod davar;
 pub mod edf;
 mod integrated;
-mod ring;
+mod prefix;
 pub mod stream;
 mod summation;
 pub mod taus;

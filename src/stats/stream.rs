@@ -1,23 +1,23 @@
 //! The overlapping Allan variance of a whole record, accumulated while it streams.
 //!
-//! Same estimator as [`allan`](super::allan), but fed in chunks with state bounded by the largest m: a ring
-//! of `2·max_m + 1` integrated values and one compensated sum per τ. The page uses it for the overall ADEV
+//! Same estimator as [`allan`](super::allan), but fed in chunks with state bounded by the largest m: the last
+//! `2·max_m + 1` integrated values (plus one slice) and one compensated sum per τ. The page uses it for the overall ADEV
 //! curve of a file that is never held in memory.
 
 use super::avar::{allan_from_sums, max_m, validate_tau0, AllanResult, Coverage, GapPolicy, TermSums};
-use super::ring::SampleRing;
+use super::prefix::PrefixBuffer;
 use super::summation::CompensatedSum;
 use super::taus::TauGrid;
 use crate::OptionError;
 
-/// The largest m a stream accepts: its ring holds 2·m values.
+/// The largest m a stream accepts: it holds 2·m integrated values.
 pub const MAX_STREAM_M: u32 = 1 << 24;
 
 pub struct AllanStream {
     tau0: f64,
     coverage: Coverage,
     m: Vec<u32>,
-    ring: SampleRing,
+    prefix: PrefixBuffer,
     sums: Vec<CompensatedSum>,
     valid: Vec<u64>,
 }
@@ -31,11 +31,10 @@ impl AllanStream {
             return Err(OptionError::new("maxM", format!("must be between 1 and {MAX_STREAM_M} (got {largest_m})")));
         }
         let m = taus.resolve(largest_m)?;
-        let span = 2 * *m.last().expect("resolve never returns an empty grid") as usize;
         Ok(Self {
             tau0,
             coverage,
-            ring: SampleRing::new(span),
+            prefix: PrefixBuffer::new(),
             sums: vec![CompensatedSum::default(); m.len()],
             valid: vec![0; m.len()],
             m,
@@ -43,32 +42,39 @@ impl AllanStream {
     }
 
     pub fn samples(&self) -> u64 {
-        self.ring.len()
+        self.prefix.len()
     }
 
-    pub fn push(&mut self, rate: &[f64]) {
-        for &w in rate {
-            self.ring.push(w);
-            if self.ring.turn_completed() {
-                self.ring.recentre();
-            }
-            let c = self.ring.len();
+    pub fn push(&mut self, mut rate: &[f64]) {
+        const SLICE: u64 = 1 << 16;
+        let reach = 2 * *self.m.last().expect("resolve never returns an empty grid") as u64;
+        while !rate.is_empty() {
+            // Slices end at multiples of SLICE samples, so re-centring happens at the same samples (and the
+            // result is bit-identical) whatever the chunking.
+            let before = self.prefix.len();
+            let take = rate.len().min((SLICE - before % SLICE) as usize);
+            let (now, later) = rate.split_at(take);
+            rate = later;
+            self.prefix.push(now);
+            let newest = self.prefix.len();
+            // Sample c completes the term i = c − 2m of each m.
             for (mi, &m) in self.m.iter().enumerate() {
                 let span = 2 * m as u64;
-                if c < span {
-                    break;
-                }
-                if let Some(d) = self.ring.term(c - span, m as u64) {
-                    self.sums[mi].add(d * d);
-                    self.valid[mi] += 1;
-                }
+                let (first, end) = ((before + 1).saturating_sub(span), (newest + 1).saturating_sub(span));
+                self.valid[mi] += self.prefix.accumulate(m as u64, first, end, 1.0, &mut self.sums[mi]);
+            }
+            if newest % SLICE == 0 {
+                // Nothing is ever removed here, so the sums may be re-centred at any sample.
+                self.prefix.recentre();
+                self.prefix.discard_before((newest + 1).saturating_sub(reach));
             }
         }
     }
 
     /// The AVAR of everything pushed so far, over the grid's m that the record is long enough for.
     pub fn result(&self, ci: bool) -> AllanResult {
-        let allowed = max_m(self.ring.len().min(usize::MAX as u64) as usize);
+        let samples = self.prefix.len();
+        let allowed = max_m(samples.min(usize::MAX as u64) as usize);
         let tau0_sq = self.tau0 * self.tau0;
         let (m, sums): (Vec<u32>, Vec<TermSums>) = self
             .m
@@ -76,7 +82,7 @@ impl AllanStream {
             .enumerate()
             .take_while(|&(_, &m)| m <= allowed)
             .map(|(mi, &m)| {
-                let total = self.ring.len() - 2 * m as u64 + 1;
+                let total = samples - 2 * m as u64 + 1;
                 (m, TermSums { sum_sq: self.sums[mi].value() * tau0_sq, valid: self.valid[mi], total })
             })
             .unzip();

@@ -3,31 +3,36 @@
 //!
 //! For window k (start s_k = k·step), `Σ_k(m) = Σ_{i=s_k}^{s_k+W−2m} D_m[i]²`, and the paper's recursion is
 //! `Σ_{k+1}(m) = Σ_k(m) − Σ_{i=s_k}^{s_{k+1}−1} D_m[i]² + Σ_{i=s_k+W−2m+1}^{s_{k+1}+W−2m} D_m[i]²`.
-//! Here the entering terms are added as their last sample arrives, and the leaving ones are subtracted when
-//! window k is emitted. Missing data (the paper's improved fast DAVAR): an invalid term adds nothing, and
-//! a valid-term counter per τ is kept beside the sum so that both gap policies come from the same pass.
+//! Here the entering terms are added, a contiguous run of `i` per τ, as the samples that complete them arrive,
+//! and the leaving ones are subtracted when window k is emitted. Missing data (the paper's improved fast
+//! DAVAR): an invalid term adds nothing, and a valid-term counter per τ is kept beside the sum so that both
+//! gap policies come from the same pass.
 //!
-//! Drift: sums of squares use compensated summation; every `REANCHOR_SAMPLES_PER_WINDOW·W` samples the ring
+//! Drift: sums of squares use compensated summation; every `REANCHOR_SAMPLES_PER_WINDOW·W` samples the buffer
 //! of the integrated signal is re-centred (so it never grows with the record) and each sum is recomputed
-//! exactly from it, at an amortised cost of 1/8 of the recursion. Because the ring changes only at those
+//! exactly from it, at an amortised cost of 1/8 of the recursion. Because the buffer changes only at those
 //! moments, every term subtracted is bit-identical to the one added, and the compensated sums cancel exactly
 //! enough to keep even a window whose variance is 10⁻¹⁰ of its predecessors' to 1e-12.
 
 use super::{DavarWindows, Plan, WindowEngine};
-use crate::stats::ring::SampleRing;
+use crate::stats::prefix::PrefixBuffer;
 use crate::stats::summation::CompensatedSum;
 
 /// Windows of samples between exact recomputations, in units of W.
 const REANCHOR_SAMPLES_PER_WINDOW: usize = 8;
+/// Input is taken in slices of this many samples, which bounds the buffer to W + SLICE whatever `push` gets.
+const SLICE: usize = 1 << 16;
 
 pub(super) struct FastDavar {
-    ring: SampleRing,
-    /// Per τ: Σ (D_m/τ0)² over the terms of the current window seen so far, and how many were valid.
+    prefix: PrefixBuffer,
+    /// Per τ: Σ (D_m/τ0)² over the terms of the current window added so far, and how many were valid.
     sums: Vec<CompensatedSum>,
     valid: Vec<u64>,
     /// Next window to complete and its first sample.
     k: u64,
     start: u64,
+    /// Samples whose entering terms have been added.
+    processed: u64,
     windows_until_reanchor: usize,
     reanchor_period: usize,
 }
@@ -36,44 +41,33 @@ impl FastDavar {
     pub fn new(plan: &Plan) -> Self {
         let reanchor_period = (REANCHOR_SAMPLES_PER_WINDOW * plan.window).div_ceil(plan.step).max(1);
         Self {
-            ring: SampleRing::new(plan.window),
+            prefix: PrefixBuffer::new(),
             sums: vec![CompensatedSum::default(); plan.m.len()],
             valid: vec![0; plan.m.len()],
             k: 0,
             start: 0,
+            processed: 0,
             windows_until_reanchor: reanchor_period,
             reanchor_period,
         }
     }
 
-    /// Adds the terms that the newest sample completes: `i = c − 2m` for each m, if inside the current window.
-    #[inline]
-    fn add_entering_terms(&mut self, plan: &Plan) {
-        let c = self.ring.len();
+    /// Adds the terms completed by samples `c` in `(from, to]`: `i = c − 2m`, kept if inside the current window.
+    fn add_entering_terms(&mut self, plan: &Plan, from: u64, to: u64) {
         for (mi, &m) in plan.m.iter().enumerate() {
             let span = 2 * m as u64;
-            if c < span || c - span < self.start {
-                continue;
-            }
-            if let Some(d) = self.ring.term(c - span, m as u64) {
-                self.sums[mi].add(d * d);
-                self.valid[mi] += 1;
-            }
+            let first = (from + 1).saturating_sub(span).max(self.start);
+            let end = (to + 1).saturating_sub(span);
+            self.valid[mi] += self.prefix.accumulate(m as u64, first, end, 1.0, &mut self.sums[mi]);
         }
     }
 
-    /// Recomputes every τ's sum over the current window's terms directly from the ring.
+    /// Recomputes every τ's sum over the current window's terms directly from the buffer.
     fn reanchor(&mut self, plan: &Plan) {
         for (mi, &m) in plan.m.iter().enumerate() {
-            let (mut sum, mut valid) = (CompensatedSum::default(), 0);
-            for i in self.start..self.start + plan.total_terms(m) {
-                if let Some(d) = self.ring.term(i, m as u64) {
-                    sum.add(d * d);
-                    valid += 1;
-                }
-            }
+            let mut sum = CompensatedSum::default();
+            self.valid[mi] = self.prefix.accumulate(m as u64, self.start, self.start + plan.total_terms(m), 1.0, &mut sum);
             self.sums[mi] = sum;
-            self.valid[mi] = valid;
         }
     }
 
@@ -81,7 +75,7 @@ impl FastDavar {
     fn complete_window(&mut self, plan: &Plan, out: &mut DavarWindows) {
         self.windows_until_reanchor -= 1;
         if self.windows_until_reanchor == 0 {
-            self.ring.recentre();
+            self.prefix.recentre();
             self.reanchor(plan);
             self.windows_until_reanchor = self.reanchor_period;
         }
@@ -91,20 +85,14 @@ impl FastDavar {
         let next_start = self.start + plan.step as u64;
         for (mi, &m) in plan.m.iter().enumerate() {
             let end = self.start + plan.total_terms(m);
-            if next_start >= end {
-                // No term is shared with the next window: restart from an exact zero.
-                self.sums[mi] = CompensatedSum::default();
+            if next_start < end {
+                self.valid[mi] -= self.prefix.accumulate(m as u64, self.start, next_start, -1.0, &mut self.sums[mi]);
+            } else {
                 self.valid[mi] = 0;
-                continue;
-            }
-            for i in self.start..next_start {
-                if let Some(d) = self.ring.term(i, m as u64) {
-                    self.sums[mi].add(-(d * d));
-                    self.valid[mi] -= 1;
-                }
             }
             if self.valid[mi] == 0 {
-                // No valid term left: the sum is exactly zero, not the rounding left by the ones removed.
+                // No term left (or none shared with the next window): the sum is exactly zero, not the
+                // rounding left by the ones removed.
                 self.sums[mi] = CompensatedSum::default();
             }
         }
@@ -116,10 +104,21 @@ impl FastDavar {
 impl WindowEngine for FastDavar {
     fn push(&mut self, plan: &Plan, rate: &[f64], out: &mut DavarWindows) {
         let window = plan.window as u64;
-        for &w in rate {
-            self.ring.push(w);
-            self.add_entering_terms(plan);
-            if self.ring.len() == self.start + window {
+        let mut rest = rate;
+        while !rest.is_empty() {
+            // Removal and re-anchoring reach back to the window's start; entering terms never before it.
+            self.prefix.discard_before(self.start.min(self.processed));
+            // Samples enter the buffer only up to the next window's end, so that re-centring (at window ends)
+            // sees the same buffer whatever the chunking: results are bit-identical for any chunk sizes.
+            let window_end = self.start + window;
+            let take = rest.len().min((window_end - self.processed) as usize).min(SLICE);
+            let (now, later) = rest.split_at(take);
+            rest = later;
+            self.prefix.push(now);
+            let upto = self.processed + take as u64;
+            self.add_entering_terms(plan, self.processed, upto);
+            self.processed = upto;
+            if upto == window_end {
                 self.complete_window(plan, out);
             }
         }
