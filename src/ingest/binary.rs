@@ -12,6 +12,36 @@ pub enum BinaryFormat {
 }
 
 impl BinaryFormat {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::F32Le => "f32le",
+            Self::F64Le => "f64le",
+            Self::I16Le => "i16le",
+            Self::I32Le => "i32le",
+        }
+    }
+
+    /// The likeliest type of a binary recording from its first bytes: floats whose values are finite and of
+    /// sane magnitude, else 32-bit integers that stay small, else 16-bit integers.
+    pub fn guess(bytes: &[u8]) -> Self {
+        let head = &bytes[..bytes.len().min(4096)];
+        let plausible_share = |format: Self| {
+            let values: Vec<f64> = head.chunks_exact(format.width()).map(|b| format.decode(b)).collect();
+            let good = values.iter().filter(|v| **v == 0.0 || (v.is_finite() && (1e-9..1e9).contains(&v.abs()))).count();
+            if values.is_empty() { 0.0 } else { good as f64 / values.len() as f64 }
+        };
+        let small_i32 = head.chunks_exact(4).filter(|b| Self::I32Le.decode(b).abs() < (1 << 24) as f64).count();
+        if head.len() >= 8 && plausible_share(Self::F64Le) >= 0.95 {
+            Self::F64Le
+        } else if head.len() >= 4 && plausible_share(Self::F32Le) >= 0.95 {
+            Self::F32Le
+        } else if head.len() >= 4 && small_i32 * 20 >= (head.len() / 4) * 19 {
+            Self::I32Le
+        } else {
+            Self::I16Le
+        }
+    }
+
     fn width(self) -> usize {
         match self {
             Self::I16Le => 2,
@@ -38,6 +68,8 @@ pub(super) struct BinaryDecoder {
     /// Bytes of the frame cut by the chunk boundary.
     carry: Vec<u8>,
     frames: u64,
+    /// Header bytes still to skip.
+    skip: usize,
 }
 
 impl BinaryDecoder {
@@ -55,10 +87,13 @@ impl BinaryDecoder {
             }
         };
         let frame = format.width() * options.channels;
-        Ok(Self { format, channel, frame, scale: options.scale, carry: Vec::with_capacity(frame), frames: 0 })
+        Ok(Self { format, channel, frame, scale: options.scale, carry: Vec::with_capacity(frame), frames: 0, skip: options.header_bytes })
     }
 
     pub fn push(&mut self, mut bytes: &[u8], out: &mut Vec<f64>, report: &mut ReadReport) {
+        let skipped = self.skip.min(bytes.len());
+        self.skip -= skipped;
+        bytes = &bytes[skipped..];
         if !self.carry.is_empty() {
             let need = (self.frame - self.carry.len()).min(bytes.len());
             self.carry.extend_from_slice(&bytes[..need]);
@@ -90,7 +125,8 @@ impl BinaryDecoder {
             out.push(value * self.scale);
         } else {
             report.unreadable += 1;
-            warn(report, format!("frame {} (byte {}): non-finite value taken as missing", self.frames, self.frames * self.frame as u64));
+            let byte = self.frames * self.frame as u64 + (self.channel * width) as u64;
+            warn(report, format!("frame {} (byte {byte} after the header): non-finite value taken as missing", self.frames));
             out.push(f64::NAN);
         }
         self.frames += 1;

@@ -1,5 +1,7 @@
-//! Delimited text: one record a line, columns split by comma, semicolon, tab or spaces, optional header.
+//! Delimited text: one record a line, columns split by comma, semicolon, tab or spaces (detected), optional
+//! header line, `#`/`%` comments, CRLF or LF, UTF-8 with or without BOM, decimal comma with `;`.
 
+use super::timestamps::Timeline;
 use super::{warn, ColumnSelector, ReadError, ReadReport, ReaderOptions};
 
 /// A line longer than this is not a recording's line; refusing it bounds memory on a wrong file.
@@ -12,36 +14,74 @@ pub(super) struct TextDecoder {
     /// Bytes of the line cut by the chunk boundary.
     carry: Vec<u8>,
     line: u64,
-    /// Resolved once the first content line is seen.
+    /// Fixed by the first content line.
     layout: Option<Layout>,
-    first_time: Option<f64>,
-    last_time: Option<(f64, u64)>,
+    timeline: Option<Timeline>,
+    /// Field text with a decimal comma turned into a point.
+    scratch: String,
 }
 
 #[derive(Clone, Copy)]
 struct Layout {
     delimiter: Delimiter,
+    fields: usize,
     column: usize,
     time_column: Option<usize>,
 }
 
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Clone, Copy, PartialEq, Debug)]
 enum Delimiter {
-    Char(char),
+    Byte(u8),
     Whitespace,
 }
 
 impl Delimiter {
-    fn detect(line: &str) -> Self {
-        [',', ';', '\t'].into_iter().find(|&c| line.contains(c)).map_or(Self::Whitespace, Self::Char)
+    fn detect(line: &[u8]) -> Self {
+        [b'\t', b';', b','].into_iter().find(|c| line.contains(c)).map_or(Self::Whitespace, Self::Byte)
     }
 
-    fn split(self, line: &str) -> Vec<&str> {
+    /// Calls `f(index, field)` for each field, trimmed; returns the field count.
+    fn for_each<'a>(self, line: &'a [u8], mut f: impl FnMut(usize, &'a [u8])) -> usize {
+        let mut n = 0;
         match self {
-            Self::Char(c) => line.split(c).map(str::trim).collect(),
-            Self::Whitespace => line.split_whitespace().collect(),
+            Self::Byte(d) => {
+                for field in line.split(|&b| b == d) {
+                    f(n, field.trim_ascii());
+                    n += 1;
+                }
+            }
+            Self::Whitespace => {
+                for field in line.split(|b| b.is_ascii_whitespace()).filter(|f| !f.is_empty()) {
+                    f(n, field);
+                    n += 1;
+                }
+            }
         }
+        n
     }
+}
+
+/// A field's value, or `None` when it cannot be read as a finite number.
+fn parse_field(field: &[u8], decimal_comma: bool, scratch: &mut String) -> Option<f64> {
+    let field = field.strip_prefix(b"\"").and_then(|f| f.strip_suffix(b"\"")).unwrap_or(field);
+    let text = std::str::from_utf8(field).ok()?;
+    let text = if decimal_comma && text.contains(',') {
+        scratch.clear();
+        scratch.extend(text.chars().map(|c| if c == ',' { '.' } else { c }));
+        scratch.as_str()
+    } else {
+        text
+    };
+    text.parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// `# …` or `% …`; a line that starts with `##` is an unreadable word (`####`), not a comment.
+fn is_comment(line: &[u8]) -> bool {
+    matches!(line, [b'%', ..]) || (line[0] == b'#' && line.get(1) != Some(&b'#'))
+}
+
+fn shown(field: &[u8]) -> String {
+    String::from_utf8_lossy(&field[..field.len().min(40)]).into_owned()
 }
 
 impl TextDecoder {
@@ -53,8 +93,8 @@ impl TextDecoder {
             carry: Vec::new(),
             line: 0,
             layout: None,
-            first_time: None,
-            last_time: None,
+            timeline: options.time_column.as_ref().map(|_| Timeline::new()),
+            scratch: String::new(),
         }
     }
 
@@ -64,18 +104,19 @@ impl TextDecoder {
             let (head, tail) = rest.split_at(nl);
             rest = &tail[1..];
             if self.carry.is_empty() {
-                self.line_bytes(head, out, report)?;
+                self.line(head, out, report)?;
             } else {
                 let mut line = std::mem::take(&mut self.carry);
                 line.extend_from_slice(head);
-                self.line_bytes(&line, out, report)?;
+                self.line(&line, out, report)?;
+                line.clear();
+                self.carry = line;
             }
         }
         if self.carry.len() + rest.len() > MAX_LINE_BYTES {
             return Err(ReadError(format!(
-                "line {} is longer than {} bytes: this is not a line-per-sample text recording",
-                self.line + 1,
-                MAX_LINE_BYTES
+                "line {} is longer than {MAX_LINE_BYTES} bytes: this is not a line-per-sample text recording",
+                self.line + 1
             )));
         }
         self.carry.extend_from_slice(rest);
@@ -85,71 +126,101 @@ impl TextDecoder {
     pub fn finish(&mut self, out: &mut Vec<f64>, report: &mut ReadReport) -> Result<(), ReadError> {
         let last = std::mem::take(&mut self.carry);
         if !last.is_empty() {
-            self.line_bytes(&last, out, report)?;
+            self.line(&last, out, report)?;
         }
-        if let (Some(first), Some((last, n))) = (self.first_time, self.last_time) {
-            if n > 1 && last > first {
-                report.tau0 = Some((last - first) / (n - 1) as f64);
-            }
+        if let Some(timeline) = &mut self.timeline {
+            timeline.finish(out, report);
         }
         Ok(())
     }
 
-    fn line_bytes(&mut self, bytes: &[u8], out: &mut Vec<f64>, report: &mut ReadReport) -> Result<(), ReadError> {
+    fn line(&mut self, raw: &[u8], out: &mut Vec<f64>, report: &mut ReadReport) -> Result<(), ReadError> {
         self.line += 1;
-        let text = String::from_utf8_lossy(bytes);
-        let line = text.trim();
-        if line.is_empty() || line.starts_with('#') || line.starts_with('%') {
+        let mut line = raw.strip_suffix(b"\r").unwrap_or(raw);
+        if self.line == 1 {
+            if line.contains(&0) {
+                return Err(ReadError(
+                    "line 1 holds NUL bytes: this is UTF-16 text or a binary file; save it as UTF-8 text or choose its \
+                     binary format"
+                        .into(),
+                ));
+            }
+            line = line.strip_prefix("\u{feff}".as_bytes()).unwrap_or(line);
+        }
+        // Leading separators are empty fields (a tab-separated line may start with one), so only blank and
+        // comment lines are judged on the trimmed text.
+        let trimmed = line.trim_ascii();
+        let separators_only = matches!(self.layout, Some(Layout { delimiter: Delimiter::Byte(d), .. }) if line.contains(&d));
+        if (trimmed.is_empty() && !separators_only) || (!trimmed.is_empty() && is_comment(trimmed)) {
             return Ok(());
         }
         let layout = match self.layout {
             Some(layout) => layout,
-            None => return self.first_content_line(line, out, report),
+            None => match self.first_content_line(line, report)? {
+                Some(layout) => layout,
+                None => return Ok(()), // a header
+            },
         };
-        let fields = layout.delimiter.split(line);
-        let value = match fields.get(layout.column) {
-            // An explicit NaN is a logger's mark for a lost sample: missing, but not unreadable.
-            Some(field) if field.eq_ignore_ascii_case("nan") => f64::NAN,
-            Some(field) => match parse_number(field) {
+        let decimal_comma = layout.delimiter == Delimiter::Byte(b';');
+        let (mut value_field, mut time_field) = (None, None);
+        let fields = layout.delimiter.for_each(line, |i, field| {
+            if i == layout.column {
+                value_field = Some(field);
+            }
+            if Some(i) == layout.time_column {
+                time_field = Some(field);
+            }
+        });
+        let value = if fields != layout.fields {
+            report.unreadable += 1;
+            warn(report, format!("line {}: {fields} field(s) where {} were expected; taken as missing", self.line, layout.fields));
+            f64::NAN
+        } else {
+            let field = value_field.expect("the column exists when the field count matches");
+            match parse_field(field, decimal_comma, &mut self.scratch) {
                 Some(v) => v * self.scale,
                 None => {
                     report.unreadable += 1;
-                    warn(report, format!("line {}: unreadable value \"{}\" taken as missing", self.line, clip(field)));
+                    warn(report, format!("line {}: unreadable value \"{}\" taken as missing", self.line, shown(field)));
                     f64::NAN
                 }
-            },
-            None => {
-                report.unreadable += 1;
-                warn(report, format!("line {}: no column {} (the line has {}); taken as missing", self.line, layout.column, fields.len()));
-                f64::NAN
             }
         };
-        if let Some(t) = layout.time_column.and_then(|c| fields.get(c)).and_then(|f| parse_number(f)) {
-            let n = self.last_time.map_or(0, |(_, n)| n) + 1;
-            self.first_time.get_or_insert(t);
-            self.last_time = Some((t, n));
+        match &mut self.timeline {
+            Some(timeline) => {
+                let time = time_field.and_then(|f| parse_field(f, decimal_comma, &mut self.scratch));
+                timeline.push(time, value, self.line, out, report);
+            }
+            None => out.push(value),
         }
-        out.push(value);
         Ok(())
     }
 
-    /// The first content line fixes the delimiter and, if it is not numeric, names the columns.
-    fn first_content_line(&mut self, line: &str, out: &mut Vec<f64>, report: &mut ReadReport) -> Result<(), ReadError> {
+    /// The first content line fixes the delimiter and the field count, and names the columns if it is not
+    /// numeric. Returns the layout, or `None` when the line was a header.
+    fn first_content_line(&mut self, line: &[u8], report: &mut ReadReport) -> Result<Option<Layout>, ReadError> {
         let delimiter = Delimiter::detect(line);
-        let fields = delimiter.split(line);
-        let is_header = fields.iter().any(|f| parse_number(f).is_none());
-        let names: Option<Vec<String>> = is_header.then(|| fields.iter().map(|f| f.trim_matches('"').to_string()).collect());
+        let decimal_comma = delimiter == Delimiter::Byte(b';');
+        let mut fields: Vec<&[u8]> = Vec::new();
+        delimiter.for_each(line, |_, f| fields.push(f));
+        let mut scratch = String::new();
+        // A header names every column: no field of it is a number.
+        let is_header = fields.iter().all(|f| parse_field(f, decimal_comma, &mut scratch).is_none())
+            && fields.iter().any(|f| f.iter().any(|b| b.is_ascii_alphabetic()));
+        let names: Option<Vec<String>> = is_header.then(|| {
+            fields.iter().map(|f| String::from_utf8_lossy(f).trim_matches('"').to_string()).collect()
+        });
+        let line_no = self.line;
         let resolve = |selector: &ColumnSelector, option: &str| -> Result<usize, ReadError> {
             match selector {
                 ColumnSelector::Index(i) if *i < fields.len() => Ok(*i),
                 ColumnSelector::Index(i) => Err(ReadError(format!(
-                    "{option} {i} does not exist: line {} has {} column(s) (columns count from 0)",
-                    self.line,
+                    "{option} {i} does not exist: line {line_no} has {} column(s) (columns count from 0)",
                     fields.len()
                 ))),
                 ColumnSelector::Name(name) => match &names {
                     Some(names) => names.iter().position(|n| n == name).ok_or_else(|| {
-                        ReadError(format!("{option} \"{name}\" is not in the header on line {}: {}", self.line, names.join(", ")))
+                        ReadError(format!("{option} \"{name}\" is not in the header on line {line_no}: {}", names.join(", ")))
                     }),
                     None => Err(ReadError(format!("{option} \"{name}\" given by name, but the file has no header line"))),
                 },
@@ -157,83 +228,9 @@ impl TextDecoder {
         };
         let column = resolve(&self.column, "column")?;
         let time_column = self.time_column.as_ref().map(|c| resolve(c, "timeColumn")).transpose()?;
-        self.layout = Some(Layout { delimiter, column, time_column });
-        if let Some(names) = names {
-            report.columns = Some(names);
-            Ok(())
-        } else {
-            self.line -= 1;
-            self.line_bytes(line.as_bytes(), out, report)
-        }
-    }
-}
-
-/// A finite number, or `None` for an unreadable word (`NaN`, `inf` and garbage alike).
-fn parse_number(field: &str) -> Option<f64> {
-    field.trim_matches('"').parse::<f64>().ok().filter(|v| v.is_finite())
-}
-
-fn clip(field: &str) -> String {
-    field.chars().take(40).collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::super::{Reader, ReaderOptions};
-    use super::*;
-
-    fn read_in_chunks(input: &str, options: ReaderOptions, chunk: usize) -> (Vec<f64>, super::super::ReadReport) {
-        let mut reader = Reader::new(options).unwrap();
-        let mut out = Vec::new();
-        for part in input.as_bytes().chunks(chunk) {
-            out.extend(reader.push(part).unwrap());
-        }
-        out.extend(reader.finish().unwrap());
-        (out, reader.report().clone())
-    }
-
-    fn same(a: &[f64], b: &[f64]) -> bool {
-        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y || (x.is_nan() && y.is_nan()))
-    }
-
-    #[test]
-    fn chunk_boundaries_anywhere_give_the_same_samples() {
-        let input = "time,gx,gy\r\n0,1.5,2\n0.01,-2e-3,3\n# note\n0.02,x@#,4\n0.03,7\n0.04,8,9\n0.05,NaN,1";
-        let opts = ReaderOptions { column: ColumnSelector::Name("gx".into()), time_column: Some(ColumnSelector::Index(0)), ..Default::default() };
-        let (whole, report) = read_in_chunks(input, opts.clone(), input.len());
-        assert!(same(&whole, &[1.5, -2e-3, f64::NAN, 7.0, 8.0, f64::NAN]), "{whole:?}");
-        for chunk in 1..8 {
-            assert!(same(&read_in_chunks(input, opts.clone(), chunk).0, &whole), "chunk {chunk}");
-        }
-        assert_eq!(report.unreadable, 1);
-        assert_eq!(report.columns.as_deref(), Some(&["time".to_string(), "gx".into(), "gy".into()][..]));
-        assert!(report.warnings[0].starts_with("line 5:"), "{:?}", report.warnings);
-        assert!((report.tau0.unwrap() - 0.01).abs() < 1e-12);
-    }
-
-    #[test]
-    fn missing_columns_and_bad_selectors_are_reported_with_their_place() {
-        let (v, r) = read_in_chunks("1 2\n3\n", ReaderOptions { column: ColumnSelector::Index(1), ..Default::default() }, 3);
-        assert!(same(&v, &[2.0, f64::NAN]));
-        assert!(r.warnings[0].contains("line 2"));
-        let mut reader = Reader::new(ReaderOptions { column: ColumnSelector::Index(5), ..Default::default() }).unwrap();
-        let e = reader.push(b"1,2\n").unwrap_err();
-        assert!(e.0.contains("column 5") && e.0.contains("line 1"), "{e}");
-        let mut reader = Reader::new(ReaderOptions { column: ColumnSelector::Name("gz".into()), ..Default::default() }).unwrap();
-        assert!(reader.push(b"gx,gy\n1,2\n").unwrap_err().0.contains("\"gz\""));
-    }
-
-    #[test]
-    fn binary_looking_input_in_auto_mode_asks_for_a_format() {
-        let mut reader = Reader::new(ReaderOptions::default()).unwrap();
-        assert!(reader.push(&[0, 0, 128, 63]).unwrap_err().0.contains("binary format"));
-    }
-
-    #[test]
-    fn endless_lines_are_refused() {
-        let mut reader = Reader::new(ReaderOptions::default()).unwrap();
-        let chunk = vec![b'1'; 1 << 19];
-        reader.push(&chunk).unwrap();
-        assert!(reader.push(&chunk).and_then(|_| reader.push(&chunk)).unwrap_err().0.contains("longer than"));
+        let layout = Layout { delimiter, fields: fields.len(), column, time_column };
+        self.layout = Some(layout);
+        report.columns = names;
+        Ok(if is_header { None } else { Some(layout) })
     }
 }

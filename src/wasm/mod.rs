@@ -153,12 +153,19 @@ impl ReaderJs {
         let r = self.inner.report();
         let warnings: js_sys::Array = r.warnings.iter().map(|w| JsValue::from_str(w)).collect();
         let mut entries = vec![
+            ("format", JsValue::from_str(&r.format)),
             ("samples", JsValue::from(r.samples as f64)),
             ("unreadable", JsValue::from(r.unreadable as f64)),
+            ("dropouts", JsValue::from(r.dropouts as f64)),
+            ("inserted", JsValue::from(r.inserted as f64)),
+            ("timeErrors", JsValue::from(r.time_errors as f64)),
             ("warnings", warnings.into()),
+            ("moreWarnings", JsValue::from(r.more_warnings as f64)),
         ];
-        if let Some(tau0) = r.tau0 {
-            entries.push(("tau0", JsValue::from(tau0)));
+        for (key, value) in [("tau0", r.tau0), ("jitter", r.jitter)] {
+            if let Some(v) = value {
+                entries.push((key, JsValue::from(v)));
+            }
         }
         if let Some(columns) = &r.columns {
             entries.push(("columns", columns.iter().map(|c| JsValue::from_str(c)).collect::<js_sys::Array>().into()));

@@ -180,10 +180,11 @@ struct ReaderJs {
     time_column: Option<Column>,
     channels: Option<usize>,
     scale: Option<f64>,
+    header_bytes: Option<usize>,
 }
 
 pub fn reader_options(value: JsValue) -> Result<ReaderOptions, String> {
-    let o: ReaderJs = parse(value, "Reader options", &["format", "column", "timeColumn", "channels", "scale"])?;
+    let o: ReaderJs = parse(value, "Reader options", &["format", "column", "timeColumn", "channels", "scale", "headerBytes"])?;
     let defaults = ReaderOptions::default();
     Ok(ReaderOptions {
         format: o.format.map_or(Ok(Format::Auto), |f| Format::from_name(&f)).map_err(option_error)?,
@@ -191,5 +192,6 @@ pub fn reader_options(value: JsValue) -> Result<ReaderOptions, String> {
         time_column: o.time_column.map(|c| c.0),
         channels: o.channels.unwrap_or(defaults.channels),
         scale: o.scale.unwrap_or(defaults.scale),
+        header_bytes: o.header_bytes.unwrap_or(defaults.header_bytes),
     })
 }
