@@ -36,7 +36,11 @@ fn evaluations(m: &[u32], samples: usize, window: usize, step: usize) -> (f64, f
     let reanchors = windows / (8 * window).div_ceil(step) as f64;
     let fast: f64 = m
         .iter()
-        .map(|&m| (samples - 2 * m as usize + 1) as f64 + windows * (step as f64).min(terms(m)) + reanchors * terms(m))
+        .map(|&m| {
+            (samples - 2 * m as usize + 1) as f64
+                + windows * (step as f64).min(terms(m))
+                + reanchors * terms(m)
+        })
         .sum();
     (classical, fast)
 }
@@ -45,15 +49,56 @@ fn speed_cases() {
     let x1 = simulate::paper_x1(1);
     let x2 = simulate::white_growing(600_000, 1.0, 10.0, 2);
     let cases = [
-        Case { name: "x1 octave", rate: x1.clone(), window: 1000, step: 30, taus: TauGrid::Octave },
-        Case { name: "x1 all m", rate: x1, window: 1000, step: 30, taus: TauGrid::All },
-        Case { name: "x2 octave", rate: x2.clone(), window: 2000, step: 300, taus: TauGrid::Octave },
-        Case { name: "x2 all m", rate: x2, window: 2000, step: 300, taus: TauGrid::All },
+        Case {
+            name: "x1 octave",
+            rate: x1.clone(),
+            window: 1000,
+            step: 30,
+            taus: TauGrid::Octave,
+        },
+        Case {
+            name: "x1 all m",
+            rate: x1,
+            window: 1000,
+            step: 30,
+            taus: TauGrid::All,
+        },
+        Case {
+            name: "x2 octave",
+            rate: x2.clone(),
+            window: 2000,
+            step: 300,
+            taus: TauGrid::Octave,
+        },
+        Case {
+            name: "x2 all m",
+            rate: x2,
+            window: 2000,
+            step: 300,
+            taus: TauGrid::All,
+        },
     ];
-    println!("{:<10} {:>7} {:>6} {:>5} {:>12} {:>12} {:>9} {:>11} {:>14}", "case", "W", "step", "|τ|", "classical s", "fast s", "speed-up", "eval ratio", "fast evals/s");
+    println!(
+        "{:<10} {:>7} {:>6} {:>5} {:>12} {:>12} {:>9} {:>11} {:>14}",
+        "case",
+        "W",
+        "step",
+        "|τ|",
+        "classical s",
+        "fast s",
+        "speed-up",
+        "eval ratio",
+        "fast evals/s"
+    );
     for c in &cases {
-        let cfg = DavarConfig { taus: c.taus.clone(), ..DavarConfig::new(0.01, c.window, c.step) };
-        let classical_cfg = DavarConfig { algorithm: Algorithm::Classical, ..cfg.clone() };
+        let cfg = DavarConfig {
+            taus: c.taus.clone(),
+            ..DavarConfig::new(0.01, c.window, c.step)
+        };
+        let classical_cfg = DavarConfig {
+            algorithm: Algorithm::Classical,
+            ..cfg.clone()
+        };
         let m = Davar::new(&cfg).unwrap().m().to_vec();
         let (mut best_fast, mut best_classical) = (f64::INFINITY, f64::INFINITY);
         for _ in 0..3 {
@@ -66,7 +111,15 @@ fn speed_cases() {
         let (ec, ef) = evaluations(&m, c.rate.len(), c.window, c.step);
         println!(
             "{:<10} {:>7} {:>6} {:>5} {:>12.4} {:>12.4} {:>8.1}× {:>10.1}× {:>14.3e}",
-            c.name, c.window, c.step, m.len(), best_classical, best_fast, best_classical / best_fast, ec / ef, ef / best_fast
+            c.name,
+            c.window,
+            c.step,
+            m.len(),
+            best_classical,
+            best_fast,
+            best_classical / best_fast,
+            ec / ef,
+            ef / best_fast
         );
     }
 }
@@ -76,7 +129,10 @@ fn speed_cases() {
 fn drift_check(samples: usize) {
     let (window, step, tau0) = (1000, 7, 0.01);
     let taus = TauGrid::Explicit(vec![1, 4, 16, 64, 256, 499]);
-    let cfg = DavarConfig { taus: taus.clone(), ..DavarConfig::new(tau0, window, step) };
+    let cfg = DavarConfig {
+        taus: taus.clone(),
+        ..DavarConfig::new(tau0, window, step)
+    };
     let mut fast = Davar::new(&cfg).unwrap();
     let mut g = Gaussian::new(5);
     // The last W + step samples, enough to hold the last window.
@@ -88,7 +144,13 @@ fn drift_check(samples: usize) {
     while produced < samples {
         let n = chunk.min(samples - produced);
         let block: Vec<f64> = (produced..produced + n)
-            .map(|j| 1e4 + if (j / 10_000_000) % 2 == 0 { 100.0 } else { 1.0 } * g.next())
+            .map(|j| {
+                1e4 + if (j / 10_000_000) % 2 == 0 {
+                    100.0
+                } else {
+                    1.0
+                } * g.next()
+            })
             .collect();
         fast.push(&block).unwrap();
         let out = fast.take();
@@ -104,8 +166,19 @@ fn drift_check(samples: usize) {
     // The last window starts at ⌊(M − W)/step⌋·step.
     let start = (samples - window) / step * step;
     let offset = samples - tail.len();
-    let reference = allan(&tail[start - offset..start - offset + window], &AllanOptions { taus, ..AllanOptions::new(tau0) }).unwrap();
-    let worst = last.iter().zip(&reference.avar).map(|(a, b)| (a / b - 1.0).abs()).fold(0.0, f64::max);
+    let reference = allan(
+        &tail[start - offset..start - offset + window],
+        &AllanOptions {
+            taus,
+            ..AllanOptions::new(tau0)
+        },
+    )
+    .unwrap();
+    let worst = last
+        .iter()
+        .zip(&reference.avar)
+        .map(|(a, b)| (a / b - 1.0).abs())
+        .fold(0.0, f64::max);
     println!(
         "drift check: {samples:.0e} samples (bias 1e4, σ switching 100×↔1×), W = {window}, step = {step}: \
          {:.1} s, last window fast vs classical max relative difference {worst:.2e} ({})",
@@ -115,7 +188,10 @@ fn drift_check(samples: usize) {
 }
 
 fn main() {
-    let samples = std::env::args().skip(1).find_map(|a| a.parse::<f64>().ok()).map_or(100_000_000, |v| v as usize);
+    let samples = std::env::args()
+        .skip(1)
+        .find_map(|a| a.parse::<f64>().ok())
+        .map_or(100_000_000, |v| v as usize);
     speed_cases();
     drift_check(samples);
 }

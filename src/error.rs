@@ -11,7 +11,10 @@ pub struct OptionError {
 
 impl OptionError {
     pub fn new(option: &'static str, reason: impl Into<String>) -> Self {
-        Self { option, reason: reason.into() }
+        Self {
+            option,
+            reason: reason.into(),
+        }
     }
 }
 

@@ -14,7 +14,9 @@ pub struct Gaussian {
 
 impl Gaussian {
     pub fn new(seed: u64) -> Self {
-        Self { rng: Xoshiro256PlusPlus::seed_from_u64(seed) }
+        Self {
+            rng: Xoshiro256PlusPlus::seed_from_u64(seed),
+        }
     }
 
     pub fn next(&mut self) -> f64 {
@@ -32,7 +34,9 @@ pub fn white(samples: usize, sigma: f64, seed: u64) -> Vec<f64> {
 pub fn white_growing(samples: usize, sigma_start: f64, sigma_end: f64, seed: u64) -> Vec<f64> {
     let mut g = Gaussian::new(seed);
     let span = (samples.max(2) - 1) as f64;
-    (0..samples).map(|j| (sigma_start + (sigma_end - sigma_start) * j as f64 / span) * g.next()).collect()
+    (0..samples)
+        .map(|j| (sigma_start + (sigma_end - sigma_start) * j as f64 / span) * g.next())
+        .collect()
 }
 
 /// Marks samples whose time `j·tau0` falls in any `[from, to)` interval (seconds) as missing (the paper's x3).
@@ -66,7 +70,11 @@ mod tests {
         let x = white(200_000, 2.5, 1);
         let mean = x.iter().sum::<f64>() / x.len() as f64;
         let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / x.len() as f64;
-        assert!(mean.abs() < 0.03 && (var.sqrt() - 2.5).abs() < 0.02, "mean {mean} sd {}", var.sqrt());
+        assert!(
+            mean.abs() < 0.03 && (var.sqrt() - 2.5).abs() < 0.02,
+            "mean {mean} sd {}",
+            var.sqrt()
+        );
     }
 
     #[test]

@@ -15,7 +15,10 @@ fn nbs14_1000() -> Vec<f64> {
 }
 
 fn opts(taus: TauGrid) -> AllanOptions {
-    AllanOptions { taus, ..AllanOptions::new(1.0) }
+    AllanOptions {
+        taus,
+        ..AllanOptions::new(1.0)
+    }
 }
 
 #[test]
@@ -33,7 +36,11 @@ fn nbs14_overlapping_adev_matches_stable32() {
 fn nbs14_confidence_intervals_bracket_the_estimate() {
     let r = allan(&nbs14_1000(), &opts(TauGrid::Octave)).unwrap();
     for i in 0..r.m.len() {
-        assert!(r.adev_lo[i] < r.adev[i] && r.adev[i] < r.adev_hi[i], "m = {}", r.m[i]);
+        assert!(
+            r.adev_lo[i] < r.adev[i] && r.adev[i] < r.adev_hi[i],
+            "m = {}",
+            r.m[i]
+        );
         assert!(r.edf[i] >= 1.0);
     }
     // Fewer degrees of freedom at long τ: wider relative intervals.
@@ -54,17 +61,29 @@ fn a_rate_ramp_gives_the_rate_ramp_term() {
     // term, so AVAR = D²/(2τ²) = a²τ²/2 (the IEEE-952 rate ramp term with R = a).
     let (a, tau0) = (0.3, 0.5);
     let w: Vec<f64> = (0..200).map(|j| a * j as f64 * tau0).collect();
-    let r = allan(&w, &AllanOptions { taus: TauGrid::All, ..AllanOptions::new(tau0) }).unwrap();
+    let r = allan(
+        &w,
+        &AllanOptions {
+            taus: TauGrid::All,
+            ..AllanOptions::new(tau0)
+        },
+    )
+    .unwrap();
     for (&tau, &avar) in r.tau.iter().zip(&r.avar) {
         let want = a * a * tau * tau / 2.0;
-        assert!((avar / want - 1.0).abs() < 1e-9, "τ = {tau}: {avar} vs {want}");
+        assert!(
+            (avar / want - 1.0).abs() < 1e-9,
+            "τ = {tau}: {avar} vs {want}"
+        );
     }
 }
 
 #[test]
 fn a_square_wave_by_hand() {
     // w = 1, -1, 1, -1, …, τ0 = 1: D_1[i] = w[i+1] − w[i] = ±2, so AVAR(1) = 4/2 = 2; D_2[i] = 0.
-    let w: Vec<f64> = (0..20).map(|j| if j % 2 == 0 { 1.0 } else { -1.0 }).collect();
+    let w: Vec<f64> = (0..20)
+        .map(|j| if j % 2 == 0 { 1.0 } else { -1.0 })
+        .collect();
     let r = allan(&w, &opts(TauGrid::Explicit(vec![1, 2]))).unwrap();
     assert_eq!(r.avar, vec![2.0, 0.0]);
     assert_eq!(r.terms, vec![19, 17]);
@@ -72,12 +91,21 @@ fn a_square_wave_by_hand() {
 
 #[test]
 fn missing_samples_follow_the_gap_policy() {
-    let mut w: Vec<f64> = (0..20).map(|j| if j % 2 == 0 { 1.0 } else { -1.0 }).collect();
+    let mut w: Vec<f64> = (0..20)
+        .map(|j| if j % 2 == 0 { 1.0 } else { -1.0 })
+        .collect();
     w[10] = f64::NAN;
     // m = 1: terms i = 9 and 10 use w[10]; 17 of 19 remain.
     let omit = allan(&w, &opts(TauGrid::Explicit(vec![1]))).unwrap();
     assert_eq!((omit.avar[0], omit.terms[0]), (2.0, 17));
-    let zero = allan(&w, &AllanOptions { gaps: GapPolicy::Zero, ..opts(TauGrid::Explicit(vec![1])) }).unwrap();
+    let zero = allan(
+        &w,
+        &AllanOptions {
+            gaps: GapPolicy::Zero,
+            ..opts(TauGrid::Explicit(vec![1]))
+        },
+    )
+    .unwrap();
     assert!((zero.avar[0] - 2.0 * 17.0 / 19.0).abs() < 1e-15);
     // Below the coverage threshold the omit policy answers NaN, never a number from too little data.
     let mut sparse = vec![f64::NAN; 20];
@@ -85,13 +113,41 @@ fn missing_samples_follow_the_gap_policy() {
     sparse[1] = 2.0;
     let r = allan(&sparse, &opts(TauGrid::Explicit(vec![1]))).unwrap();
     assert!(r.avar[0].is_nan() && r.adev_lo[0].is_nan());
-    let r = allan(&sparse, &AllanOptions { min_coverage: 0.0, ..opts(TauGrid::Explicit(vec![1])) }).unwrap();
+    let r = allan(
+        &sparse,
+        &AllanOptions {
+            min_coverage: 0.0,
+            ..opts(TauGrid::Explicit(vec![1]))
+        },
+    )
+    .unwrap();
     assert_eq!((r.avar[0], r.terms[0]), (0.5, 1));
 }
 
 #[test]
 fn impossible_options_name_the_option() {
-    assert_eq!(allan(&[1.0; 10], &AllanOptions::new(0.0)).unwrap_err().option, "tau0");
-    assert_eq!(allan(&[1.0; 10], &AllanOptions { min_coverage: 2.0, ..AllanOptions::new(1.0) }).unwrap_err().option, "minCoverage");
-    assert_eq!(allan(&[1.0; 3], &AllanOptions::new(1.0)).unwrap_err().option, "taus");
+    assert_eq!(
+        allan(&[1.0; 10], &AllanOptions::new(0.0))
+            .unwrap_err()
+            .option,
+        "tau0"
+    );
+    assert_eq!(
+        allan(
+            &[1.0; 10],
+            &AllanOptions {
+                min_coverage: 2.0,
+                ..AllanOptions::new(1.0)
+            }
+        )
+        .unwrap_err()
+        .option,
+        "minCoverage"
+    );
+    assert_eq!(
+        allan(&[1.0; 3], &AllanOptions::new(1.0))
+            .unwrap_err()
+            .option,
+        "taus"
+    );
 }

@@ -4,7 +4,11 @@ use davar::simulate;
 use davar::stats::{allan, Algorithm, AllanOptions, Davar, DavarConfig, GapPolicy, TauGrid};
 
 fn config(window: usize, step: usize, algorithm: Algorithm) -> DavarConfig {
-    DavarConfig { algorithm, taus: TauGrid::All, ..DavarConfig::new(0.01, window, step) }
+    DavarConfig {
+        algorithm,
+        taus: TauGrid::All,
+        ..DavarConfig::new(0.01, window, step)
+    }
 }
 
 #[test]
@@ -35,18 +39,35 @@ fn classical_windows_equal_allan_of_their_samples() {
         w[j] = f64::NAN;
     }
     for gaps in [GapPolicy::Omit, GapPolicy::Zero] {
-        let cfg = DavarConfig { gaps, ..config(128, 45, Algorithm::Classical) };
+        let cfg = DavarConfig {
+            gaps,
+            ..config(128, 45, Algorithm::Classical)
+        };
         let davar = Davar::new(&cfg).unwrap();
         let m = davar.m().to_vec();
         let out = Davar::run(&cfg, &w).unwrap();
         for k in 0..out.count() {
             let s = k * 45;
-            let reference = allan(&w[s..s + 128], &AllanOptions { taus: TauGrid::Explicit(m.clone()), gaps, ..AllanOptions::new(0.01) }).unwrap();
+            let reference = allan(
+                &w[s..s + 128],
+                &AllanOptions {
+                    taus: TauGrid::Explicit(m.clone()),
+                    gaps,
+                    ..AllanOptions::new(0.01)
+                },
+            )
+            .unwrap();
             let row = &out.avar[k * m.len()..(k + 1) * m.len()];
             for (a, b) in row.iter().zip(&reference.avar) {
-                assert!(a == b || (a.is_nan() && b.is_nan()), "window {k}: {a} vs {b}");
+                assert!(
+                    a == b || (a.is_nan() && b.is_nan()),
+                    "window {k}: {a} vs {b}"
+                );
             }
-            assert_eq!(&out.terms_valid[k * m.len()..(k + 1) * m.len()], &reference.terms[..]);
+            assert_eq!(
+                &out.terms_valid[k * m.len()..(k + 1) * m.len()],
+                &reference.terms[..]
+            );
         }
     }
 }
@@ -55,7 +76,14 @@ fn classical_windows_equal_allan_of_their_samples() {
 fn steps_longer_than_the_window_skip_samples() {
     let w = simulate::white(1000, 1.0, 4);
     for algorithm in [Algorithm::Classical, Algorithm::Fast] {
-        let out = Davar::run(&DavarConfig { taus: TauGrid::Octave, ..config(50, 120, algorithm) }, &w).unwrap();
+        let out = Davar::run(
+            &DavarConfig {
+                taus: TauGrid::Octave,
+                ..config(50, 120, algorithm)
+            },
+            &w,
+        )
+        .unwrap();
         assert_eq!(out.count(), 1 + (1000 - 50) / 120);
         let r = allan(&w[240..290], &AllanOptions::new(0.01)).unwrap();
         let taus = r.m.len();
@@ -84,8 +112,16 @@ fn chunked_pushes_and_take_deliver_every_window_once() {
     assert_eq!(rest.count(), 0);
     assert_eq!(k, whole.k);
     let first = avar.iter().zip(&whole.avar).position(|(a, b)| a != b);
-    assert!(first.is_none(), "first difference at {first:?}: {:?} vs {:?}", first.map(|i| avar[i]), first.map(|i| whole.avar[i]));
-    assert!(davar.push(&[1.0]).is_err(), "push after finish must be refused");
+    assert!(
+        first.is_none(),
+        "first difference at {first:?}: {:?} vs {:?}",
+        first.map(|i| avar[i]),
+        first.map(|i| whole.avar[i])
+    );
+    assert!(
+        davar.push(&[1.0]).is_err(),
+        "push after finish must be refused"
+    );
 }
 
 #[test]
@@ -94,6 +130,18 @@ fn impossible_configurations_name_the_option() {
     assert_eq!(bad(DavarConfig::new(f64::NAN, 100, 1)), "tau0");
     assert_eq!(bad(DavarConfig::new(1.0, 3, 1)), "window");
     assert_eq!(bad(DavarConfig::new(1.0, 100, 0)), "step");
-    assert_eq!(bad(DavarConfig { min_coverage: -0.1, ..DavarConfig::new(1.0, 100, 1) }), "minCoverage");
-    assert_eq!(bad(DavarConfig { taus: TauGrid::Explicit(vec![60]), ..DavarConfig::new(1.0, 100, 1) }), "taus");
+    assert_eq!(
+        bad(DavarConfig {
+            min_coverage: -0.1,
+            ..DavarConfig::new(1.0, 100, 1)
+        }),
+        "minCoverage"
+    );
+    assert_eq!(
+        bad(DavarConfig {
+            taus: TauGrid::Explicit(vec![60]),
+            ..DavarConfig::new(1.0, 100, 1)
+        }),
+        "taus"
+    );
 }

@@ -1,12 +1,16 @@
 //! Numerical safety of the streaming estimators over long records with a large bias.
 
 use davar::simulate::Gaussian;
-use davar::stats::{allan, Algorithm, AllanOptions, AllanStream, Davar, DavarConfig, GapPolicy, TauGrid};
+use davar::stats::{
+    allan, Algorithm, AllanOptions, AllanStream, Davar, DavarConfig, GapPolicy, TauGrid,
+};
 
 /// A gyro at rest: Earth rate plus bias (1e4 °/h), white noise whose σ drops 100× half-way.
 fn biased_record(samples: usize) -> Vec<f64> {
     let mut g = Gaussian::new(11);
-    (0..samples).map(|j| 1e4 + if j < samples / 2 { 100.0 } else { 1.0 } * g.next()).collect()
+    (0..samples)
+        .map(|j| 1e4 + if j < samples / 2 { 100.0 } else { 1.0 } * g.next())
+        .collect()
 }
 
 /// What integrating θ from the start of the record would give for window `s..s+W` at m.
@@ -16,7 +20,9 @@ fn naive_window_avar(w: &[f64], tau0: f64, s: usize, window: usize, m: usize) ->
         theta[j + 1] = theta[j] + tau0 * w[j];
     }
     let terms = window - 2 * m + 1;
-    let sum: f64 = (s..s + terms).map(|i| (theta[i + 2 * m] - 2.0 * theta[i + m] + theta[i]).powi(2)).sum();
+    let sum: f64 = (s..s + terms)
+        .map(|i| (theta[i + 2 * m] - 2.0 * theta[i + m] + theta[i]).powi(2))
+        .sum();
     sum / (2.0 * (m as f64 * tau0).powi(2) * terms as f64)
 }
 
@@ -24,7 +30,10 @@ fn naive_window_avar(w: &[f64], tau0: f64, s: usize, window: usize, m: usize) ->
 fn long_biased_streams_stay_equal_to_the_classical_recomputation() {
     let (samples, window, step, tau0) = (2_000_000, 1000, 1, 0.01);
     let w = biased_record(samples);
-    let cfg = DavarConfig { taus: TauGrid::Explicit(vec![1, 16, 256]), ..DavarConfig::new(tau0, window, step) };
+    let cfg = DavarConfig {
+        taus: TauGrid::Explicit(vec![1, 16, 256]),
+        ..DavarConfig::new(tau0, window, step)
+    };
     let mut fast = Davar::new(&cfg).unwrap();
     for chunk in w.chunks(65_536) {
         fast.push(chunk).unwrap();
@@ -34,8 +43,22 @@ fn long_biased_streams_stay_equal_to_the_classical_recomputation() {
     // 10⁴× drop of the variance, the worst case for a running sum.
     let last_k = (samples - window) / step;
     let s = last_k * step;
-    let reference = allan(&w[s..s + window], &AllanOptions { taus: cfg.taus.clone(), ..AllanOptions::new(tau0) }).unwrap();
-    let classical_last = Davar::run(&DavarConfig { algorithm: Algorithm::Classical, ..cfg.clone() }, &w[s..]).unwrap();
+    let reference = allan(
+        &w[s..s + window],
+        &AllanOptions {
+            taus: cfg.taus.clone(),
+            ..AllanOptions::new(tau0)
+        },
+    )
+    .unwrap();
+    let classical_last = Davar::run(
+        &DavarConfig {
+            algorithm: Algorithm::Classical,
+            ..cfg.clone()
+        },
+        &w[s..],
+    )
+    .unwrap();
     assert_eq!(classical_last.avar, reference.avar);
 
     let mut tail = Davar::new(&cfg).unwrap();
@@ -43,11 +66,18 @@ fn long_biased_streams_stay_equal_to_the_classical_recomputation() {
     let out = tail.finish();
     let got = &out.avar[out.avar.len() - 3..];
     for (j, (&a, &b)) in got.iter().zip(&reference.avar).enumerate() {
-        assert!((a / b - 1.0).abs() < 1e-10, "m index {j}: fast {a} vs classical {b}");
+        assert!(
+            (a / b - 1.0).abs() < 1e-10,
+            "m index {j}: fast {a} vs classical {b}"
+        );
     }
     // The naive way (θ from the record's start, plain sums) loses many digits on the same window.
     let naive = naive_window_avar(&w, tau0, s, window, 1);
-    assert!((naive / reference.avar[0] - 1.0).abs() > 1e-8, "naive {naive} vs {}", reference.avar[0]);
+    assert!(
+        (naive / reference.avar[0] - 1.0).abs() > 1e-8,
+        "naive {naive} vs {}",
+        reference.avar[0]
+    );
 }
 
 #[test]
@@ -57,17 +87,28 @@ fn the_whole_record_stream_equals_allan() {
         *x = f64::NAN;
     }
     for gaps in [GapPolicy::Omit, GapPolicy::Zero] {
-        let opts = AllanOptions { taus: TauGrid::Decade, gaps, ..AllanOptions::new(0.01) };
+        let opts = AllanOptions {
+            taus: TauGrid::Decade,
+            gaps,
+            ..AllanOptions::new(0.01)
+        };
         let reference = allan(&w, &opts).unwrap();
-        let mut stream = AllanStream::new(0.01, &opts.taus, gaps, opts.min_coverage, 1 << 20).unwrap();
+        let mut stream =
+            AllanStream::new(0.01, &opts.taus, gaps, opts.min_coverage, 1 << 20).unwrap();
         for chunk in w.chunks(777) {
             stream.push(chunk);
         }
         let got = stream.result(true);
         assert_eq!(got.m, reference.m);
         assert_eq!(got.terms, reference.terms);
-        let close = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan()) || (a / b - 1.0).abs() < 1e-9;
-        for (a, b) in got.avar.iter().zip(&reference.avar).chain(got.adev_hi.iter().zip(&reference.adev_hi)) {
+        let close =
+            |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan()) || (a / b - 1.0).abs() < 1e-9;
+        for (a, b) in got
+            .avar
+            .iter()
+            .zip(&reference.avar)
+            .chain(got.adev_hi.iter().zip(&reference.adev_hi))
+        {
             assert!(close(*a, *b), "{a} vs {b}");
         }
     }

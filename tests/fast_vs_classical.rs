@@ -32,16 +32,33 @@ fn grid() -> impl Strategy<Value = TauGrid> {
 }
 
 fn case() -> impl Strategy<Value = Case> {
-    (4usize..240, prop_oneof![1usize..8, 1usize..300], grid(), any::<bool>(), prop_oneof![Just(0.0), Just(0.5), 0.0f64..1.0], 1usize..700)
+    (
+        4usize..240,
+        prop_oneof![1usize..8, 1usize..300],
+        grid(),
+        any::<bool>(),
+        prop_oneof![Just(0.0), Just(0.5), 0.0f64..1.0],
+        1usize..700,
+    )
         .prop_flat_map(|(window, step, taus, zero, min_coverage, chunk)| {
             let samples = window..window + 1500;
-            (samples, prop::collection::vec((0usize..1800, 1usize..400), 0..4), prop::option::of(0.0f64..1.0), prop_oneof![Just(0.0), Just(1e4)], any::<u64>())
+            (
+                samples,
+                prop::collection::vec((0usize..1800, 1usize..400), 0..4),
+                prop::option::of(0.0f64..1.0),
+                prop_oneof![Just(0.0), Just(1e4)],
+                any::<u64>(),
+            )
                 .prop_map(move |(samples, holes, jump_at, bias, seed)| Case {
                     samples,
                     window,
                     step,
                     taus: taus.clone(),
-                    gaps: if zero { GapPolicy::Zero } else { GapPolicy::Omit },
+                    gaps: if zero {
+                        GapPolicy::Zero
+                    } else {
+                        GapPolicy::Omit
+                    },
                     min_coverage,
                     chunk,
                     holes,
@@ -51,14 +68,23 @@ fn case() -> impl Strategy<Value = Case> {
                 })
         })
         // Explicit grids that miss the allowed m entirely are an option error, tested elsewhere.
-        .prop_filter("grid has an allowed m", |c| c.taus.resolve((c.window / 2 - 1) as u32).is_ok())
+        .prop_filter("grid has an allowed m", |c| {
+            c.taus.resolve((c.window / 2 - 1) as u32).is_ok()
+        })
 }
 
 fn series(c: &Case) -> Vec<f64> {
     let mut g = Gaussian::new(c.seed);
     let jump = c.jump_at.map(|f| (f * c.samples as f64) as usize);
     let mut w: Vec<f64> = (0..c.samples)
-        .map(|j| c.bias + if jump.is_some_and(|at| j >= at) { 100.0 } else { 1.0 } * g.next())
+        .map(|j| {
+            c.bias
+                + if jump.is_some_and(|at| j >= at) {
+                    100.0
+                } else {
+                    1.0
+                } * g.next()
+        })
         .collect();
     for &(from, len) in &c.holes {
         // Holes may start before the record (clipped) or run past its end.
@@ -70,7 +96,13 @@ fn series(c: &Case) -> Vec<f64> {
 }
 
 fn run(c: &Case, algorithm: Algorithm, chunk: usize, w: &[f64]) -> DavarWindows {
-    let cfg = DavarConfig { taus: c.taus.clone(), algorithm, gaps: c.gaps, min_coverage: c.min_coverage, ..DavarConfig::new(0.01, c.window, c.step) };
+    let cfg = DavarConfig {
+        taus: c.taus.clone(),
+        algorithm,
+        gaps: c.gaps,
+        min_coverage: c.min_coverage,
+        ..DavarConfig::new(0.01, c.window, c.step)
+    };
     let mut davar = Davar::new(&cfg).unwrap();
     for part in w.chunks(chunk) {
         davar.push(part).unwrap();

@@ -6,8 +6,19 @@ use davar::stats::{Algorithm, Davar, DavarConfig, DavarWindows, GapPolicy, TauGr
 
 const TAU0: f64 = 0.01;
 
-fn davar(w: &[f64], window: usize, step: usize, gaps: GapPolicy, algorithm: Algorithm) -> (Vec<u32>, DavarWindows) {
-    let cfg = DavarConfig { gaps, algorithm, taus: TauGrid::Octave, ..DavarConfig::new(TAU0, window, step) };
+fn davar(
+    w: &[f64],
+    window: usize,
+    step: usize,
+    gaps: GapPolicy,
+    algorithm: Algorithm,
+) -> (Vec<u32>, DavarWindows) {
+    let cfg = DavarConfig {
+        gaps,
+        algorithm,
+        taus: TauGrid::Octave,
+        ..DavarConfig::new(TAU0, window, step)
+    };
     let m = Davar::new(&cfg).unwrap().m().to_vec();
     (m, Davar::run(&cfg, w).unwrap())
 }
@@ -31,7 +42,10 @@ fn x1_stationary_white_noise() {
         for (j, &m) in m.iter().enumerate() {
             let adev = out.avar[k * m_count(&out) + j].sqrt();
             let expected = (TAU0 / (m as f64 * TAU0)).sqrt();
-            assert!(within_spread(adev, expected, m, 1000 - 2 * m as u64 + 1), "window {k}, m {m}: {adev} vs {expected}");
+            assert!(
+                within_spread(adev, expected, m, 1000 - 2 * m as u64 + 1),
+                "window {k}, m {m}: {adev} vs {expected}"
+            );
         }
     }
     let (_, classical) = davar(&w, 1000, 30, GapPolicy::Omit, Algorithm::Classical);
@@ -55,11 +69,15 @@ fn x2_growing_sigma_shows_in_the_smallest_tau() {
         let centre = (k * 300 + 1000) as f64;
         let sigma = sigma_start + (sigma_end - sigma_start) * centre / (samples - 1) as f64;
         let adev = out.avar[k * taus].sqrt();
-        assert!(within_spread(adev, sigma, 1, 1999), "window {k}: {adev} vs {sigma}");
+        assert!(
+            within_spread(adev, sigma, 1, 1999),
+            "window {k}: {adev} vs {sigma}"
+        );
     }
     // Rising: averages over blocks of 100 windows increase monotonically.
     for block in out.avar.chunks(100 * taus) {
-        let mean = block.iter().step_by(taus).map(|v| v.sqrt()).sum::<f64>() / (block.len() / taus) as f64;
+        let mean =
+            block.iter().step_by(taus).map(|v| v.sqrt()).sum::<f64>() / (block.len() / taus) as f64;
         assert!(mean > previous_block, "{mean} after {previous_block}");
         previous_block = mean;
     }
@@ -90,18 +108,34 @@ fn x3_gaps_make_canyons_with_zero_and_nan_with_omit() {
                 assert_eq!(z, 0.0, "canyon floor at t = {t}");
                 assert!(o.is_nan());
             } else if (valid as f64) < 0.5 * total {
-                assert!(o.is_nan(), "t = {t}: omit must not answer from {valid} of {total} terms");
+                assert!(
+                    o.is_nan(),
+                    "t = {t}: omit must not answer from {valid} of {total} terms"
+                );
             } else {
-                assert!(within_spread(o.sqrt(), expected, m, valid), "t = {t}, m = {m}: omit {o} is biased");
+                assert!(
+                    within_spread(o.sqrt(), expected, m, valid),
+                    "t = {t}, m = {m}: omit {o} is biased"
+                );
                 // The zero policy scales the variance by the covered fraction of terms: a canyon wall.
                 assert!((z / o - valid as f64 / total).abs() < 1e-9);
             }
         }
         let half = window as f64 * TAU0 / 2.0;
-        let in_gap = gaps.iter().any(|&(a, b)| t >= a + half - 1e-9 && t <= b - half + 1e-9);
+        let in_gap = gaps
+            .iter()
+            .any(|&(a, b)| t >= a + half - 1e-9 && t <= b - half + 1e-9);
         assert_eq!(in_gap, coverage == 0.0, "t = {t}");
     }
     // Both gaps show up: some canyon windows in each.
-    assert!(zero.t_centre.iter().zip(zero.avar.chunks(taus)).any(|(&t, row)| (205.0..215.0).contains(&t) && row[0] == 0.0));
-    assert!(zero.t_centre.iter().zip(zero.avar.chunks(taus)).any(|(&t, row)| (410.0..490.0).contains(&t) && row[0] == 0.0));
+    assert!(zero
+        .t_centre
+        .iter()
+        .zip(zero.avar.chunks(taus))
+        .any(|(&t, row)| (205.0..215.0).contains(&t) && row[0] == 0.0));
+    assert!(zero
+        .t_centre
+        .iter()
+        .zip(zero.avar.chunks(taus))
+        .any(|(&t, row)| (410.0..490.0).contains(&t) && row[0] == 0.0));
 }

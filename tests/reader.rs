@@ -4,7 +4,11 @@
 use davar::ingest::{BinaryFormat, ColumnSelector, Format, ReadReport, Reader, ReaderOptions};
 use proptest::prelude::*;
 
-fn read(input: &[u8], options: ReaderOptions, chunks: &[usize]) -> Result<(Vec<f64>, ReadReport), String> {
+fn read(
+    input: &[u8],
+    options: ReaderOptions,
+    chunks: &[usize],
+) -> Result<(Vec<f64>, ReadReport), String> {
     let mut reader = Reader::new(options).map_err(|e| e.to_string())?;
     let mut out = Vec::new();
     let mut rest = input;
@@ -25,27 +29,43 @@ fn whole(input: &[u8], options: ReaderOptions) -> (Vec<f64>, ReadReport) {
 }
 
 fn column(name: &str) -> ReaderOptions {
-    ReaderOptions { column: ColumnSelector::Name(name.into()), ..Default::default() }
+    ReaderOptions {
+        columns: vec![ColumnSelector::Name(name.into())],
+        ..Default::default()
+    }
 }
 
 fn bits(v: &[f64]) -> Vec<u64> {
-    v.iter().map(|x| if x.is_nan() { u64::MAX } else { x.to_bits() }).collect()
+    v.iter()
+        .map(|x| if x.is_nan() { u64::MAX } else { x.to_bits() })
+        .collect()
 }
 
 #[test]
 fn header_comments_crlf_bom_and_name_selection() {
-    let input = "\u{feff}# logger v2\r\ntime\tgx\tgy\r\n0\t1.5\t2\r\n% note\r\n\r\n0.01\t-2e-3\t3\r\n";
+    let input =
+        "\u{feff}# logger v2\r\ntime\tgx\tgy\r\n0\t1.5\t2\r\n% note\r\n\r\n0.01\t-2e-3\t3\r\n";
     let (v, r) = whole(input.as_bytes(), column("gy"));
     assert_eq!(v, vec![2.0, 3.0]);
     assert_eq!(r.format, "text");
-    assert_eq!(r.columns, Some(vec!["time".into(), "gx".into(), "gy".into()]));
+    assert_eq!(
+        r.columns,
+        Some(vec!["time".into(), "gx".into(), "gy".into()])
+    );
     assert_eq!((r.samples, r.unreadable), (2, 0));
     assert!(r.warnings.is_empty());
 }
 
 #[test]
 fn decimal_comma_with_semicolons() {
-    let (v, r) = whole(b"t;rate\n0,00;1,25\n0,01;-3,5e-1\n", ReaderOptions { column: ColumnSelector::Index(1), time_column: Some(ColumnSelector::Index(0)), ..Default::default() });
+    let (v, r) = whole(
+        b"t;rate\n0,00;1,25\n0,01;-3,5e-1\n",
+        ReaderOptions {
+            columns: vec![ColumnSelector::Index(1)],
+            time_column: Some(ColumnSelector::Index(0)),
+            ..Default::default()
+        },
+    );
     assert_eq!(v, vec![1.25, -0.35]);
     assert_eq!(r.tau0, Some(0.01));
 }
@@ -56,10 +76,30 @@ fn every_kind_of_unreadable_word_is_a_counted_gap() {
     input.extend_from_slice(&[0xFF, 0xFE, b'3', b'\n']);
     input.extend_from_slice(b"2\n");
     let (v, r) = whole(&input, ReaderOptions::default());
-    assert_eq!(bits(&v), bits(&[1.0, f64::NAN, f64::NAN, f64::NAN, f64::NAN, f64::NAN, f64::NAN, f64::NAN, 2.0]));
+    assert_eq!(
+        bits(&v),
+        bits(&[
+            1.0,
+            f64::NAN,
+            f64::NAN,
+            f64::NAN,
+            f64::NAN,
+            f64::NAN,
+            f64::NAN,
+            f64::NAN,
+            2.0
+        ])
+    );
     assert_eq!((r.samples, r.unreadable), (9, 7));
-    assert_eq!(r.warnings[0], "line 3: unreadable value \"####\" taken as missing");
-    assert!(r.warnings[6].starts_with("line 9: unreadable value"), "{:?}", r.warnings);
+    assert_eq!(
+        r.warnings[0],
+        "line 3: unreadable value \"####\" taken as missing"
+    );
+    assert!(
+        r.warnings[6].starts_with("line 9: unreadable value"),
+        "{:?}",
+        r.warnings
+    );
 }
 
 #[test]
@@ -67,21 +107,35 @@ fn a_line_with_the_wrong_number_of_fields_is_a_gap() {
     let (v, r) = whole(b"a,b\n1,2\n3\n4,5,6\n7,8\n", ReaderOptions::default());
     assert_eq!(bits(&v), bits(&[1.0, f64::NAN, f64::NAN, 7.0]));
     assert_eq!(r.unreadable, 2);
-    assert_eq!(r.warnings, vec![
-        "line 3: 1 field(s) where 2 were expected; taken as missing".to_string(),
-        "line 4: 3 field(s) where 2 were expected; taken as missing".to_string(),
-    ]);
+    assert_eq!(
+        r.warnings,
+        vec![
+            "line 3: 1 field(s) where 2 were expected; taken as missing".to_string(),
+            "line 4: 3 field(s) where 2 were expected; taken as missing".to_string(),
+        ]
+    );
 }
 
 #[test]
 fn utf16_and_binary_given_as_text_are_clear_errors() {
-    let utf16: Vec<u8> = "rate\n1.0\n2.0\n".encode_utf16().flat_map(|u| u.to_le_bytes()).collect();
+    let utf16: Vec<u8> = "rate\n1.0\n2.0\n"
+        .encode_utf16()
+        .flat_map(|u| u.to_le_bytes())
+        .collect();
     let with_bom = [&[0xFF, 0xFE][..], &utf16].concat();
     for input in [&utf16, &with_bom] {
         let e = read(input, ReaderOptions::default(), &[7]).unwrap_err();
         assert!(e.contains("UTF-16"), "{e}");
     }
-    let e = read(&[1, 0, 0, 0, 9, 9], ReaderOptions { format: Format::Text, ..Default::default() }, &[3]).unwrap_err();
+    let e = read(
+        &[1, 0, 0, 0, 9, 9],
+        ReaderOptions {
+            format: Format::Text,
+            ..Default::default()
+        },
+        &[3],
+    )
+    .unwrap_err();
     assert!(e.contains("NUL bytes") && e.contains("line 1"), "{e}");
 }
 
@@ -102,16 +156,35 @@ fn binary_header_scale_channels_and_nan() {
         bytes.extend_from_slice(&a.to_le_bytes());
         bytes.extend_from_slice(&b.to_le_bytes());
     }
-    let opts = ReaderOptions { format: Format::Binary(BinaryFormat::I16Le), channels: 2, column: ColumnSelector::Index(1), scale: 0.25, header_bytes: 12, ..Default::default() };
+    let opts = ReaderOptions {
+        format: Format::Binary(BinaryFormat::I16Le),
+        channels: 2,
+        columns: vec![ColumnSelector::Index(1)],
+        scale: 0.25,
+        header_bytes: 12,
+        ..Default::default()
+    };
     for chunk in [1, 5, 100] {
         let (v, r) = read(&bytes, opts.clone(), &[chunk]).unwrap();
         assert_eq!(v, vec![-0.5, 1.0, 1.5]);
         assert_eq!((r.format.as_str(), r.samples), ("i16le", 3));
     }
-    let floats: Vec<u8> = [1.0f64, f64::NAN, 3.0].iter().flat_map(|v| v.to_le_bytes()).collect();
-    let (v, r) = whole(&floats, ReaderOptions { format: Format::Binary(BinaryFormat::F64Le), ..Default::default() });
+    let floats: Vec<u8> = [1.0f64, f64::NAN, 3.0]
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    let (v, r) = whole(
+        &floats,
+        ReaderOptions {
+            format: Format::Binary(BinaryFormat::F64Le),
+            ..Default::default()
+        },
+    );
     assert_eq!(bits(&v), bits(&[1.0, f64::NAN, 3.0]));
-    assert_eq!(r.warnings, vec!["frame 1 (byte 8 after the header): non-finite value taken as missing".to_string()]);
+    assert_eq!(
+        r.warnings,
+        vec!["frame 1 (byte 8 after the header): non-finite value taken as missing".to_string()]
+    );
 }
 
 /// 400 Hz with jitter, a dropout of 7 samples, a repeated and a backward timestamp.
@@ -135,18 +208,48 @@ fn timestamps_give_tau0_fill_dropouts_and_drop_bad_stamps() {
         }
     }
     let input = lines.join("\n");
-    let opts = ReaderOptions { column: ColumnSelector::Name("gx".into()), time_column: Some(ColumnSelector::Name("t".into())), ..Default::default() };
+    let opts = ReaderOptions {
+        columns: vec![ColumnSelector::Name("gx".into())],
+        time_column: Some(ColumnSelector::Name("t".into())),
+        ..Default::default()
+    };
     let (v, r) = whole(input.as_bytes(), opts.clone());
     assert_eq!(bits(&v), bits(&expected));
     assert!((r.tau0.unwrap() - 0.0025).abs() < 3e-5, "{:?}", r.tau0);
     assert_eq!((r.dropouts, r.inserted, r.time_errors), (1, 7, 2));
-    assert!(r.jitter.unwrap() > 5e-6 && r.jitter.unwrap() < 3e-5, "{:?}", r.jitter);
+    assert!(
+        r.jitter.unwrap() > 5e-6 && r.jitter.unwrap() < 3e-5,
+        "{:?}",
+        r.jitter
+    );
     // Line numbers count the header: sample j is on line j + 2 until the inserted lines.
-    assert!(r.warnings.iter().any(|w| w.starts_with("line 502: dropout of 7 sample(s)")), "{:?}", r.warnings);
-    assert!(r.warnings.iter().any(|w| w.starts_with("line 696: timestamp") && w.contains("repeats")), "{:?}", r.warnings);
-    assert!(r.warnings.iter().any(|w| w.starts_with("line 797: timestamp 0.5 goes back in time")), "{:?}", r.warnings);
+    assert!(
+        r.warnings
+            .iter()
+            .any(|w| w.starts_with("line 502: dropout of 7 sample(s)")),
+        "{:?}",
+        r.warnings
+    );
+    assert!(
+        r.warnings
+            .iter()
+            .any(|w| w.starts_with("line 696: timestamp") && w.contains("repeats")),
+        "{:?}",
+        r.warnings
+    );
+    assert!(
+        r.warnings
+            .iter()
+            .any(|w| w.starts_with("line 797: timestamp 0.5 goes back in time")),
+        "{:?}",
+        r.warnings
+    );
     for chunk in [1, 3, 64, 4096] {
-        assert_eq!(bits(&read(input.as_bytes(), opts.clone(), &[chunk]).unwrap().0), bits(&expected), "chunk {chunk}");
+        assert_eq!(
+            bits(&read(input.as_bytes(), opts.clone(), &[chunk]).unwrap().0),
+            bits(&expected),
+            "chunk {chunk}"
+        );
     }
 }
 
@@ -165,11 +268,26 @@ fn splits_inside_crlf_numbers_and_utf8_sequences_do_not_matter() {
 
 #[test]
 fn bad_selectors_and_endless_lines_are_errors_with_their_place() {
-    assert!(read(b"1,2\n", ReaderOptions { column: ColumnSelector::Index(5), ..Default::default() }, &[9]).unwrap_err().contains("line 1"));
-    assert!(read(b"gx,gy\n1,2\n", column("gz"), &[9]).unwrap_err().contains("\"gz\" is not in the header on line 1"));
-    assert!(read(b"1\n2\n", column("gz"), &[9]).unwrap_err().contains("no header"));
+    assert!(read(
+        b"1,2\n",
+        ReaderOptions {
+            columns: vec![ColumnSelector::Index(5)],
+            ..Default::default()
+        },
+        &[9]
+    )
+    .unwrap_err()
+    .contains("line 1"));
+    assert!(read(b"gx,gy\n1,2\n", column("gz"), &[9])
+        .unwrap_err()
+        .contains("\"gz\" is not in the header on line 1"));
+    assert!(read(b"1\n2\n", column("gz"), &[9])
+        .unwrap_err()
+        .contains("no header"));
     let long = vec![b'1'; 3 << 20];
-    assert!(read(&long, ReaderOptions::default(), &[1 << 19]).unwrap_err().contains("line 1 is longer than"));
+    assert!(read(&long, ReaderOptions::default(), &[1 << 19])
+        .unwrap_err()
+        .contains("line 1 is longer than"));
 }
 
 fn field_strategy() -> impl Strategy<Value = (String, Option<f64>)> {
@@ -206,7 +324,7 @@ proptest! {
         }
         // A first data row without any number would be taken as a header: keep the property about data.
         prop_assume!(header || row_has_number(&rows[0]));
-        let opts = ReaderOptions { column: ColumnSelector::Index(column), ..Default::default() };
+        let opts = ReaderOptions { columns: vec![ColumnSelector::Index(column)], ..Default::default() };
         let (whole_read, report) = read(text.as_bytes(), opts.clone(), &[usize::MAX]).unwrap();
         prop_assert_eq!(bits(&whole_read), bits(&expected));
         prop_assert_eq!(report.unreadable as usize, expected.iter().filter(|v| v.is_nan()).count());
@@ -235,7 +353,7 @@ proptest! {
             }
         }
         let channel = channels - 1;
-        let opts = ReaderOptions { format: Format::Binary(format), channels, column: ColumnSelector::Index(channel), header_bytes: header, ..Default::default() };
+        let opts = ReaderOptions { format: Format::Binary(format), channels, columns: vec![ColumnSelector::Index(channel)], header_bytes: header, ..Default::default() };
         let (got, _) = read(&bytes, opts, &chunks).unwrap();
         prop_assert_eq!(got, values.iter().map(|&v| (v + channel as i32) as f64).collect::<Vec<_>>());
     }
@@ -243,4 +361,69 @@ proptest! {
 
 fn row_has_number(row: &[(String, Option<f64>)]) -> bool {
     row.iter().any(|(_, v)| v.is_some())
+}
+
+#[test]
+fn several_columns_come_out_interleaved_with_dropouts_filled_per_record() {
+    let mut text = String::from("t,gx,gy,gz\n");
+    for j in 0..300 {
+        if j == 100 {
+            continue; // a lost record
+        }
+        text.push_str(&format!(
+            "{},{},{},{}\n",
+            j as f64 * 0.01,
+            j,
+            if j == 50 {
+                "ERR".to_string()
+            } else {
+                (-j).to_string()
+            },
+            j * 10
+        ));
+    }
+    let opts = ReaderOptions {
+        columns: vec![
+            ColumnSelector::Name("gz".into()),
+            ColumnSelector::Name("gx".into()),
+            ColumnSelector::Index(2),
+        ],
+        time_column: Some(ColumnSelector::Name("t".into())),
+        ..Default::default()
+    };
+    for chunk in [5, 1 << 20] {
+        let (v, r) = read(text.as_bytes(), opts.clone(), &[chunk]).unwrap();
+        assert_eq!(v.len(), 300 * 3);
+        assert_eq!(&v[3 * 99..3 * 99 + 3], &[990.0, 99.0, -99.0]);
+        assert!(
+            v[300..303].iter().all(|x| x.is_nan()),
+            "record 100 was lost"
+        );
+        assert!(v[3 * 50 + 2].is_nan() && v[3 * 50] == 500.0);
+        assert_eq!(
+            (r.samples, r.unreadable, r.dropouts, r.inserted),
+            (300, 1, 1, 1)
+        );
+    }
+    let bytes: Vec<u8> = (0..4i32)
+        .flat_map(|j| [j, 10 * j, 100 * j])
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    let opts = ReaderOptions {
+        format: Format::Binary(BinaryFormat::I32Le),
+        channels: 3,
+        columns: vec![ColumnSelector::Index(2), ColumnSelector::Index(0)],
+        ..Default::default()
+    };
+    assert_eq!(
+        whole(&bytes, opts).0,
+        vec![0.0, 0.0, 100.0, 1.0, 200.0, 2.0, 300.0, 3.0]
+    );
+    let twice = ReaderOptions {
+        columns: vec![ColumnSelector::Index(0), ColumnSelector::Index(0)],
+        ..Default::default()
+    };
+    assert!(read(b"1,2\n", twice, &[4])
+        .unwrap_err()
+        .contains("chosen twice"));
 }

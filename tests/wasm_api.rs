@@ -16,36 +16,72 @@ fn get(obj: &JsValue, key: &str) -> JsValue {
 }
 
 fn f64s(obj: &JsValue, key: &str) -> Vec<f64> {
-    get(obj, key).dyn_into::<Float64Array>().unwrap_or_else(|_| panic!("{key} is a Float64Array")).to_vec()
+    get(obj, key)
+        .dyn_into::<Float64Array>()
+        .unwrap_or_else(|_| panic!("{key} is a Float64Array"))
+        .to_vec()
 }
 
 fn u32s(obj: &JsValue, key: &str) -> Vec<u32> {
-    get(obj, key).dyn_into::<Uint32Array>().unwrap_or_else(|_| panic!("{key} is a Uint32Array")).to_vec()
+    get(obj, key)
+        .dyn_into::<Uint32Array>()
+        .unwrap_or_else(|_| panic!("{key} is a Uint32Array"))
+        .to_vec()
 }
 
 /// The JS `Error`'s message of a rejected call.
 fn message<T>(result: Result<T, wasm_bindgen::JsError>) -> String {
-    let Err(e) = result else { panic!("the call must be rejected") };
-    JsValue::from(e).dyn_into::<js_sys::Error>().expect("a JS Error").message().into()
+    let Err(e) = result else {
+        panic!("the call must be rejected")
+    };
+    JsValue::from(e)
+        .dyn_into::<js_sys::Error>()
+        .expect("a JS Error")
+        .message()
+        .into()
 }
 
 fn same(a: &[f64], b: &[f64]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y || (x.is_nan() && y.is_nan()))
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| x == y || (x.is_nan() && y.is_nan()))
 }
 
 #[wasm_bindgen_test]
 fn allan_returns_typed_arrays_equal_to_the_engine() {
     let w = simulate::white(1000, 1.0, 1);
     let r = allan(&w, opts(r#"{"tau0": 0.1, "taus": "decade"}"#)).unwrap();
-    let native = davar::stats::allan(&w, &davar::stats::AllanOptions { taus: davar::stats::TauGrid::Decade, ..davar::stats::AllanOptions::new(0.1) }).unwrap();
+    let native = davar::stats::allan(
+        &w,
+        &davar::stats::AllanOptions {
+            taus: davar::stats::TauGrid::Decade,
+            ..davar::stats::AllanOptions::new(0.1)
+        },
+    )
+    .unwrap();
     assert_eq!(u32s(&r, "m"), native.m);
     assert_eq!(u32s(&r, "terms"), native.terms);
-    for (key, want) in [("tau", &native.tau), ("avar", &native.avar), ("adev", &native.adev), ("edf", &native.edf), ("adevLo", &native.adev_lo), ("adevHi", &native.adev_hi)] {
+    for (key, want) in [
+        ("tau", &native.tau),
+        ("avar", &native.avar),
+        ("adev", &native.adev),
+        ("edf", &native.edf),
+        ("adevLo", &native.adev_lo),
+        ("adevHi", &native.adev_hi),
+    ] {
         assert!(same(&f64s(&r, key), want), "{key}");
     }
-    let explicit = allan(&w, opts(r#"{"tau0": 1, "taus": [3, 1, 3], "gaps": "zero", "minCoverage": 0, "ci": false}"#)).unwrap();
+    let explicit = allan(
+        &w,
+        opts(r#"{"tau0": 1, "taus": [3, 1, 3], "gaps": "zero", "minCoverage": 0, "ci": false}"#),
+    )
+    .unwrap();
     assert_eq!(u32s(&explicit, "m"), vec![1, 3]);
-    assert!(f64s(&explicit, "adevLo").iter().all(|v| v.is_nan()), "ci: false leaves the interval out");
+    assert!(
+        f64s(&explicit, "adevLo").iter().all(|v| v.is_nan()),
+        "ci: false leaves the interval out"
+    );
 }
 
 #[wasm_bindgen_test]
@@ -95,7 +131,8 @@ fn davar_fast_and_classical_agree_for_both_policies_and_any_chunking() {
     for gaps in ["omit", "zero"] {
         let base = format!(r#""tau0": 0.01, "window": 400, "step": 25, "gaps": "{gaps}""#);
         let mut fast = DavarJs::new(opts(&format!("{{{base}}}"))).unwrap();
-        let mut classical = DavarJs::new(opts(&format!(r#"{{{base}, "algorithm": "classical"}}"#))).unwrap();
+        let mut classical =
+            DavarJs::new(opts(&format!(r#"{{{base}, "algorithm": "classical"}}"#))).unwrap();
         assert_eq!(fast.m(), vec![1, 2, 4, 8, 16, 32, 64, 128]);
         assert_eq!(fast.tau()[7], 1.28);
         let a = windows_of(&mut fast, &w, 1);
@@ -104,9 +141,16 @@ fn davar_fast_and_classical_agree_for_both_policies_and_any_chunking() {
         assert_eq!(a.0, b.0);
         assert_eq!(a.2, b.2);
         for (x, y) in a.1.iter().zip(&b.1) {
-            assert!((x.is_nan() && y.is_nan()) || (x - y).abs() <= 1e-9 * y.abs(), "{gaps}: {x} vs {y}");
+            assert!(
+                (x.is_nan() && y.is_nan()) || (x - y).abs() <= 1e-9 * y.abs(),
+                "{gaps}: {x} vs {y}"
+            );
         }
-        assert_eq!(a.1.iter().any(|v| v.is_nan()), gaps == "omit", "{gaps}: NaN only where data are omitted");
+        assert_eq!(
+            a.1.iter().any(|v| v.is_nan()),
+            gaps == "omit",
+            "{gaps}: NaN only where data are omitted"
+        );
     }
 }
 
@@ -117,8 +161,14 @@ fn davar_rejects_bad_options_and_push_after_finish() {
         (r#"{"tau0": 1, "window": 100, "step": 0}"#, "step"),
         (r#"{"tau0": 1, "window": 100, "step": 1.5}"#, "step"),
         (r#"{"tau0": 1, "window": 100}"#, "step"),
-        (r#"{"tau0": 1, "window": 100, "step": 1, "algorithm": "slow"}"#, "algorithm"),
-        (r#"{"tau0": 1, "window": 100, "step": 1, "taus": [500]}"#, "taus"),
+        (
+            r#"{"tau0": 1, "window": 100, "step": 1, "algorithm": "slow"}"#,
+            "algorithm",
+        ),
+        (
+            r#"{"tau0": 1, "window": 100, "step": 1, "taus": [500]}"#,
+            "taus",
+        ),
     ] {
         let m = message(DavarJs::new(opts(json)));
         assert!(m.contains(needle), "{json}: {m}");
@@ -141,6 +191,12 @@ fn reader_and_allan_stream_through_the_api() {
     let report = reader.report();
     assert_eq!(get(&report, "unreadable").as_f64(), Some(1.0));
     assert!(message(ReaderJs::new(opts(r#"{"format": "xml"}"#))).contains("format"));
+    let mut multi = ReaderJs::new(opts(r#"{"column": ["gx", 0], "timeColumn": "t"}"#)).unwrap();
+    let mut frames = multi.push(b"t,gx\n0,5\n1,6\n3,8\n").unwrap().to_vec();
+    frames.extend(multi.finish().unwrap());
+    assert!(same(&frames, &[5.0, 0.0, 6.0, 1.0, f64::NAN, f64::NAN, 8.0, 3.0]), "{frames:?}");
+    assert_eq!(get(&multi.report(), "tau0").as_f64(), Some(1.0));
+    assert_eq!(get(&multi.report(), "inserted").as_f64(), Some(1.0));
 
     let w = simulate::white(5000, 1.0, 3);
     let mut stream = AllanStreamJs::new(opts(r#"{"tau0": 0.5, "maxM": 4096}"#)).unwrap();

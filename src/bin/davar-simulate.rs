@@ -9,27 +9,46 @@ use davar::simulate;
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if let Err(message) = run(&args) {
-        eprintln!("davar-simulate: {message}\nusage: davar-simulate <x1|x2|x3> <seed> <output file>");
+        eprintln!(
+            "davar-simulate: {message}\nusage: davar-simulate <x1|x2|x3> <seed> <output file>"
+        );
         std::process::exit(2);
     }
 }
 
 fn run(args: &[String]) -> Result<(), String> {
-    let [_, signal, seed, out] = args else { return Err("expected three arguments".into()) };
-    let seed: u64 = seed.parse().map_err(|_| format!("seed \"{seed}\" is not a non-negative integer"))?;
+    let [_, signal, seed, out] = args else {
+        return Err("expected three arguments".into());
+    };
+    let seed: u64 = seed
+        .parse()
+        .map_err(|_| format!("seed \"{seed}\" is not a non-negative integer"))?;
     let (description, rate) = match signal.as_str() {
-        "x1" => ("x1: white noise, sigma 1 deg/h, 6000 samples", simulate::paper_x1(seed)),
-        "x2" => ("x2: white noise, sigma growing linearly from 1 to 10 deg/h, 600000 samples", simulate::white_growing(600_000, 1.0, 10.0, seed)),
+        "x1" => (
+            "x1: white noise, sigma 1 deg/h, 6000 samples",
+            simulate::paper_x1(seed),
+        ),
+        "x2" => (
+            "x2: white noise, sigma growing linearly from 1 to 10 deg/h, 600000 samples",
+            simulate::white_growing(600_000, 1.0, 10.0, seed),
+        ),
         "x3" => (
             "x3: white noise, sigma 1 deg/h, 60000 samples, data lost at 200-220 s and 400-500 s",
-            simulate::with_gaps(simulate::white(60_000, 1.0, seed), 0.01, &[(200.0, 220.0), (400.0, 500.0)]),
+            simulate::with_gaps(
+                simulate::white(60_000, 1.0, seed),
+                0.01,
+                &[(200.0, 220.0), (400.0, 500.0)],
+            ),
         ),
         other => return Err(format!("unknown signal \"{other}\"")),
     };
     let file = std::fs::File::create(out).map_err(|e| format!("cannot create {out}: {e}"))?;
     let mut w = std::io::BufWriter::new(file);
     let write = |w: &mut std::io::BufWriter<std::fs::File>| -> std::io::Result<()> {
-        writeln!(w, "# davar example {description}; tau0 = 0.01 s; seed {seed}; NaN = lost data")?;
+        writeln!(
+            w,
+            "# davar example {description}; tau0 = 0.01 s; seed {seed}; NaN = lost data"
+        )?;
         writeln!(w, "rate_deg_h")?;
         for x in &rate {
             writeln!(w, "{x}")?;

@@ -26,11 +26,24 @@ impl BinaryFormat {
     pub fn guess(bytes: &[u8]) -> Self {
         let head = &bytes[..bytes.len().min(4096)];
         let plausible_share = |format: Self| {
-            let values: Vec<f64> = head.chunks_exact(format.width()).map(|b| format.decode(b)).collect();
-            let good = values.iter().filter(|v| **v == 0.0 || (v.is_finite() && (1e-9..1e9).contains(&v.abs()))).count();
-            if values.is_empty() { 0.0 } else { good as f64 / values.len() as f64 }
+            let values: Vec<f64> = head
+                .chunks_exact(format.width())
+                .map(|b| format.decode(b))
+                .collect();
+            let good = values
+                .iter()
+                .filter(|v| **v == 0.0 || (v.is_finite() && (1e-9..1e9).contains(&v.abs())))
+                .count();
+            if values.is_empty() {
+                0.0
+            } else {
+                good as f64 / values.len() as f64
+            }
         };
-        let small_i32 = head.chunks_exact(4).filter(|b| Self::I32Le.decode(b).abs() < (1 << 24) as f64).count();
+        let small_i32 = head
+            .chunks_exact(4)
+            .filter(|b| Self::I32Le.decode(b).abs() < (1 << 24) as f64)
+            .count();
         if head.len() >= 8 && plausible_share(Self::F64Le) >= 0.95 {
             Self::F64Le
         } else if head.len() >= 4 && plausible_share(Self::F32Le) >= 0.95 {
@@ -62,7 +75,7 @@ impl BinaryFormat {
 
 pub(super) struct BinaryDecoder {
     format: BinaryFormat,
-    channel: usize,
+    selected: Vec<usize>,
     frame: usize,
     scale: f64,
     /// Bytes of the frame cut by the chunk boundary.
@@ -74,20 +87,34 @@ pub(super) struct BinaryDecoder {
 
 impl BinaryDecoder {
     pub fn new(format: BinaryFormat, options: &ReaderOptions) -> Result<Self, OptionError> {
-        let channel = match &options.column {
-            ColumnSelector::Index(i) if *i < options.channels => *i,
-            ColumnSelector::Index(i) => {
-                return Err(OptionError::new(
+        let selected = options
+            .columns
+            .iter()
+            .map(|c| match c {
+                ColumnSelector::Index(i) if *i < options.channels => Ok(*i),
+                ColumnSelector::Index(i) => Err(OptionError::new(
                     "column",
-                    format!("channel {i} does not exist in {} channel(s) (channels count from 0)", options.channels),
-                ))
-            }
-            ColumnSelector::Name(name) => {
-                return Err(OptionError::new("column", format!("binary files have no header; give a channel index, not \"{name}\"")))
-            }
-        };
+                    format!(
+                        "channel {i} does not exist in {} channel(s) (channels count from 0)",
+                        options.channels
+                    ),
+                )),
+                ColumnSelector::Name(name) => Err(OptionError::new(
+                    "column",
+                    format!("binary files have no header; give a channel index, not \"{name}\""),
+                )),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         let frame = format.width() * options.channels;
-        Ok(Self { format, channel, frame, scale: options.scale, carry: Vec::with_capacity(frame), frames: 0, skip: options.header_bytes })
+        Ok(Self {
+            format,
+            selected,
+            frame,
+            scale: options.scale,
+            carry: Vec::with_capacity(frame),
+            frames: 0,
+            skip: options.header_bytes,
+        })
     }
 
     pub fn push(&mut self, mut bytes: &[u8], out: &mut Vec<f64>, report: &mut ReadReport) {
@@ -113,21 +140,33 @@ impl BinaryDecoder {
 
     pub fn finish(&mut self, report: &mut ReadReport) {
         if !self.carry.is_empty() {
-            warn(report, format!("the file ends inside frame {} ({} of {} bytes); that frame was dropped", self.frames, self.carry.len(), self.frame));
+            warn(
+                report,
+                format!(
+                    "the file ends inside frame {} ({} of {} bytes); that frame was dropped",
+                    self.frames,
+                    self.carry.len(),
+                    self.frame
+                ),
+            );
             self.carry.clear();
         }
     }
 
     fn frame_value(&mut self, frame: &[u8], out: &mut Vec<f64>, report: &mut ReadReport) {
         let width = self.format.width();
-        let value = self.format.decode(&frame[self.channel * width..(self.channel + 1) * width]);
-        if value.is_finite() {
-            out.push(value * self.scale);
-        } else {
-            report.unreadable += 1;
-            let byte = self.frames * self.frame as u64 + (self.channel * width) as u64;
-            warn(report, format!("frame {} (byte {byte} after the header): non-finite value taken as missing", self.frames));
-            out.push(f64::NAN);
+        for &channel in &self.selected {
+            let value = self
+                .format
+                .decode(&frame[channel * width..(channel + 1) * width]);
+            if value.is_finite() {
+                out.push(value * self.scale);
+            } else {
+                report.unreadable += 1;
+                let byte = self.frames * self.frame as u64 + (channel * width) as u64;
+                warn(report, format!("frame {} (byte {byte} after the header): non-finite value taken as missing", self.frames));
+                out.push(f64::NAN);
+            }
         }
         self.frames += 1;
     }
@@ -148,14 +187,26 @@ mod tests {
         }
         bytes.push(0); // a truncated last frame
         for chunk in [1, 2, 5, 7, 64] {
-            let opts = ReaderOptions { format: Format::Binary(BinaryFormat::I16Le), column: ColumnSelector::Index(2), channels: 3, scale: 0.5, ..Default::default() };
+            let opts = ReaderOptions {
+                format: Format::Binary(BinaryFormat::I16Le),
+                columns: vec![ColumnSelector::Index(2)],
+                channels: 3,
+                scale: 0.5,
+                ..Default::default()
+            };
             let mut reader = Reader::new(opts).unwrap();
             let mut out = Vec::new();
             for part in bytes.chunks(chunk) {
                 out.extend(reader.push(part).unwrap());
             }
             out.extend(reader.finish().unwrap());
-            assert_eq!(out, (0..10).map(|j| (j * 10 + 2) as f64 * 0.5).collect::<Vec<_>>(), "chunk {chunk}");
+            assert_eq!(
+                out,
+                (0..10)
+                    .map(|j| (j * 10 + 2) as f64 * 0.5)
+                    .collect::<Vec<_>>(),
+                "chunk {chunk}"
+            );
             assert!(reader.report().warnings[0].contains("frame 10"));
         }
     }
@@ -166,11 +217,22 @@ mod tests {
         for v in [1.0f32, f32::NAN, f32::INFINITY, 2.0] {
             bytes.extend_from_slice(&v.to_le_bytes());
         }
-        let mut reader = Reader::new(ReaderOptions { format: Format::Binary(BinaryFormat::F32Le), ..Default::default() }).unwrap();
+        let mut reader = Reader::new(ReaderOptions {
+            format: Format::Binary(BinaryFormat::F32Le),
+            ..Default::default()
+        })
+        .unwrap();
         let out = reader.push(&bytes).unwrap();
         assert_eq!((out[0], out[3], reader.report().unreadable), (1.0, 2.0, 2));
         assert!(out[1].is_nan() && out[2].is_nan());
-        let e = Reader::new(ReaderOptions { format: Format::Binary(BinaryFormat::F64Le), column: ColumnSelector::Index(3), channels: 2, ..Default::default() }).err().unwrap();
+        let e = Reader::new(ReaderOptions {
+            format: Format::Binary(BinaryFormat::F64Le),
+            columns: vec![ColumnSelector::Index(3)],
+            channels: 2,
+            ..Default::default()
+        })
+        .err()
+        .unwrap();
         assert_eq!(e.option, "column");
     }
 }

@@ -10,7 +10,7 @@ pub use binary::BinaryFormat;
 
 use crate::OptionError;
 
-/// Which column (text) or channel (binary) to read: a 0-based index or a header name.
+/// A column (text) or channel (binary) to read: a 0-based index or a header name.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ColumnSelector {
     Index(usize),
@@ -35,12 +35,12 @@ impl Format {
             "f64le" => Self::Binary(BinaryFormat::F64Le),
             "i16le" => Self::Binary(BinaryFormat::I16Le),
             "i32le" => Self::Binary(BinaryFormat::I32Le),
-            other => {
-                return Err(OptionError::new(
-                    "format",
-                    format!("unknown format \"{other}\"; expected auto, text, f32le, f64le, i16le or i32le"),
-                ))
-            }
+            other => return Err(OptionError::new(
+                "format",
+                format!(
+                    "unknown format \"{other}\"; expected auto, text, f32le, f64le, i16le or i32le"
+                ),
+            )),
         })
     }
 }
@@ -48,7 +48,8 @@ impl Format {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReaderOptions {
     pub format: Format,
-    pub column: ColumnSelector,
+    /// The columns to read; with several, samples come out interleaved (one frame per record).
+    pub columns: Vec<ColumnSelector>,
     pub time_column: Option<ColumnSelector>,
     pub channels: usize,
     pub scale: f64,
@@ -58,7 +59,14 @@ pub struct ReaderOptions {
 
 impl Default for ReaderOptions {
     fn default() -> Self {
-        Self { format: Format::Auto, column: ColumnSelector::Index(0), time_column: None, channels: 1, scale: 1.0, header_bytes: 0 }
+        Self {
+            format: Format::Auto,
+            columns: vec![ColumnSelector::Index(0)],
+            time_column: None,
+            channels: 1,
+            scale: 1.0,
+            header_bytes: 0,
+        }
     }
 }
 
@@ -67,7 +75,7 @@ impl Default for ReaderOptions {
 pub struct ReadReport {
     /// The format read: "text", "f32le", … (what `auto` chose).
     pub format: String,
-    /// Samples delivered, including the NaN inserted for dropouts.
+    /// Samples delivered per column, including the NaN inserted for dropouts.
     pub samples: u64,
     /// Values that could not be read (each delivered as NaN).
     pub unreadable: u64,
@@ -131,21 +139,36 @@ impl Reader {
         if options.channels == 0 {
             return Err(OptionError::new("channels", "must be at least 1"));
         }
+        if options.columns.is_empty() || options.columns.len() > text::MAX_COLUMNS {
+            return Err(OptionError::new(
+                "column",
+                format!("choose between 1 and {} columns", text::MAX_COLUMNS),
+            ));
+        }
         if !(options.scale.is_finite() && options.scale != 0.0) {
-            return Err(OptionError::new("scale", format!("must be a finite, non-zero factor (got {})", options.scale)));
+            return Err(OptionError::new(
+                "scale",
+                format!("must be a finite, non-zero factor (got {})", options.scale),
+            ));
         }
         let mut report = ReadReport::default();
         let decoder = match options.format {
             Format::Auto => Decoder::Undecided(Vec::new()),
             Format::Text => Decoder::Text(text::TextDecoder::new(&options)),
-            Format::Binary(format) => Decoder::Binary(binary::BinaryDecoder::new(format, &options)?),
+            Format::Binary(format) => {
+                Decoder::Binary(binary::BinaryDecoder::new(format, &options)?)
+            }
         };
         report.format = match options.format {
             Format::Auto => String::new(),
             Format::Text => "text".into(),
             Format::Binary(format) => format.name().into(),
         };
-        Ok(Self { options, decoder, report })
+        Ok(Self {
+            options,
+            decoder,
+            report,
+        })
     }
 
     /// Decodes a chunk; returns the samples it completed.
@@ -162,7 +185,7 @@ impl Reader {
         } else {
             self.decode(bytes, &mut out)?;
         }
-        self.report.samples += out.len() as u64;
+        self.report.samples += (out.len() / self.options.columns.len()) as u64;
         Ok(out)
     }
 
@@ -179,8 +202,14 @@ impl Reader {
 
     /// `format: "auto"`: text unless the first bytes are binary; then the likeliest binary type.
     fn choose(&mut self, first: &[u8]) -> Result<Decoder, ReadError> {
-        if first.starts_with(&[0xFF, 0xFE]) || first.starts_with(&[0xFE, 0xFF]) || looks_utf16(first) {
-            return Err(ReadError("the file is UTF-16 text (byte 0 onwards); save it as UTF-8 and read it again".into()));
+        if first.starts_with(&[0xFF, 0xFE])
+            || first.starts_with(&[0xFE, 0xFF])
+            || looks_utf16(first)
+        {
+            return Err(ReadError(
+                "the file is UTF-16 text (byte 0 onwards); save it as UTF-8 and read it again"
+                    .into(),
+            ));
         }
         if !looks_binary(first) {
             self.report.format = "text".into();
@@ -192,7 +221,9 @@ impl Reader {
             &mut self.report,
             format!("format \"auto\": the file is binary, read as {} (guessed from its first bytes; choose the format to be sure)", format.name()),
         );
-        binary::BinaryDecoder::new(format, &self.options).map(Decoder::Binary).map_err(|e| ReadError(e.to_string()))
+        binary::BinaryDecoder::new(format, &self.options)
+            .map(Decoder::Binary)
+            .map_err(|e| ReadError(e.to_string()))
     }
 
     /// Decodes what is left (a last line without newline, or reports a truncated binary frame).
@@ -211,7 +242,7 @@ impl Reader {
             Decoder::Binary(d) => d.finish(&mut self.report),
             Decoder::Undecided(_) => {}
         }
-        self.report.samples += out.len() as u64;
+        self.report.samples += (out.len() / self.options.columns.len()) as u64;
         Ok(out)
     }
 
@@ -222,7 +253,10 @@ impl Reader {
 
 /// NUL or other control bytes (besides tab, CR, LF) in the first KiB mean binary.
 fn looks_binary(bytes: &[u8]) -> bool {
-    bytes.iter().take(1024).any(|&b| b < 0x20 && !matches!(b, b'\t' | b'\r' | b'\n'))
+    bytes
+        .iter()
+        .take(1024)
+        .any(|&b| b < 0x20 && !matches!(b, b'\t' | b'\r' | b'\n'))
 }
 
 /// UTF-16 without a byte-order mark: ASCII text with a NUL after (or before) every character.
@@ -233,7 +267,12 @@ fn looks_utf16(bytes: &[u8]) -> bool {
     }
     let pairs = head.chunks_exact(2);
     let n = pairs.len();
-    let le = pairs.clone().filter(|p| p[1] == 0 && (p[0].is_ascii_graphic() || p[0].is_ascii_whitespace())).count();
-    let be = pairs.filter(|p| p[0] == 0 && (p[1].is_ascii_graphic() || p[1].is_ascii_whitespace())).count();
+    let le = pairs
+        .clone()
+        .filter(|p| p[1] == 0 && (p[0].is_ascii_graphic() || p[0].is_ascii_whitespace()))
+        .count();
+    let be = pairs
+        .filter(|p| p[0] == 0 && (p[1].is_ascii_graphic() || p[1].is_ascii_whitespace()))
+        .count();
     le.max(be) * 10 >= n * 9
 }

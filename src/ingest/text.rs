@@ -6,9 +6,11 @@ use super::{warn, ColumnSelector, ReadError, ReadReport, ReaderOptions};
 
 /// A line longer than this is not a recording's line; refusing it bounds memory on a wrong file.
 const MAX_LINE_BYTES: usize = 1 << 20;
+/// Columns one reader can deliver together (three gyros and three accelerometers fit with room to spare).
+pub(super) const MAX_COLUMNS: usize = 16;
 
 pub(super) struct TextDecoder {
-    column: ColumnSelector,
+    columns: Vec<ColumnSelector>,
     time_column: Option<ColumnSelector>,
     scale: f64,
     /// Bytes of the line cut by the chunk boundary.
@@ -19,13 +21,16 @@ pub(super) struct TextDecoder {
     timeline: Option<Timeline>,
     /// Field text with a decimal comma turned into a point.
     scratch: String,
+    /// The record being decoded (one value per selected column).
+    record: Vec<f64>,
+    /// For each field of a line, its position in the record if it is a selected column.
+    column_slots: Vec<Option<usize>>,
 }
 
 #[derive(Clone, Copy)]
 struct Layout {
     delimiter: Delimiter,
     fields: usize,
-    column: usize,
     time_column: Option<usize>,
 }
 
@@ -37,7 +42,10 @@ enum Delimiter {
 
 impl Delimiter {
     fn detect(line: &[u8]) -> Self {
-        [b'\t', b';', b','].into_iter().find(|c| line.contains(c)).map_or(Self::Whitespace, Self::Byte)
+        [b'\t', b';', b',']
+            .into_iter()
+            .find(|c| line.contains(c))
+            .map_or(Self::Whitespace, Self::Byte)
     }
 
     /// Calls `f(index, field)` for each field, trimmed; returns the field count.
@@ -51,7 +59,10 @@ impl Delimiter {
                 }
             }
             Self::Whitespace => {
-                for field in line.split(|b| b.is_ascii_whitespace()).filter(|f| !f.is_empty()) {
+                for field in line
+                    .split(|b| b.is_ascii_whitespace())
+                    .filter(|f| !f.is_empty())
+                {
                     f(n, field);
                     n += 1;
                 }
@@ -63,7 +74,10 @@ impl Delimiter {
 
 /// A field's value, or `None` when it cannot be read as a finite number.
 fn parse_field(field: &[u8], decimal_comma: bool, scratch: &mut String) -> Option<f64> {
-    let field = field.strip_prefix(b"\"").and_then(|f| f.strip_suffix(b"\"")).unwrap_or(field);
+    let field = field
+        .strip_prefix(b"\"")
+        .and_then(|f| f.strip_suffix(b"\""))
+        .unwrap_or(field);
     let text = std::str::from_utf8(field).ok()?;
     let text = if decimal_comma && text.contains(',') {
         scratch.clear();
@@ -87,18 +101,28 @@ fn shown(field: &[u8]) -> String {
 impl TextDecoder {
     pub fn new(options: &ReaderOptions) -> Self {
         Self {
-            column: options.column.clone(),
+            columns: options.columns.clone(),
             time_column: options.time_column.clone(),
             scale: options.scale,
             carry: Vec::new(),
             line: 0,
             layout: None,
-            timeline: options.time_column.as_ref().map(|_| Timeline::new()),
+            timeline: options
+                .time_column
+                .as_ref()
+                .map(|_| Timeline::new(options.columns.len())),
             scratch: String::new(),
+            record: Vec::new(),
+            column_slots: Vec::new(),
         }
     }
 
-    pub fn push(&mut self, bytes: &[u8], out: &mut Vec<f64>, report: &mut ReadReport) -> Result<(), ReadError> {
+    pub fn push(
+        &mut self,
+        bytes: &[u8],
+        out: &mut Vec<f64>,
+        report: &mut ReadReport,
+    ) -> Result<(), ReadError> {
         let mut rest = bytes;
         while let Some(nl) = rest.iter().position(|&b| b == b'\n') {
             let (head, tail) = rest.split_at(nl);
@@ -134,7 +158,12 @@ impl TextDecoder {
         Ok(())
     }
 
-    fn line(&mut self, raw: &[u8], out: &mut Vec<f64>, report: &mut ReadReport) -> Result<(), ReadError> {
+    fn line(
+        &mut self,
+        raw: &[u8],
+        out: &mut Vec<f64>,
+        report: &mut ReadReport,
+    ) -> Result<(), ReadError> {
         self.line += 1;
         let mut line = raw.strip_suffix(b"\r").unwrap_or(raw);
         if self.line == 1 {
@@ -151,7 +180,8 @@ impl TextDecoder {
         // comment lines are judged on the trimmed text.
         let trimmed = line.trim_ascii();
         let separators_only = matches!(self.layout, Some(Layout { delimiter: Delimiter::Byte(d), .. }) if line.contains(&d));
-        if (trimmed.is_empty() && !separators_only) || (!trimmed.is_empty() && is_comment(trimmed)) {
+        if (trimmed.is_empty() && !separators_only) || (!trimmed.is_empty() && is_comment(trimmed))
+        {
             return Ok(());
         }
         let layout = match self.layout {
@@ -162,53 +192,84 @@ impl TextDecoder {
             },
         };
         let decimal_comma = layout.delimiter == Delimiter::Byte(b';');
-        let (mut value_field, mut time_field) = (None, None);
+        let mut time_field = None;
+        let mut value_fields: [Option<&[u8]>; MAX_COLUMNS] = [None; MAX_COLUMNS];
         let fields = layout.delimiter.for_each(line, |i, field| {
-            if i == layout.column {
-                value_field = Some(field);
+            if let Some(slot) = self.column_slots.get(i).copied().flatten() {
+                value_fields[slot] = Some(field);
             }
             if Some(i) == layout.time_column {
                 time_field = Some(field);
             }
         });
-        let value = if fields != layout.fields {
+        self.record.clear();
+        if fields != layout.fields {
             report.unreadable += 1;
-            warn(report, format!("line {}: {fields} field(s) where {} were expected; taken as missing", self.line, layout.fields));
-            f64::NAN
+            warn(
+                report,
+                format!(
+                    "line {}: {fields} field(s) where {} were expected; taken as missing",
+                    self.line, layout.fields
+                ),
+            );
+            self.record.resize(self.columns.len(), f64::NAN);
         } else {
-            let field = value_field.expect("the column exists when the field count matches");
-            match parse_field(field, decimal_comma, &mut self.scratch) {
-                Some(v) => v * self.scale,
-                None => {
-                    report.unreadable += 1;
-                    warn(report, format!("line {}: unreadable value \"{}\" taken as missing", self.line, shown(field)));
-                    f64::NAN
-                }
+            for field in value_fields.iter().take(self.columns.len()) {
+                let field =
+                    field.expect("every selected column exists when the field count matches");
+                let value = match parse_field(field, decimal_comma, &mut self.scratch) {
+                    Some(v) => v * self.scale,
+                    None => {
+                        report.unreadable += 1;
+                        warn(
+                            report,
+                            format!(
+                                "line {}: unreadable value \"{}\" taken as missing",
+                                self.line,
+                                shown(field)
+                            ),
+                        );
+                        f64::NAN
+                    }
+                };
+                self.record.push(value);
             }
-        };
+        }
         match &mut self.timeline {
             Some(timeline) => {
-                let time = time_field.and_then(|f| parse_field(f, decimal_comma, &mut self.scratch));
-                timeline.push(time, value, self.line, out, report);
+                let time =
+                    time_field.and_then(|f| parse_field(f, decimal_comma, &mut self.scratch));
+                timeline.push(time, &self.record, self.line, out, report);
             }
-            None => out.push(value),
+            None => out.extend_from_slice(&self.record),
         }
         Ok(())
     }
 
     /// The first content line fixes the delimiter and the field count, and names the columns if it is not
     /// numeric. Returns the layout, or `None` when the line was a header.
-    fn first_content_line(&mut self, line: &[u8], report: &mut ReadReport) -> Result<Option<Layout>, ReadError> {
+    fn first_content_line(
+        &mut self,
+        line: &[u8],
+        report: &mut ReadReport,
+    ) -> Result<Option<Layout>, ReadError> {
         let delimiter = Delimiter::detect(line);
         let decimal_comma = delimiter == Delimiter::Byte(b';');
         let mut fields: Vec<&[u8]> = Vec::new();
         delimiter.for_each(line, |_, f| fields.push(f));
         let mut scratch = String::new();
         // A header names every column: no field of it is a number.
-        let is_header = fields.iter().all(|f| parse_field(f, decimal_comma, &mut scratch).is_none())
-            && fields.iter().any(|f| f.iter().any(|b| b.is_ascii_alphabetic()));
+        let is_header = fields
+            .iter()
+            .all(|f| parse_field(f, decimal_comma, &mut scratch).is_none())
+            && fields
+                .iter()
+                .any(|f| f.iter().any(|b| b.is_ascii_alphabetic()));
         let names: Option<Vec<String>> = is_header.then(|| {
-            fields.iter().map(|f| String::from_utf8_lossy(f).trim_matches('"').to_string()).collect()
+            fields
+                .iter()
+                .map(|f| String::from_utf8_lossy(f).trim_matches('"').to_string())
+                .collect()
         });
         let line_no = self.line;
         let resolve = |selector: &ColumnSelector, option: &str| -> Result<usize, ReadError> {
@@ -226,9 +287,29 @@ impl TextDecoder {
                 },
             }
         };
-        let column = resolve(&self.column, "column")?;
-        let time_column = self.time_column.as_ref().map(|c| resolve(c, "timeColumn")).transpose()?;
-        let layout = Layout { delimiter, fields: fields.len(), column, time_column };
+        let columns = self
+            .columns
+            .iter()
+            .map(|c| resolve(c, "column"))
+            .collect::<Result<Vec<_>, _>>()?;
+        let time_column = self
+            .time_column
+            .as_ref()
+            .map(|c| resolve(c, "timeColumn"))
+            .transpose()?;
+        // Field index → position in the record.
+        self.column_slots = vec![None; fields.len()];
+        for (slot, &field) in columns.iter().enumerate() {
+            if self.column_slots[field].is_some() {
+                return Err(ReadError(format!("column {field} is chosen twice")));
+            }
+            self.column_slots[field] = Some(slot);
+        }
+        let layout = Layout {
+            delimiter,
+            fields: fields.len(),
+            time_column,
+        };
         self.layout = Some(layout);
         report.columns = names;
         Ok(if is_header { None } else { Some(layout) })

@@ -9,8 +9,11 @@ const CALIBRATION_INTERVALS: usize = 256;
 const MAX_DROPOUT_SAMPLES: f64 = 5e7;
 
 pub(super) struct Timeline {
-    /// Samples held until τ0 is known: (time, value, line).
-    pending: Vec<(Option<f64>, f64, u64)>,
+    /// Values per record (the selected columns).
+    width: usize,
+    /// Records held until τ0 is known: (time, first value's index in `held`, line).
+    pending: Vec<(Option<f64>, usize, u64)>,
+    held: Vec<f64>,
     tau0: Option<f64>,
     last: Option<f64>,
     /// Interval statistics of regular steps (≤ 1.5 τ0), for the jitter.
@@ -20,35 +23,62 @@ pub(super) struct Timeline {
 }
 
 impl Timeline {
-    pub fn new() -> Self {
-        Self { pending: Vec::new(), tau0: None, last: None, intervals: 0, interval_sum: 0.0, interval_sq: 0.0 }
+    pub fn new(width: usize) -> Self {
+        Self {
+            width,
+            pending: Vec::new(),
+            held: Vec::new(),
+            tau0: None,
+            last: None,
+            intervals: 0,
+            interval_sum: 0.0,
+            interval_sq: 0.0,
+        }
     }
 
-    /// A sample stamped `time` (None when the time field is unreadable: then it is taken as the next tick).
-    pub fn push(&mut self, time: Option<f64>, value: f64, line: u64, out: &mut Vec<f64>, report: &mut ReadReport) {
+    /// A record stamped `time` (None when the time field is unreadable: then it is taken as the next tick).
+    pub fn push(
+        &mut self,
+        time: Option<f64>,
+        record: &[f64],
+        line: u64,
+        out: &mut Vec<f64>,
+        report: &mut ReadReport,
+    ) {
         let Some(tau0) = self.tau0 else {
-            self.pending.push((time, value, line));
+            self.pending.push((time, self.held.len(), line));
+            self.held.extend_from_slice(record);
             if self.pending.len() > CALIBRATION_INTERVALS {
                 self.calibrate(out, report);
             }
             return;
         };
         let Some(time) = time else {
-            warn(report, format!("line {line}: unreadable timestamp; the sample is taken as the next tick"));
+            warn(
+                report,
+                format!("line {line}: unreadable timestamp; the sample is taken as the next tick"),
+            );
             self.last = self.last.map(|t| t + tau0);
-            out.push(value);
+            out.extend_from_slice(record);
             return;
         };
         let Some(last) = self.last else {
             self.last = Some(time);
-            out.push(value);
+            out.extend_from_slice(record);
             return;
         };
         let dt = time - last;
         if dt <= 0.0 {
             report.time_errors += 1;
-            let what = if dt == 0.0 { "repeats the previous timestamp" } else { "goes back in time" };
-            warn(report, format!("line {line}: timestamp {time} {what} ({last}); the sample is dropped"));
+            let what = if dt == 0.0 {
+                "repeats the previous timestamp"
+            } else {
+                "goes back in time"
+            };
+            warn(
+                report,
+                format!("line {line}: timestamp {time} {what} ({last}); the sample is dropped"),
+            );
             return;
         }
         let ticks = (dt / tau0).round();
@@ -57,7 +87,7 @@ impl Timeline {
             report.dropouts += 1;
             report.inserted += missing;
             warn(report, format!("line {line}: dropout of {missing} sample(s) between t = {last} and t = {time}; filled with NaN"));
-            out.extend(std::iter::repeat_n(f64::NAN, missing as usize));
+            out.extend(std::iter::repeat_n(f64::NAN, missing as usize * self.width));
         } else if dt > 1.5 * tau0 {
             report.time_errors += 1;
             warn(report, format!("line {line}: a jump of {dt} s is not a plausible dropout; time re-synchronised there"));
@@ -67,7 +97,7 @@ impl Timeline {
             self.interval_sq += dt * dt;
         }
         self.last = Some(time);
-        out.push(value);
+        out.extend_from_slice(record);
     }
 
     pub fn finish(&mut self, out: &mut Vec<f64>, report: &mut ReadReport) {
@@ -85,20 +115,31 @@ impl Timeline {
     /// τ0 = median of the increasing intervals seen so far; then the held samples go through the clock.
     fn calibrate(&mut self, out: &mut Vec<f64>, report: &mut ReadReport) {
         let times: Vec<f64> = self.pending.iter().filter_map(|p| p.0).collect();
-        let mut intervals: Vec<f64> = times.windows(2).map(|p| p[1] - p[0]).filter(|dt| *dt > 0.0).collect();
+        let mut intervals: Vec<f64> = times
+            .windows(2)
+            .map(|p| p[1] - p[0])
+            .filter(|dt| *dt > 0.0)
+            .collect();
         if intervals.is_empty() {
             if self.pending.len() > 1 {
-                warn(report, "the time column never increases: no sampling interval could be inferred".to_string());
+                warn(
+                    report,
+                    "the time column never increases: no sampling interval could be inferred"
+                        .to_string(),
+                );
             }
-            out.extend(self.pending.drain(..).map(|p| p.1));
+            self.pending.clear();
+            out.append(&mut self.held);
             self.tau0 = None;
             return;
         }
         intervals.sort_by(f64::total_cmp);
-        self.tau0 = Some(intervals[intervals.len() / 2]);
+        // The lower median: dropouts only ever lengthen intervals.
+        self.tau0 = Some(intervals[(intervals.len() - 1) / 2]);
         report.tau0 = self.tau0;
-        for (time, value, line) in std::mem::take(&mut self.pending) {
-            self.push(time, value, line, out, report);
+        let held = std::mem::take(&mut self.held);
+        for (time, at, line) in std::mem::take(&mut self.pending) {
+            self.push(time, &held[at..at + self.width], line, out, report);
         }
     }
 }

@@ -16,7 +16,10 @@ pub struct AdevCurve<'a> {
 
 const CURVE: RGBColor = RGBColor(31, 119, 180);
 
-pub fn draw_adev<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, curve: &AdevCurve) -> PlotResult {
+pub fn draw_adev<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    curve: &AdevCurve,
+) -> PlotResult {
     area.fill(&WHITE).map_err(plot_error)?;
     let points: Vec<(f64, f64)> = curve
         .tau
@@ -25,9 +28,21 @@ pub fn draw_adev<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, curve: &Adev
         .filter(|(t, a)| t.is_finite() && a.is_finite() && **a > 0.0)
         .map(|(&t, &a)| (t, a))
         .collect();
-    let bounds = curve.adev.iter().chain(curve.adev_lo).chain(curve.adev_hi).copied();
-    let (Some((x0, x1)), Some((y0, y1))) = (log_range(points.iter().map(|p| p.0)), log_range(bounds)) else {
-        area.draw(&Text::new("Allan deviation: no data yet", (20, 20), ("sans-serif", 16))).map_err(plot_error)?;
+    let bounds = curve
+        .adev
+        .iter()
+        .chain(curve.adev_lo)
+        .chain(curve.adev_hi)
+        .copied();
+    let (Some((x0, x1)), Some((y0, y1))) =
+        (log_range(points.iter().map(|p| p.0)), log_range(bounds))
+    else {
+        area.draw(&Text::new(
+            "Allan deviation: no data yet",
+            (20, 20),
+            ("sans-serif", 16),
+        ))
+        .map_err(plot_error)?;
         return Ok(());
     };
     let mut chart = ChartBuilder::on(area)
@@ -45,11 +60,28 @@ pub fn draw_adev<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, curve: &Adev
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .draw()
         .map_err(plot_error)?;
-    let bars = (0..curve.tau.len()).filter(|&i| curve.adev_lo[i].is_finite() && curve.adev_hi[i].is_finite() && curve.adev_lo[i] > 0.0);
+    let bars = (0..curve.tau.len()).filter(|&i| {
+        curve.adev_lo[i].is_finite() && curve.adev_hi[i].is_finite() && curve.adev_lo[i] > 0.0
+    });
     chart
-        .draw_series(bars.map(|i| PathElement::new(vec![(curve.tau[i], curve.adev_lo[i]), (curve.tau[i], curve.adev_hi[i])], CURVE.mix(0.6))))
+        .draw_series(bars.map(|i| {
+            PathElement::new(
+                vec![
+                    (curve.tau[i], curve.adev_lo[i]),
+                    (curve.tau[i], curve.adev_hi[i]),
+                ],
+                CURVE.mix(0.6),
+            )
+        }))
         .map_err(plot_error)?;
-    chart.draw_series(LineSeries::new(points.iter().copied(), CURVE.stroke_width(2))).map_err(plot_error)?;
-    chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, CURVE.filled()))).map_err(plot_error)?;
+    chart
+        .draw_series(LineSeries::new(
+            points.iter().copied(),
+            CURVE.stroke_width(2),
+        ))
+        .map_err(plot_error)?;
+    chart
+        .draw_series(points.iter().map(|&p| Circle::new(p, 3, CURVE.filled())))
+        .map_err(plot_error)?;
     area.present().map_err(plot_error)
 }

@@ -18,23 +18,56 @@ pub struct Heatmap<'a> {
 const MAX_COLUMNS: usize = 1200;
 const MISSING: RGBColor = RGBColor(220, 220, 220);
 
-pub fn draw_heatmap<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &Heatmap) -> PlotResult {
+pub fn draw_heatmap<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    map: &Heatmap,
+) -> PlotResult {
     area.fill(&WHITE).map_err(plot_error)?;
     let (windows, taus) = (map.t_centre.len(), map.tau.len());
     if windows == 0 || taus == 0 || map.adev.len() != windows * taus {
-        area.draw(&Text::new("DAVAR surface: no windows yet", (20, 20), ("sans-serif", 16))).map_err(plot_error)?;
+        area.draw(&Text::new(
+            "DAVAR surface: no windows yet",
+            (20, 20),
+            ("sans-serif", 16),
+        ))
+        .map_err(plot_error)?;
         return Ok(());
     }
-    let logs: Vec<f64> = map.adev.iter().map(|a| if *a > 0.0 { a.log10() } else { f64::NAN }).collect();
-    let (lo, hi) = logs.iter().filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
-    let (lo, hi) = if lo > hi { (0.0, 1.0) } else if hi - lo < 1e-12 { (lo - 0.5, hi + 0.5) } else { (lo, hi) };
+    let logs: Vec<f64> = map
+        .adev
+        .iter()
+        .map(|a| if *a > 0.0 { a.log10() } else { f64::NAN })
+        .collect();
+    let (lo, hi) = logs
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    let (lo, hi) = if lo > hi {
+        (0.0, 1.0)
+    } else if hi - lo < 1e-12 {
+        (lo - 0.5, hi + 0.5)
+    } else {
+        (lo, hi)
+    };
 
     // Each cell spans half-way to its neighbours (geometric for τ).
-    let half_step = if windows > 1 { (map.t_centre[windows - 1] - map.t_centre[0]) / (windows - 1) as f64 / 2.0 } else { 0.5 };
+    let half_step = if windows > 1 {
+        (map.t_centre[windows - 1] - map.t_centre[0]) / (windows - 1) as f64 / 2.0
+    } else {
+        0.5
+    };
     let tau_edges = edges_log(map.tau);
-    let (t0, t1) = (map.t_centre[0] - half_step, map.t_centre[windows - 1] + half_step);
+    let (t0, t1) = (
+        map.t_centre[0] - half_step,
+        map.t_centre[windows - 1] + half_step,
+    );
     let mut chart = ChartBuilder::on(area)
-        .caption(format!("DAVAR: log10 ADEV from {lo:.2} (dark) to {hi:.2} (yellow)"), ("sans-serif", 16))
+        .caption(
+            format!("DAVAR: log10 ADEV from {lo:.2} (dark) to {hi:.2} (yellow)"),
+            ("sans-serif", 16),
+        )
         .margin(10)
         .x_label_area_size(36)
         .y_label_area_size(64)
@@ -51,14 +84,23 @@ pub fn draw_heatmap<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &Hea
 
     let stride = windows.div_ceil(MAX_COLUMNS);
     let columns = (0..windows).step_by(stride);
-    let cells = columns.flat_map(|w| (0..taus).map(move |j| (w, j))).map(|(w, j)| {
-        let value = logs[w * taus + j];
-        let colour = if value.is_finite() { ViridisRGB.get_color_normalized(value, lo, hi) } else { MISSING };
-        let last = (w + stride).min(windows) - 1;
-        let x0 = map.t_centre[w] - half_step;
-        let x1 = map.t_centre[last] + half_step;
-        Rectangle::new([(x0, tau_edges[j]), (x1, tau_edges[j + 1])], colour.filled())
-    });
+    let cells = columns
+        .flat_map(|w| (0..taus).map(move |j| (w, j)))
+        .map(|(w, j)| {
+            let value = logs[w * taus + j];
+            let colour = if value.is_finite() {
+                ViridisRGB.get_color_normalized(value, lo, hi)
+            } else {
+                MISSING
+            };
+            let last = (w + stride).min(windows) - 1;
+            let x0 = map.t_centre[w] - half_step;
+            let x1 = map.t_centre[last] + half_step;
+            Rectangle::new(
+                [(x0, tau_edges[j]), (x1, tau_edges[j + 1])],
+                colour.filled(),
+            )
+        });
     chart.draw_series(cells).map_err(plot_error)?;
     area.present().map_err(plot_error)
 }
@@ -68,8 +110,16 @@ fn edges_log(tau: &[f64]) -> Vec<f64> {
     let n = tau.len();
     let ratio = |a: f64, b: f64| (a * b).sqrt();
     let mut edges = Vec::with_capacity(n + 1);
-    edges.push(if n > 1 { tau[0] * tau[0] / ratio(tau[0], tau[1]) } else { tau[0] / 1.5 });
+    edges.push(if n > 1 {
+        tau[0] * tau[0] / ratio(tau[0], tau[1])
+    } else {
+        tau[0] / 1.5
+    });
     edges.extend(tau.windows(2).map(|p| ratio(p[0], p[1])));
-    edges.push(if n > 1 { tau[n - 1] * tau[n - 1] / ratio(tau[n - 2], tau[n - 1]) } else { tau[0] * 1.5 });
+    edges.push(if n > 1 {
+        tau[n - 1] * tau[n - 1] / ratio(tau[n - 2], tau[n - 1])
+    } else {
+        tau[0] * 1.5
+    });
     edges
 }

@@ -11,13 +11,27 @@ pub fn draw_slices<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &Heat
     area.fill(&WHITE).map_err(plot_error)?;
     let (windows, taus) = (map.t_centre.len(), map.tau.len());
     let range = log_range(map.adev.iter().copied());
-    let (Some((y0, y1)), true) = (range, windows > 0 && taus > 0 && map.adev.len() == windows * taus) else {
-        area.draw(&Text::new("ADEV over time: no windows yet", (20, 20), ("sans-serif", 16))).map_err(plot_error)?;
+    let (Some((y0, y1)), true) = (
+        range,
+        windows > 0 && taus > 0 && map.adev.len() == windows * taus,
+    ) else {
+        area.draw(&Text::new(
+            "ADEV over time: no windows yet",
+            (20, 20),
+            ("sans-serif", 16),
+        ))
+        .map_err(plot_error)?;
         return Ok(());
     };
-    let (t0, t1) = (map.t_centre[0], map.t_centre[windows - 1].max(map.t_centre[0] + 1e-9));
+    let (t0, t1) = (
+        map.t_centre[0],
+        map.t_centre[windows - 1].max(map.t_centre[0] + 1e-9),
+    );
     let mut chart = ChartBuilder::on(area)
-        .caption("ADEV over time at each τ (dark: shortest τ)", ("sans-serif", 16))
+        .caption(
+            "ADEV over time at each τ (dark: shortest τ)",
+            ("sans-serif", 16),
+        )
         .margin(10)
         .x_label_area_size(36)
         .y_label_area_size(64)
@@ -47,7 +61,9 @@ pub fn draw_slices<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &Heat
         }
         runs.push(run);
         for r in runs.into_iter().filter(|r| !r.is_empty()) {
-            chart.draw_series(LineSeries::new(r, colour.stroke_width(1))).map_err(plot_error)?;
+            chart
+                .draw_series(LineSeries::new(r, colour.stroke_width(1)))
+                .map_err(plot_error)?;
         }
     }
     area.present().map_err(plot_error)

@@ -22,7 +22,10 @@ impl GapPolicy {
         match name {
             "omit" => Ok(Self::Omit),
             "zero" => Ok(Self::Zero),
-            other => Err(OptionError::new("gaps", format!("unknown policy \"{other}\"; expected \"omit\" or \"zero\""))),
+            other => Err(OptionError::new(
+                "gaps",
+                format!("unknown policy \"{other}\"; expected \"omit\" or \"zero\""),
+            )),
         }
     }
 }
@@ -39,9 +42,15 @@ impl Coverage {
 
     pub fn new(policy: GapPolicy, min_coverage: f64) -> Result<Self, OptionError> {
         if !(0.0..=1.0).contains(&min_coverage) {
-            return Err(OptionError::new("minCoverage", format!("must be between 0 and 1 (got {min_coverage})")));
+            return Err(OptionError::new(
+                "minCoverage",
+                format!("must be between 0 and 1 (got {min_coverage})"),
+            ));
         }
-        Ok(Self { policy, min_coverage })
+        Ok(Self {
+            policy,
+            min_coverage,
+        })
     }
 
     pub fn policy(&self) -> GapPolicy {
@@ -77,7 +86,13 @@ pub struct AllanOptions {
 
 impl AllanOptions {
     pub fn new(tau0: f64) -> Self {
-        Self { tau0, taus: TauGrid::Octave, gaps: GapPolicy::Omit, min_coverage: Coverage::DEFAULT_MIN_COVERAGE, ci: true }
+        Self {
+            tau0,
+            taus: TauGrid::Octave,
+            gaps: GapPolicy::Omit,
+            min_coverage: Coverage::DEFAULT_MIN_COVERAGE,
+            ci: true,
+        }
     }
 }
 
@@ -99,7 +114,10 @@ pub fn validate_tau0(tau0: f64) -> Result<f64, OptionError> {
     if tau0.is_finite() && tau0 > 0.0 {
         Ok(tau0)
     } else {
-        Err(OptionError::new("tau0", format!("must be a positive, finite sampling interval in seconds (got {tau0})")))
+        Err(OptionError::new(
+            "tau0",
+            format!("must be a positive, finite sampling interval in seconds (got {tau0})"),
+        ))
     }
 }
 
@@ -114,17 +132,30 @@ pub fn allan(rate: &[f64], opts: &AllanOptions) -> Result<AllanResult, OptionErr
     let coverage = Coverage::new(opts.gaps, opts.min_coverage)?;
     let m = opts.taus.resolve(max_m(rate.len()))?;
     let integrated = Integrated::new(rate, tau0);
-    let sums: Vec<TermSums> = m.iter().map(|&m| integrated.term_sums(m as usize)).collect();
+    let sums: Vec<TermSums> = m
+        .iter()
+        .map(|&m| integrated.term_sums(m as usize))
+        .collect();
     Ok(allan_from_sums(&m, tau0, &sums, coverage, opts.ci))
 }
 
 /// Assembles an [`AllanResult`] from per-m term sums (shared by [`allan`] and the streaming estimator).
-pub(crate) fn allan_from_sums(m: &[u32], tau0: f64, sums: &[TermSums], coverage: Coverage, ci: bool) -> AllanResult {
+pub(crate) fn allan_from_sums(
+    m: &[u32],
+    tau0: f64,
+    sums: &[TermSums],
+    coverage: Coverage,
+    ci: bool,
+) -> AllanResult {
     let mut out = AllanResult::default();
     for (&m, s) in m.iter().zip(sums) {
         let tau = m as f64 * tau0;
         let avar = coverage.avar(s.sum_sq, tau, s.valid, s.total);
-        let edf = if ci && avar.is_finite() { edf_white_rate(m, s.valid) } else { f64::NAN };
+        let edf = if ci && avar.is_finite() {
+            edf_white_rate(m, s.valid)
+        } else {
+            f64::NAN
+        };
         let (lo, hi) = adev_interval(avar, edf);
         out.m.push(m);
         out.tau.push(tau);

@@ -14,7 +14,8 @@ pub fn edf_white_rate(m: u32, valid_terms: u64) -> f64 {
     }
     let m = m as f64;
     let n = valid_terms as f64 + 2.0 * m;
-    let edf = (3.0 * (n - 1.0) / (2.0 * m) - 2.0 * (n - 2.0) / n) * 4.0 * m * m / (4.0 * m * m + 5.0);
+    let edf =
+        (3.0 * (n - 1.0) / (2.0 * m) - 2.0 * (n - 2.0) / n) * 4.0 * m * m / (4.0 * m * m + 5.0);
     // With very few terms the formula can dip below one degree of freedom, which a single term always has.
     edf.max(1.0)
 }
@@ -30,7 +31,10 @@ pub fn adev_interval(avar: f64, edf: f64) -> (f64, f64) {
     };
     let upper_tail = chi2.inverse_cdf((1.0 + CONFIDENCE) / 2.0);
     let lower_tail = chi2.inverse_cdf((1.0 - CONFIDENCE) / 2.0);
-    ((avar * edf / upper_tail).sqrt(), (avar * edf / lower_tail).sqrt())
+    (
+        (avar * edf / upper_tail).sqrt(),
+        (avar * edf / lower_tail).sqrt(),
+    )
 }
 
 #[cfg(test)]
@@ -43,7 +47,10 @@ mod tests {
         assert!(edf_white_rate(1, 1000) > edf_white_rate(10, 1000));
         // NIST SP 1065 example magnitude: N = 1001, m = 1 → about 2/3 of 3(N−1)/2 ≈ 1500 minus small terms.
         let e = edf_white_rate(1, 999);
-        assert!((e - (1500.0 - 2.0 * 999.0 / 1001.0) * 4.0 / 9.0).abs() < 1e-9, "{e}");
+        assert!(
+            (e - (1500.0 - 2.0 * 999.0 / 1001.0) * 4.0 / 9.0).abs() < 1e-9,
+            "{e}"
+        );
     }
 
     #[test]

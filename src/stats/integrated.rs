@@ -44,7 +44,11 @@ impl Integrated {
     pub fn term_sums(&self, m: usize) -> TermSums {
         let samples = self.theta.len() - 1;
         if 2 * m > samples {
-            return TermSums { sum_sq: 0.0, valid: 0, total: 0 };
+            return TermSums {
+                sum_sq: 0.0,
+                valid: 0,
+                total: 0,
+            };
         }
         let total = samples - 2 * m + 1;
         let (mut sum_sq, mut valid) = (CompensatedSum::default(), 0u64);
@@ -57,6 +61,10 @@ impl Integrated {
             sum_sq.add(d * d);
             valid += 1;
         }
-        TermSums { sum_sq: sum_sq.value(), valid, total: total as u64 }
+        TermSums {
+            sum_sq: sum_sq.value(),
+            valid,
+            total: total as u64,
+        }
     }
 }

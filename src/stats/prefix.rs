@@ -20,7 +20,12 @@ pub(crate) struct PrefixBuffer {
 
 impl PrefixBuffer {
     pub fn new() -> Self {
-        Self { sums: vec![0.0], missing: vec![0], base: 0, offset: None }
+        Self {
+            sums: vec![0.0],
+            missing: vec![0],
+            base: 0,
+            offset: None,
+        }
     }
 
     /// Samples pushed so far, i.e. the `c` of the newest entry.
@@ -63,12 +68,23 @@ impl PrefixBuffer {
 
     /// Adds `sign·(D_m[i]/τ0)²` for the valid terms `i` in `from..to` to `acc`; returns how many were valid.
     #[inline]
-    pub fn accumulate(&self, m: u64, from: u64, to: u64, sign: f64, acc: &mut CompensatedSum) -> u64 {
+    pub fn accumulate(
+        &self,
+        m: u64,
+        from: u64,
+        to: u64,
+        sign: f64,
+        acc: &mut CompensatedSum,
+    ) -> u64 {
         if from >= to {
             return 0;
         }
         debug_assert!(from >= self.base && to - 1 + 2 * m <= self.len());
-        let (lo, n, m) = ((from - self.base) as usize, (to - from) as usize, m as usize);
+        let (lo, n, m) = (
+            (from - self.base) as usize,
+            (to - from) as usize,
+            m as usize,
+        );
         let s0 = &self.sums[lo..lo + n];
         let s1 = &self.sums[lo + m..lo + m + n];
         let s2 = &self.sums[lo + 2 * m..lo + 2 * m + n];
@@ -98,7 +114,9 @@ mod tests {
 
     #[test]
     fn terms_match_the_definition_with_a_large_bias_and_discarding() {
-        let w: Vec<f64> = (0..10_000).map(|j| 1e4 + ((j * 7919) % 113) as f64 / 10.0).collect();
+        let w: Vec<f64> = (0..10_000)
+            .map(|j| 1e4 + ((j * 7919) % 113) as f64 / 10.0)
+            .collect();
         let mut p = PrefixBuffer::new();
         for (k, chunk) in w.chunks(37).enumerate() {
             p.push(chunk);
@@ -120,7 +138,11 @@ mod tests {
     #[test]
     fn a_missing_sample_invalidates_exactly_the_terms_that_use_it() {
         let mut p = PrefixBuffer::new();
-        p.push(&(0..12).map(|j| if j == 4 { f64::NAN } else { j as f64 }).collect::<Vec<_>>());
+        p.push(
+            &(0..12)
+                .map(|j| if j == 4 { f64::NAN } else { j as f64 })
+                .collect::<Vec<_>>(),
+        );
         // m = 2: term i uses w[i..i+3]; w[4] is used by i = 1..=4, so 4 of i = 0..=8 are invalid.
         let mut acc = CompensatedSum::default();
         assert_eq!(p.accumulate(2, 0, 9, 1.0, &mut acc), 5);

@@ -4,7 +4,9 @@
 //! `2·max_m + 1` integrated values (plus one slice) and one compensated sum per τ. The page uses it for the overall ADEV
 //! curve of a file that is never held in memory.
 
-use super::avar::{allan_from_sums, max_m, validate_tau0, AllanResult, Coverage, GapPolicy, TermSums};
+use super::avar::{
+    allan_from_sums, max_m, validate_tau0, AllanResult, Coverage, GapPolicy, TermSums,
+};
 use super::prefix::PrefixBuffer;
 use super::summation::CompensatedSum;
 use super::taus::TauGrid;
@@ -24,11 +26,20 @@ pub struct AllanStream {
 
 impl AllanStream {
     /// `largest_m` caps the grid, since the record's length is not known in advance.
-    pub fn new(tau0: f64, taus: &TauGrid, gaps: GapPolicy, min_coverage: f64, largest_m: u32) -> Result<Self, OptionError> {
+    pub fn new(
+        tau0: f64,
+        taus: &TauGrid,
+        gaps: GapPolicy,
+        min_coverage: f64,
+        largest_m: u32,
+    ) -> Result<Self, OptionError> {
         let tau0 = validate_tau0(tau0)?;
         let coverage = Coverage::new(gaps, min_coverage)?;
         if largest_m == 0 || largest_m > MAX_STREAM_M {
-            return Err(OptionError::new("maxM", format!("must be between 1 and {MAX_STREAM_M} (got {largest_m})")));
+            return Err(OptionError::new(
+                "maxM",
+                format!("must be between 1 and {MAX_STREAM_M} (got {largest_m})"),
+            ));
         }
         let m = taus.resolve(largest_m)?;
         Ok(Self {
@@ -60,13 +71,19 @@ impl AllanStream {
             // Sample c completes the term i = c − 2m of each m.
             for (mi, &m) in self.m.iter().enumerate() {
                 let span = 2 * m as u64;
-                let (first, end) = ((before + 1).saturating_sub(span), (newest + 1).saturating_sub(span));
-                self.valid[mi] += self.prefix.accumulate(m as u64, first, end, 1.0, &mut self.sums[mi]);
+                let (first, end) = (
+                    (before + 1).saturating_sub(span),
+                    (newest + 1).saturating_sub(span),
+                );
+                self.valid[mi] +=
+                    self.prefix
+                        .accumulate(m as u64, first, end, 1.0, &mut self.sums[mi]);
             }
             if newest % SLICE == 0 {
                 // Nothing is ever removed here, so the sums may be re-centred at any sample.
                 self.prefix.recentre();
-                self.prefix.discard_before((newest + 1).saturating_sub(reach));
+                self.prefix
+                    .discard_before((newest + 1).saturating_sub(reach));
             }
         }
     }
@@ -83,7 +100,14 @@ impl AllanStream {
             .take_while(|&(_, &m)| m <= allowed)
             .map(|(mi, &m)| {
                 let total = samples - 2 * m as u64 + 1;
-                (m, TermSums { sum_sq: self.sums[mi].value() * tau0_sq, valid: self.valid[mi], total })
+                (
+                    m,
+                    TermSums {
+                        sum_sq: self.sums[mi].value() * tau0_sq,
+                        valid: self.valid[mi],
+                        total,
+                    },
+                )
             })
             .unzip();
         allan_from_sums(&m, self.tau0, &sums, self.coverage, ci)

@@ -32,11 +32,24 @@ impl TauGrid {
         let m: Vec<u32> = match self {
             Self::Octave => successive(1u64, |m| m * 2, max_m),
             // 1, 2, 4, 10, 20, 40, …: after a leading 1 or 2 comes ×2, after a 4 comes ×2.5.
-            Self::Decade => successive(1u64, |m| if leading_digit(m) == 4 { m * 5 / 2 } else { m * 2 }, max_m),
+            Self::Decade => successive(
+                1u64,
+                |m| {
+                    if leading_digit(m) == 4 {
+                        m * 5 / 2
+                    } else {
+                        m * 2
+                    }
+                },
+                max_m,
+            ),
             Self::All => (1..=max_m).collect(),
             Self::Explicit(list) => {
                 if let Some(&bad) = list.iter().find(|&&m| m == 0) {
-                    return Err(OptionError::new("taus", format!("m must be a positive integer (got {bad})")));
+                    return Err(OptionError::new(
+                        "taus",
+                        format!("m must be a positive integer (got {bad})"),
+                    ));
                 }
                 let mut m: Vec<u32> = list.iter().copied().filter(|&m| m <= max_m).collect();
                 m.sort_unstable();
@@ -81,15 +94,30 @@ mod tests {
 
     #[test]
     fn octave_and_decade_grids() {
-        assert_eq!(TauGrid::Octave.resolve(100).unwrap(), vec![1, 2, 4, 8, 16, 32, 64]);
-        assert_eq!(TauGrid::Decade.resolve(450).unwrap(), vec![1, 2, 4, 10, 20, 40, 100, 200, 400]);
+        assert_eq!(
+            TauGrid::Octave.resolve(100).unwrap(),
+            vec![1, 2, 4, 8, 16, 32, 64]
+        );
+        assert_eq!(
+            TauGrid::Decade.resolve(450).unwrap(),
+            vec![1, 2, 4, 10, 20, 40, 100, 200, 400]
+        );
         assert_eq!(TauGrid::All.resolve(3).unwrap(), vec![1, 2, 3]);
     }
 
     #[test]
     fn explicit_lists_are_clipped_sorted_and_deduplicated() {
-        assert_eq!(TauGrid::Explicit(vec![50, 3, 3, 1, 9999]).resolve(100).unwrap(), vec![1, 3, 50]);
-        assert!(TauGrid::Explicit(vec![0, 1]).resolve(10).unwrap_err().reason.contains("positive"));
+        assert_eq!(
+            TauGrid::Explicit(vec![50, 3, 3, 1, 9999])
+                .resolve(100)
+                .unwrap(),
+            vec![1, 3, 50]
+        );
+        assert!(TauGrid::Explicit(vec![0, 1])
+            .resolve(10)
+            .unwrap_err()
+            .reason
+            .contains("positive"));
         assert!(TauGrid::Explicit(vec![500]).resolve(10).is_err());
     }
 
@@ -97,6 +125,10 @@ mod tests {
     fn unknown_names_and_empty_ranges_are_errors() {
         let e = TauGrid::from_name("weekly").unwrap_err();
         assert_eq!(e.option, "taus");
-        assert!(TauGrid::Octave.resolve(0).unwrap_err().reason.contains("too short"));
+        assert!(TauGrid::Octave
+            .resolve(0)
+            .unwrap_err()
+            .reason
+            .contains("too short"));
     }
 }

@@ -20,7 +20,8 @@ fn error(message: impl std::fmt::Display) -> JsError {
 fn object(entries: Vec<(&str, JsValue)>) -> JsValue {
     let obj = Object::new();
     for (key, value) in entries {
-        Reflect::set(&obj, &JsValue::from_str(key), &value).expect("setting a key on a fresh object");
+        Reflect::set(&obj, &JsValue::from_str(key), &value)
+            .expect("setting a key on a fresh object");
     }
     obj.into()
 }
@@ -60,7 +61,9 @@ fn davar_windows(w: &DavarWindows) -> JsValue {
 #[wasm_bindgen]
 pub fn allan(rate: &[f64], opts: JsValue) -> Result<JsValue, JsError> {
     let opts = options::allan_options(opts).map_err(error)?;
-    stats::allan(rate, &opts).map(|r| allan_result(&r)).map_err(error)
+    stats::allan(rate, &opts)
+        .map(|r| allan_result(&r))
+        .map_err(error)
 }
 
 /// Streaming dynamic Allan variance.
@@ -74,7 +77,9 @@ impl DavarJs {
     #[wasm_bindgen(constructor)]
     pub fn new(opts: JsValue) -> Result<DavarJs, JsError> {
         let cfg = options::davar_config(opts).map_err(error)?;
-        Ok(Self { inner: stats::Davar::new(&cfg).map_err(error)? })
+        Ok(Self {
+            inner: stats::Davar::new(&cfg).map_err(error)?,
+        })
     }
 
     #[wasm_bindgen(getter)]
@@ -112,7 +117,8 @@ impl AllanStreamJs {
     #[wasm_bindgen(constructor)]
     pub fn new(opts: JsValue) -> Result<AllanStreamJs, JsError> {
         let o = options::allan_stream_options(opts).map_err(error)?;
-        let inner = stats::AllanStream::new(o.tau0, &o.taus, o.gaps, o.min_coverage, o.max_m).map_err(error)?;
+        let inner = stats::AllanStream::new(o.tau0, &o.taus, o.gaps, o.min_coverage, o.max_m)
+            .map_err(error)?;
         Ok(Self { inner })
     }
 
@@ -138,7 +144,9 @@ impl ReaderJs {
     #[wasm_bindgen(constructor)]
     pub fn new(opts: JsValue) -> Result<ReaderJs, JsError> {
         let o = options::reader_options(opts).map_err(error)?;
-        Ok(Self { inner: ingest::Reader::new(o).map_err(error)? })
+        Ok(Self {
+            inner: ingest::Reader::new(o).map_err(error)?,
+        })
     }
 
     pub fn push(&mut self, bytes: &[u8]) -> Result<Vec<f64>, JsError> {
@@ -168,7 +176,14 @@ impl ReaderJs {
             }
         }
         if let Some(columns) = &r.columns {
-            entries.push(("columns", columns.iter().map(|c| JsValue::from_str(c)).collect::<js_sys::Array>().into()));
+            entries.push((
+                "columns",
+                columns
+                    .iter()
+                    .map(|c| JsValue::from_str(c))
+                    .collect::<js_sys::Array>()
+                    .into(),
+            ));
         }
         object(entries)
     }
@@ -177,8 +192,13 @@ impl ReaderJs {
 type CanvasArea = plotters::drawing::DrawingArea<CanvasBackend, plotters::coord::Shift>;
 
 /// Runs one of the plot module's drawings on a canvas.
-fn on_canvas(canvas: HtmlCanvasElement, what: &str, draw: impl FnOnce(&CanvasArea) -> plot::PlotResult) -> Result<(), JsError> {
-    let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| error(format!("{what}: no 2-D context on the canvas")))?;
+fn on_canvas(
+    canvas: HtmlCanvasElement,
+    what: &str,
+    draw: impl FnOnce(&CanvasArea) -> plot::PlotResult,
+) -> Result<(), JsError> {
+    let backend = CanvasBackend::with_canvas_object(canvas)
+        .ok_or_else(|| error(format!("{what}: no 2-D context on the canvas")))?;
     draw(&backend.into_drawing_area()).map_err(|e| error(format!("{what}: {e}")))
 }
 
@@ -186,29 +206,79 @@ fn check_grid(what: &str, t_centre: &[f64], tau: &[f64], adev: &[f64]) -> Result
     if adev.len() == t_centre.len() * tau.len() {
         Ok(())
     } else {
-        Err(error(format!("{what}: adev must hold tCentre.length × tau.length values")))
+        Err(error(format!(
+            "{what}: adev must hold tCentre.length × tau.length values"
+        )))
     }
 }
 
 /// Draws the overall ADEV with its confidence interval on a canvas.
 #[wasm_bindgen(js_name = drawAdev)]
-pub fn draw_adev(canvas: HtmlCanvasElement, tau: &[f64], adev: &[f64], adev_lo: &[f64], adev_hi: &[f64], y_label: &str) -> Result<(), JsError> {
+pub fn draw_adev(
+    canvas: HtmlCanvasElement,
+    tau: &[f64],
+    adev: &[f64],
+    adev_lo: &[f64],
+    adev_hi: &[f64],
+    y_label: &str,
+) -> Result<(), JsError> {
     if adev.len() != tau.len() || adev_lo.len() != tau.len() || adev_hi.len() != tau.len() {
-        return Err(error("drawAdev: tau, adev, adevLo and adevHi must have the same length"));
+        return Err(error(
+            "drawAdev: tau, adev, adevLo and adevHi must have the same length",
+        ));
     }
-    on_canvas(canvas, "drawAdev", |area| plot::draw_adev(area, &AdevCurve { tau, adev, adev_lo, adev_hi, y_label }))
+    on_canvas(canvas, "drawAdev", |area| {
+        plot::draw_adev(
+            area,
+            &AdevCurve {
+                tau,
+                adev,
+                adev_lo,
+                adev_hi,
+                y_label,
+            },
+        )
+    })
 }
 
 /// Draws the DAVAR heatmap (`adev` row-major `[window][tau]`) on a canvas.
 #[wasm_bindgen(js_name = drawHeatmap)]
-pub fn draw_heatmap(canvas: HtmlCanvasElement, t_centre: &[f64], tau: &[f64], adev: &[f64]) -> Result<(), JsError> {
+pub fn draw_heatmap(
+    canvas: HtmlCanvasElement,
+    t_centre: &[f64],
+    tau: &[f64],
+    adev: &[f64],
+) -> Result<(), JsError> {
     check_grid("drawHeatmap", t_centre, tau, adev)?;
-    on_canvas(canvas, "drawHeatmap", |area| plot::draw_heatmap(area, &Heatmap { t_centre, tau, adev }))
+    on_canvas(canvas, "drawHeatmap", |area| {
+        plot::draw_heatmap(
+            area,
+            &Heatmap {
+                t_centre,
+                tau,
+                adev,
+            },
+        )
+    })
 }
 
 /// Draws ADEV over time, one line per τ (`adev` row-major `[window][tau]`), on a canvas.
 #[wasm_bindgen(js_name = drawSlices)]
-pub fn draw_slices(canvas: HtmlCanvasElement, t_centre: &[f64], tau: &[f64], adev: &[f64]) -> Result<(), JsError> {
+pub fn draw_slices(
+    canvas: HtmlCanvasElement,
+    t_centre: &[f64],
+    tau: &[f64],
+    adev: &[f64],
+) -> Result<(), JsError> {
     check_grid("drawSlices", t_centre, tau, adev)?;
-    on_canvas(canvas, "drawSlices", |area| plot::draw_slices(area, &Heatmap { t_centre, tau, adev }))
+    on_canvas(canvas, "drawSlices", |area| {
+        plot::draw_slices(
+            area,
+            &Heatmap {
+                t_centre,
+                tau,
+                adev,
+            },
+        )
+    })
 }

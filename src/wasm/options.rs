@@ -10,8 +10,16 @@ use crate::stats::{Algorithm, AllanOptions, DavarConfig, GapPolicy, TauGrid};
 use crate::OptionError;
 
 /// Reads a plain JS object into `T`; a wrong type or an unknown key is reported with the option's name.
-fn parse<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str, known: &[&str]) -> Result<T, String> {
-    let value = if value.is_undefined() || value.is_null() { js_sys::Object::new().into() } else { value };
+fn parse<T: for<'de> Deserialize<'de>>(
+    value: JsValue,
+    what: &str,
+    known: &[&str],
+) -> Result<T, String> {
+    let value = if value.is_undefined() || value.is_null() {
+        js_sys::Object::new().into()
+    } else {
+        value
+    };
     if !value.is_object() || js_sys::Array::is_array(&value) {
         return Err(format!("{what} must be a plain object of options"));
     }
@@ -20,7 +28,10 @@ fn parse<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str, known: &[&str
     for key in js_sys::Object::keys(object).iter() {
         let key = key.as_string().unwrap_or_default();
         if !known.contains(&key.as_str()) {
-            return Err(format!("option `{key}`: unknown option; {what} are {}", known.join(", ")));
+            return Err(format!(
+                "option `{key}`: unknown option; {what} are {}",
+                known.join(", ")
+            ));
         }
     }
     serde_path_to_error::deserialize(serde_wasm_bindgen::Deserializer::from(value)).map_err(|e| {
@@ -49,7 +60,9 @@ impl<'de> Deserialize<'de> for Taus {
                 f.write_str("\"octave\", \"decade\", \"all\" or an array of positive integers m")
             }
             fn visit_str<E: de::Error>(self, v: &str) -> Result<Taus, E> {
-                TauGrid::from_name(v).map(Taus).map_err(|e| E::custom(e.reason))
+                TauGrid::from_name(v)
+                    .map(Taus)
+                    .map_err(|e| E::custom(e.reason))
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Taus, A::Error> {
                 let mut m = Vec::new();
@@ -63,40 +76,82 @@ impl<'de> Deserialize<'de> for Taus {
     }
 }
 
-/// `column` / `timeColumn`: a 0-based index or a header name.
+/// `column` / `timeColumn`: a 0-based index or a header name (`column` also takes a list of them).
 struct Column(ColumnSelector);
+
+struct Columns(Vec<ColumnSelector>);
+
+impl<'de> Deserialize<'de> for Columns {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct ColumnsVisitor;
+        impl<'de> Visitor<'de> for ColumnsVisitor {
+            type Value = Columns;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a column index (0-based integer), a header name, or a list of them")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Columns, A::Error> {
+                let mut out = Vec::new();
+                while let Some(c) = seq.next_element::<Column>()? {
+                    out.push(c.0);
+                }
+                Ok(Columns(out))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Columns, E> {
+                ColumnVisitor.visit_str(v).map(|c| Columns(vec![c.0]))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Columns, E> {
+                ColumnVisitor.visit_u64(v).map(|c| Columns(vec![c.0]))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Columns, E> {
+                ColumnVisitor.visit_i64(v).map(|c| Columns(vec![c.0]))
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Columns, E> {
+                ColumnVisitor.visit_f64(v).map(|c| Columns(vec![c.0]))
+            }
+        }
+        d.deserialize_any(ColumnsVisitor)
+    }
+}
+
+struct ColumnVisitor;
 
 impl<'de> Deserialize<'de> for Column {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct ColumnVisitor;
-        impl<'de> Visitor<'de> for ColumnVisitor {
-            type Value = Column;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a column index (0-based integer) or a header name")
-            }
-            fn visit_str<E: de::Error>(self, v: &str) -> Result<Column, E> {
-                Ok(Column(ColumnSelector::Name(v.to_string())))
-            }
-            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Column, E> {
-                Ok(Column(ColumnSelector::Index(v as usize)))
-            }
-            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Column, E> {
-                usize::try_from(v).map(|v| Column(ColumnSelector::Index(v))).map_err(|_| E::custom(format!("must not be negative (got {v})")))
-            }
-            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Column, E> {
-                if v >= 0.0 && v.fract() == 0.0 && v < 1e9 {
-                    Ok(Column(ColumnSelector::Index(v as usize)))
-                } else {
-                    Err(E::custom(format!("must be a non-negative integer or a header name (got {v})")))
-                }
-            }
-        }
         d.deserialize_any(ColumnVisitor)
     }
 }
 
+impl<'de> Visitor<'de> for ColumnVisitor {
+    type Value = Column;
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a column index (0-based integer) or a header name")
+    }
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Column, E> {
+        Ok(Column(ColumnSelector::Name(v.to_string())))
+    }
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Column, E> {
+        Ok(Column(ColumnSelector::Index(v as usize)))
+    }
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Column, E> {
+        usize::try_from(v)
+            .map(|v| Column(ColumnSelector::Index(v)))
+            .map_err(|_| E::custom(format!("must not be negative (got {v})")))
+    }
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Column, E> {
+        if v >= 0.0 && v.fract() == 0.0 && v < 1e9 {
+            Ok(Column(ColumnSelector::Index(v as usize)))
+        } else {
+            Err(E::custom(format!(
+                "must be a non-negative integer or a header name (got {v})"
+            )))
+        }
+    }
+}
+
 fn gaps(name: Option<String>) -> Result<GapPolicy, String> {
-    name.map_or(Ok(GapPolicy::Omit), |n| GapPolicy::from_name(&n).map_err(option_error))
+    name.map_or(Ok(GapPolicy::Omit), |n| {
+        GapPolicy::from_name(&n).map_err(option_error)
+    })
 }
 
 #[derive(Deserialize)]
@@ -110,7 +165,11 @@ struct AllanJs {
 }
 
 pub fn allan_options(value: JsValue) -> Result<AllanOptions, String> {
-    let o: AllanJs = parse(value, "allan options", &["tau0", "taus", "gaps", "minCoverage", "ci"])?;
+    let o: AllanJs = parse(
+        value,
+        "allan options",
+        &["tau0", "taus", "gaps", "minCoverage", "ci"],
+    )?;
     Ok(AllanOptions {
         tau0: o.tau0,
         taus: o.taus.map_or(TauGrid::Octave, |t| t.0),
@@ -133,10 +192,25 @@ struct DavarJs {
 }
 
 pub fn davar_config(value: JsValue) -> Result<DavarConfig, String> {
-    let o: DavarJs = parse(value, "Davar options", &["tau0", "window", "step", "taus", "algorithm", "gaps", "minCoverage"])?;
+    let o: DavarJs = parse(
+        value,
+        "Davar options",
+        &[
+            "tau0",
+            "window",
+            "step",
+            "taus",
+            "algorithm",
+            "gaps",
+            "minCoverage",
+        ],
+    )?;
     Ok(DavarConfig {
         taus: o.taus.map_or(TauGrid::Octave, |t| t.0),
-        algorithm: o.algorithm.map_or(Ok(Algorithm::Fast), |a| Algorithm::from_name(&a)).map_err(option_error)?,
+        algorithm: o
+            .algorithm
+            .map_or(Ok(Algorithm::Fast), |a| Algorithm::from_name(&a))
+            .map_err(option_error)?,
         gaps: gaps(o.gaps)?,
         min_coverage: o.min_coverage.unwrap_or(Coverage::DEFAULT_MIN_COVERAGE),
         ..DavarConfig::new(o.tau0, o.window, o.step)
@@ -162,7 +236,11 @@ pub struct AllanStreamOptions {
 }
 
 pub fn allan_stream_options(value: JsValue) -> Result<AllanStreamOptions, String> {
-    let o: AllanStreamJs = parse(value, "AllanStream options", &["tau0", "maxM", "taus", "gaps", "minCoverage"])?;
+    let o: AllanStreamJs = parse(
+        value,
+        "AllanStream options",
+        &["tau0", "maxM", "taus", "gaps", "minCoverage"],
+    )?;
     Ok(AllanStreamOptions {
         tau0: o.tau0,
         max_m: o.max_m,
@@ -176,7 +254,7 @@ pub fn allan_stream_options(value: JsValue) -> Result<AllanStreamOptions, String
 #[serde(rename_all = "camelCase")]
 struct ReaderJs {
     format: Option<String>,
-    column: Option<Column>,
+    column: Option<Columns>,
     time_column: Option<Column>,
     channels: Option<usize>,
     scale: Option<f64>,
@@ -184,11 +262,25 @@ struct ReaderJs {
 }
 
 pub fn reader_options(value: JsValue) -> Result<ReaderOptions, String> {
-    let o: ReaderJs = parse(value, "Reader options", &["format", "column", "timeColumn", "channels", "scale", "headerBytes"])?;
+    let o: ReaderJs = parse(
+        value,
+        "Reader options",
+        &[
+            "format",
+            "column",
+            "timeColumn",
+            "channels",
+            "scale",
+            "headerBytes",
+        ],
+    )?;
     let defaults = ReaderOptions::default();
     Ok(ReaderOptions {
-        format: o.format.map_or(Ok(Format::Auto), |f| Format::from_name(&f)).map_err(option_error)?,
-        column: o.column.map_or(defaults.column, |c| c.0),
+        format: o
+            .format
+            .map_or(Ok(Format::Auto), |f| Format::from_name(&f))
+            .map_err(option_error)?,
+        columns: o.column.map_or(defaults.columns, |c| c.0),
         time_column: o.time_column.map(|c| c.0),
         channels: o.channels.unwrap_or(defaults.channels),
         scale: o.scale.unwrap_or(defaults.scale),

@@ -19,7 +19,11 @@ pub(super) struct ClassicalDavar {
 
 impl ClassicalDavar {
     pub fn new(plan: &Plan) -> Self {
-        Self { buffer: VecDeque::with_capacity(plan.window), next_sample: 0, k: 0 }
+        Self {
+            buffer: VecDeque::with_capacity(plan.window),
+            next_sample: 0,
+            k: 0,
+        }
     }
 }
 

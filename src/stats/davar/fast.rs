@@ -39,7 +39,9 @@ pub(super) struct FastDavar {
 
 impl FastDavar {
     pub fn new(plan: &Plan) -> Self {
-        let reanchor_period = (REANCHOR_SAMPLES_PER_WINDOW * plan.window).div_ceil(plan.step).max(1);
+        let reanchor_period = (REANCHOR_SAMPLES_PER_WINDOW * plan.window)
+            .div_ceil(plan.step)
+            .max(1);
         Self {
             prefix: PrefixBuffer::new(),
             sums: vec![CompensatedSum::default(); plan.m.len()],
@@ -58,7 +60,9 @@ impl FastDavar {
             let span = 2 * m as u64;
             let first = (from + 1).saturating_sub(span).max(self.start);
             let end = (to + 1).saturating_sub(span);
-            self.valid[mi] += self.prefix.accumulate(m as u64, first, end, 1.0, &mut self.sums[mi]);
+            self.valid[mi] += self
+                .prefix
+                .accumulate(m as u64, first, end, 1.0, &mut self.sums[mi]);
         }
     }
 
@@ -66,7 +70,13 @@ impl FastDavar {
     fn reanchor(&mut self, plan: &Plan) {
         for (mi, &m) in plan.m.iter().enumerate() {
             let mut sum = CompensatedSum::default();
-            self.valid[mi] = self.prefix.accumulate(m as u64, self.start, self.start + plan.total_terms(m), 1.0, &mut sum);
+            self.valid[mi] = self.prefix.accumulate(
+                m as u64,
+                self.start,
+                self.start + plan.total_terms(m),
+                1.0,
+                &mut sum,
+            );
             self.sums[mi] = sum;
         }
     }
@@ -80,13 +90,26 @@ impl FastDavar {
             self.windows_until_reanchor = self.reanchor_period;
         }
         let tau0_sq = plan.tau0 * plan.tau0;
-        plan.emit(self.k, self.sums.iter().zip(&self.valid).map(|(s, &v)| (s.value() * tau0_sq, v)), out);
+        plan.emit(
+            self.k,
+            self.sums
+                .iter()
+                .zip(&self.valid)
+                .map(|(s, &v)| (s.value() * tau0_sq, v)),
+            out,
+        );
 
         let next_start = self.start + plan.step as u64;
         for (mi, &m) in plan.m.iter().enumerate() {
             let end = self.start + plan.total_terms(m);
             if next_start < end {
-                self.valid[mi] -= self.prefix.accumulate(m as u64, self.start, next_start, -1.0, &mut self.sums[mi]);
+                self.valid[mi] -= self.prefix.accumulate(
+                    m as u64,
+                    self.start,
+                    next_start,
+                    -1.0,
+                    &mut self.sums[mi],
+                );
             } else {
                 self.valid[mi] = 0;
             }
@@ -111,7 +134,10 @@ impl WindowEngine for FastDavar {
             // Samples enter the buffer only up to the next window's end, so that re-centring (at window ends)
             // sees the same buffer whatever the chunking: results are bit-identical for any chunk sizes.
             let window_end = self.start + window;
-            let take = rest.len().min((window_end - self.processed) as usize).min(SLICE);
+            let take = rest
+                .len()
+                .min((window_end - self.processed) as usize)
+                .min(SLICE);
             let (now, later) = rest.split_at(take);
             rest = later;
             self.prefix.push(now);

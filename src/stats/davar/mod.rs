@@ -75,15 +75,27 @@ impl Plan {
         if cfg.window < 4 || cfg.window > MAX_WINDOW {
             return Err(OptionError::new(
                 "window",
-                format!("must be between 4 and {MAX_WINDOW} samples (got {})", cfg.window),
+                format!(
+                    "must be between 4 and {MAX_WINDOW} samples (got {})",
+                    cfg.window
+                ),
             ));
         }
         if cfg.step == 0 {
-            return Err(OptionError::new("step", "must be at least 1 sample (got 0)"));
+            return Err(OptionError::new(
+                "step",
+                "must be at least 1 sample (got 0)",
+            ));
         }
         let coverage = Coverage::new(cfg.gaps, cfg.min_coverage)?;
         let m = cfg.taus.resolve(max_m(cfg.window))?;
-        Ok(Self { tau0, window: cfg.window, step: cfg.step, m, coverage })
+        Ok(Self {
+            tau0,
+            window: cfg.window,
+            step: cfg.step,
+            m,
+            coverage,
+        })
     }
 
     /// First sample of window `k`: `s = k·step`.
@@ -99,10 +111,12 @@ impl Plan {
     /// Appends window `k` given, for each m, `Σ D_m²` and the valid-term count.
     pub fn emit(&self, k: u64, sums: impl Iterator<Item = (f64, u64)>, out: &mut DavarWindows) {
         out.k.push(k as u32);
-        out.t_centre.push((self.start(k) as f64 + self.window as f64 / 2.0) * self.tau0);
+        out.t_centre
+            .push((self.start(k) as f64 + self.window as f64 / 2.0) * self.tau0);
         for (&m, (sum_d2, valid)) in self.m.iter().zip(sums) {
             let tau = m as f64 * self.tau0;
-            out.avar.push(self.coverage.avar(sum_d2, tau, valid, self.total_terms(m)));
+            out.avar
+                .push(self.coverage.avar(sum_d2, tau, valid, self.total_terms(m)));
             out.terms_valid.push(valid as u32);
         }
     }
@@ -155,7 +169,13 @@ impl Davar {
             Algorithm::Classical => Box::new(classical::ClassicalDavar::new(&plan)),
             Algorithm::Fast => Box::new(fast::FastDavar::new(&plan)),
         };
-        Ok(Self { plan, engine, pending: DavarWindows::default(), completed: 0, finished: false })
+        Ok(Self {
+            plan,
+            engine,
+            pending: DavarWindows::default(),
+            completed: 0,
+            finished: false,
+        })
     }
 
     /// The grid's m values.
@@ -164,7 +184,11 @@ impl Davar {
     }
 
     pub fn tau(&self) -> Vec<f64> {
-        self.plan.m.iter().map(|&m| m as f64 * self.plan.tau0).collect()
+        self.plan
+            .m
+            .iter()
+            .map(|&m| m as f64 * self.plan.tau0)
+            .collect()
     }
 
     /// Feeds samples (any chunk size); returns the number of windows completed so far.
