@@ -20,6 +20,7 @@ examples:
 	mkdir -p dist/examples
 	target/debug/davar-simulate x1 1 dist/examples/paper-x1.txt
 	target/debug/davar-simulate x3 3 dist/examples/paper-x3-gaps.txt
+	target/debug/davar-simulate fog 1 dist/examples/fog-400hz.csv
 
 demo: dist
 	node scripts/demo.mjs

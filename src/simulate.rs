@@ -55,6 +55,45 @@ pub fn paper_x1(seed: u64) -> Vec<f64> {
     white(6000, 1.0, seed)
 }
 
+/// The bundled FOG example, after the paper's experiment: 400 Hz, three gyros (°/h), static 0–330 s, vibration
+/// 330–630 s (white noise ×6 plus a 37 Hz line), static again to 930 s, and the telemetry words of 432–450 s
+/// unreadable (`####`). Text with a time column: `t_s,gx,gy,gz`.
+pub fn fog_example_csv(seed: u64) -> Vec<u8> {
+    use std::io::Write;
+    const RATE_HZ: f64 = 400.0;
+    const SECONDS: f64 = 930.0;
+    // Earth rate plus each gyro's bias (°/h), and its angle random walk as white rate noise σ at 400 Hz.
+    let channels = [(9.1, 0.9), (-4.3, 1.1), (12.6, 0.8)];
+    let mut g = Gaussian::new(seed);
+    let mut drift = [0.0f64; 3];
+    let mut out = Vec::with_capacity(20 << 20);
+    out.extend_from_slice(b"# davar example: FOG at a wellsite, 400 Hz, rates in deg/h; vibration 330-630 s; telemetry lost 432-450 s\n");
+    out.extend_from_slice(b"t_s,gx,gy,gz\n");
+    let samples = (SECONDS * RATE_HZ) as usize;
+    for j in 0..samples {
+        let t = j as f64 / RATE_HZ;
+        let vibrating = (330.0..630.0).contains(&t);
+        let lost = (432.0..450.0).contains(&t);
+        write!(out, "{t:.4}").expect("writing to memory");
+        for (c, &(bias, sigma)) in channels.iter().enumerate() {
+            // A slow bias wander (rate random walk), the same in both regimes.
+            drift[c] += 2e-4 * g.next();
+            let noise = if vibrating {
+                6.0 * sigma * g.next() + 2.0 * (2.0 * std::f64::consts::PI * 37.0 * t).sin()
+            } else {
+                sigma * g.next()
+            };
+            if lost {
+                out.extend_from_slice(b",####");
+            } else {
+                write!(out, ",{:.5}", bias + drift[c] + noise).expect("writing to memory");
+            }
+        }
+        out.push(b'\n');
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -75,6 +114,24 @@ mod tests {
             "mean {mean} sd {}",
             var.sqrt()
         );
+    }
+
+    #[test]
+    fn the_fog_example_has_its_regimes_and_its_lost_words() {
+        let csv = String::from_utf8(fog_example_csv(1)).unwrap();
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 2 + 372_000);
+        assert_eq!(lines[1], "t_s,gx,gy,gz");
+        assert!(lines[2 + 432 * 400].ends_with(",####,####,####"));
+        assert!(!lines[2 + 450 * 400].contains('#'));
+        let spread = |from: usize| {
+            let v: Vec<f64> = (from..from + 4000)
+                .map(|i| lines[i].split(',').nth(1).unwrap().parse().unwrap())
+                .collect();
+            let mean = v.iter().sum::<f64>() / v.len() as f64;
+            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+        };
+        assert!(spread(2 + 400 * 400) > 4.0 * spread(2 + 100 * 400));
     }
 
     #[test]

@@ -194,7 +194,10 @@ fn reader_and_allan_stream_through_the_api() {
     let mut multi = ReaderJs::new(opts(r#"{"column": ["gx", 0], "timeColumn": "t"}"#)).unwrap();
     let mut frames = multi.push(b"t,gx\n0,5\n1,6\n3,8\n").unwrap().to_vec();
     frames.extend(multi.finish().unwrap());
-    assert!(same(&frames, &[5.0, 0.0, 6.0, 1.0, f64::NAN, f64::NAN, 8.0, 3.0]), "{frames:?}");
+    assert!(
+        same(&frames, &[5.0, 0.0, 6.0, 1.0, f64::NAN, f64::NAN, 8.0, 3.0]),
+        "{frames:?}"
+    );
     assert_eq!(get(&multi.report(), "tau0").as_f64(), Some(1.0));
     assert_eq!(get(&multi.report(), "inserted").as_f64(), Some(1.0));
 

@@ -4,21 +4,24 @@
 const $ = (id) => document.getElementById(id);
 const ui = {
   file: $('file-input'), tau0: $('opt-tau0'), window: $('opt-window'), step: $('opt-step'), taus: $('opt-taus'),
-  gaps: $('opt-gaps'), column: $('opt-column'), run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'),
-  progress: $('progress'), status: $('status'), error: $('error'),
+  gaps: $('opt-gaps'), format: $('opt-format'), channels: $('opt-channels'), column: $('opt-column'), timeColumn: $('opt-time-column'), channel: $('opt-channel'),
+  run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'), example: $('example'),
+  progress: $('progress'), status: $('status'), error: $('error'), memory: $('memory'),
   adev: $('plot-adev'), surface: $('plot-surface'), coeffs: $('plot-coeffs'),
 };
 
 const engine = { ready: null, wasmBytes: null, workerUrl: null };
 let run = null; // the analysis in progress or last finished
+let exampleFile = null;
 
 function setState(state, text) {
   ui.status.dataset.state = state;
   ui.status.textContent = text;
   const running = state === 'running';
   ui.run.disabled = running;
+  ui.example.disabled = running;
   ui.cancel.disabled = !running;
-  ui.exportCsv.disabled = !(run && run.count > 0 && !running);
+  ui.exportCsv.disabled = !(run && shown(run) && shown(run).count > 0 && !running);
 }
 
 function fail(message) {
@@ -39,6 +42,12 @@ async function loadEngine() {
   await wasm_bindgen({ module_or_path: engine.wasmBytes });
 }
 
+/** A column given as text: an index when it is a whole number, else a header name. */
+function columnRef(text) {
+  const t = text.trim();
+  return /^\d+$/.test(t) ? Number(t) : t;
+}
+
 function readOptions() {
   const number = (input, name, integer) => {
     const v = Number(input.value);
@@ -47,27 +56,37 @@ function readOptions() {
     }
     return v;
   };
+  const columns = (ui.column.value.trim() || '0').split(',').map(columnRef);
+  if (columns.some((c) => c === '')) throw new Error(`option column: "${ui.column.value}" has an empty entry`);
   return {
     tau0: number(ui.tau0, 'τ0', false),
     window: number(ui.window, 'window', true),
     step: number(ui.step, 'step', true),
     taus: ui.taus.value,
     gaps: ui.gaps.value,
-    column: ui.column.value || '0',
+    columns,
+    timeColumn: ui.timeColumn.value.trim() === '' ? null : columnRef(ui.timeColumn.value),
+    format: ui.format.value,
+    channels: number(ui.channels, 'channels', true),
   };
 }
 
-/** Results of one run, grown as windows arrive. */
+/** Results of one run, grown as windows arrive: one entry per analysed column. */
 function newRun(file, options) {
-  return {
-    file, options, worker: null, m: null, tau: null, count: 0,
-    k: [], tCentre: [], avar: [], termsValid: [], overall: null, drawPending: false,
-  };
+  return { file, options, worker: null, m: null, tau: null, tau0: null, channels: [], drawPending: false };
 }
 
-function start() {
+function newChannel(name) {
+  return { name, count: 0, k: [], tCentre: [], avar: [], termsValid: [], overall: null };
+}
+
+/** The channel on display. */
+function shown(current) {
+  return current.channels[Number(ui.channel.value) || 0] || null;
+}
+
+function start(file) {
   ui.error.textContent = '';
-  const file = ui.file.files[0];
   if (!file) return fail('Choose a recording file first.');
   let options;
   try {
@@ -78,14 +97,14 @@ function start() {
   if (run && run.worker) run.worker.terminate();
   run = newRun(file, options);
   const current = run;
+  setChannels([]);
   setState('running', `Reading ${file.name}…`);
   ui.progress.value = 0;
   drawAll(current);
   const worker = new Worker(engine.workerUrl);
   current.worker = worker;
   worker.onmessage = (event) => {
-    if (run !== current) return;
-    onWorkerMessage(current, event.data);
+    if (run === current) onWorkerMessage(current, event.data);
   };
   worker.onerror = (event) => {
     if (run !== current) return;
@@ -101,37 +120,62 @@ function finishWorker(current) {
   current.worker = null;
 }
 
+function setChannels(names) {
+  ui.channel.replaceChildren(...(names.length ? names : ['—']).map((name, i) => new Option(name, String(i))));
+  ui.channel.disabled = names.length < 2;
+}
+
+function showMemory(bytes) {
+  if (bytes) ui.memory.textContent = `engine memory ${(bytes / 1048576).toFixed(0)} MiB`;
+  ui.memory.dataset.bytes = String(bytes || 0);
+}
+
 function onWorkerMessage(current, msg) {
   switch (msg.type) {
     case MSG.META:
       current.m = msg.m;
       current.tau = msg.tau;
+      current.tau0 = msg.tau0;
+      current.channels = msg.channels.map(newChannel);
+      setChannels(msg.channels);
+      if (msg.tau0Source === 'time column') ui.tau0.value = String(msg.tau0);
       break;
-    case MSG.WINDOWS:
-      current.k.push(msg.k);
-      current.tCentre.push(msg.tCentre);
-      current.avar.push(msg.avar);
-      current.termsValid.push(msg.termsValid);
-      current.count += msg.k.length;
+    case MSG.WINDOWS: {
+      const c = current.channels[msg.channel];
+      c.k.push(msg.k);
+      c.tCentre.push(msg.tCentre);
+      c.avar.push(msg.avar);
+      c.termsValid.push(msg.termsValid);
+      c.count += msg.k.length;
       scheduleDraw(current);
       break;
+    }
     case MSG.OVERALL:
-      current.overall = msg;
+      current.channels[msg.channel].overall = msg.result;
       scheduleDraw(current);
       break;
-    case MSG.PROGRESS:
+    case MSG.PROGRESS: {
       ui.progress.value = msg.total > 0 ? msg.bytes / msg.total : 1;
-      ui.status.textContent = `Reading ${current.file.name}: ${(100 * ui.progress.value).toFixed(0)} %, ${msg.samples.toLocaleString()} samples, ${current.count.toLocaleString()} windows`;
+      showMemory(msg.wasmBytes);
+      const windows = current.channels.length ? current.channels[0].count : 0;
+      ui.status.textContent = `Reading ${current.file.name}: ${(100 * ui.progress.value).toFixed(0)} %, ${msg.samples.toLocaleString()} samples, ${windows.toLocaleString()} windows`;
       break;
+    }
     case MSG.DONE: {
       finishWorker(current);
       ui.progress.value = 1;
+      showMemory(msg.wasmBytes);
       drawAll(current);
       const r = msg.report;
-      const notes = [`${msg.samples.toLocaleString()} samples`, `${current.count.toLocaleString()} windows`];
-      if (r.unreadable > 0) notes.push(`${r.unreadable.toLocaleString()} unreadable (treated as missing)`);
+      const notes = [`${msg.samples.toLocaleString()} samples`, `${(current.channels[0] || { count: 0 }).count.toLocaleString()} windows`];
+      if (current.channels.length > 1) notes.push(`${current.channels.length} channels`);
+      if (r.tau0 !== undefined) notes.push(`τ0 = ${r.tau0} s from the time column`);
+      if (r.unreadable > 0) notes.push(`${r.unreadable.toLocaleString()} unreadable values (treated as missing)`);
+      if (r.inserted > 0) notes.push(`${r.dropouts} dropouts filled with ${r.inserted.toLocaleString()} missing samples`);
       setState('done', `Done: ${notes.join(', ')}.`);
-      if (r.warnings.length) ui.error.textContent = r.warnings.join('\n');
+      const warnings = r.warnings.slice();
+      if (r.moreWarnings > 0) warnings.push(`… and ${r.moreWarnings.toLocaleString()} more`);
+      if (warnings.length) ui.error.textContent = warnings.join('\n');
       break;
     }
     case MSG.ERROR:
@@ -144,7 +188,8 @@ function onWorkerMessage(current, msg) {
 function cancel() {
   if (!run || !run.worker) return;
   finishWorker(run);
-  setState('cancelled', `Cancelled; ${run.count.toLocaleString()} windows had been computed.`);
+  const windows = run.channels.length ? run.channels[0].count : 0;
+  setState('cancelled', `Cancelled; ${windows.toLocaleString()} windows had been computed.`);
 }
 
 function concat(parts, Type) {
@@ -157,12 +202,12 @@ function concat(parts, Type) {
   return out;
 }
 
-/** Merges the received chunks into single arrays (once per draw or export). */
-function windowsOf(current) {
+/** Merges a channel's received chunks into single arrays (once per draw or export). */
+function windowsOf(channel) {
   for (const [key, Type] of [['k', Uint32Array], ['tCentre', Float64Array], ['avar', Float64Array], ['termsValid', Uint32Array]]) {
-    if (current[key].length !== 1) current[key] = [concat(current[key], Type)];
+    if (channel[key].length !== 1) channel[key] = [concat(channel[key], Type)];
   }
-  return { k: current.k[0], tCentre: current.tCentre[0], avar: current.avar[0], termsValid: current.termsValid[0] };
+  return { k: channel.k[0], tCentre: channel.tCentre[0], avar: channel.avar[0], termsValid: channel.termsValid[0] };
 }
 
 function scheduleDraw(current) {
@@ -176,10 +221,12 @@ function scheduleDraw(current) {
 
 function drawAll(current) {
   try {
-    const o = current.overall;
+    const c = shown(current) || newChannel('');
+    const o = c.overall;
     const none = new Float64Array(0);
-    wasm_bindgen.drawAdev(ui.adev, o ? o.tau : none, o ? o.adev : none, o ? o.adevLo : none, o ? o.adevHi : none, 'σ(τ)');
-    const w = windowsOf(current);
+    const label = c.name ? `σ(τ) of ${c.name}` : 'σ(τ)';
+    wasm_bindgen.drawAdev(ui.adev, o ? o.tau : none, o ? o.adev : none, o ? o.adevLo : none, o ? o.adevHi : none, label);
+    const w = windowsOf(c);
     const adev = w.avar.map(Math.sqrt);
     const tau = current.tau || none;
     wasm_bindgen.drawHeatmap(ui.surface, w.tCentre, tau, adev);
@@ -191,8 +238,8 @@ function drawAll(current) {
 
 const CSV_HEADER = 'window,t_centre_s,m,tau_s,avar,adev,terms_valid,terms_total';
 
-function davarCsv(current) {
-  const w = windowsOf(current);
+function davarCsv(current, channel) {
+  const w = windowsOf(channel);
   const { m, tau } = current;
   const lines = [CSV_HEADER];
   for (let i = 0; i < w.k.length; i++) {
@@ -206,23 +253,46 @@ function davarCsv(current) {
 }
 
 function exportCsv() {
-  if (!run || run.count === 0) return;
-  const url = URL.createObjectURL(new Blob([davarCsv(run)], { type: 'text/csv' }));
+  const channel = run && shown(run);
+  if (!channel || channel.count === 0) return;
+  const url = URL.createObjectURL(new Blob([davarCsv(run, channel)], { type: 'text/csv' }));
   const a = document.createElement('a');
   a.href = url;
-  a.download = `${run.file.name.replace(/\.[^.]*$/, '')}-davar.csv`;
+  const base = run.file.name.replace(/\.[^.]*$/, '');
+  a.download = run.channels.length > 1 ? `${base}-${channel.name}-davar.csv` : `${base}-davar.csv`;
   document.body.appendChild(a);
   a.click();
   a.remove();
   setTimeout(() => URL.revokeObjectURL(url), 60_000);
 }
 
-ui.run.addEventListener('click', () => engine.ready.then(start));
+/** The bundled FOG recording, simulated here by the engine (no file to fetch from disk). */
+function runExample() {
+  if (!exampleFile) exampleFile = new File([wasm_bindgen.fogExample(1)], 'fog-example-400hz.csv', { type: 'text/csv' });
+  ui.format.value = 'auto';
+  ui.column.value = 'gx,gy,gz';
+  ui.timeColumn.value = 't_s';
+  ui.window.value = '40000';
+  ui.step.value = '4000';
+  start(exampleFile);
+}
+
+ui.run.addEventListener('click', () => engine.ready.then(() => start(ui.file.files[0])));
+ui.example.addEventListener('click', () => engine.ready.then(runExample));
 ui.cancel.addEventListener('click', cancel);
 ui.exportCsv.addEventListener('click', exportCsv);
+ui.channel.addEventListener('change', () => {
+  if (run) drawAll(run);
+  setState(ui.status.dataset.state, ui.status.textContent);
+});
 setState('idle', ui.status.textContent);
 ui.run.disabled = true;
+ui.example.disabled = true;
 engine.ready = loadEngine().then(
-  () => { ui.run.disabled = false; drawAll(newRun(null, null)); },
+  () => {
+    ui.run.disabled = false;
+    ui.example.disabled = false;
+    drawAll(newRun(null, null));
+  },
   (e) => fail(`The engine could not start: ${e.message}`),
 );

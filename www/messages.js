@@ -2,12 +2,12 @@
 'use strict';
 const MSG = Object.freeze({
   // page → worker
-  START: 'start', // { wasm: ArrayBuffer, file: File, options: { tau0, window, step, taus, gaps, column } }
+  START: 'start', // { wasm: ArrayBuffer, file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn } }
   // worker → page
-  META: 'meta', // { m: Uint32Array, tau: Float64Array, window }
-  WINDOWS: 'windows', // { k: Uint32Array, tCentre: Float64Array, avar: Float64Array, termsValid: Uint32Array }
-  OVERALL: 'overall', // allan()-shaped result of everything read so far
-  PROGRESS: 'progress', // { bytes, total, samples }
-  DONE: 'done', // { report, samples, windows }
+  META: 'meta', // { channels: string[], m: Uint32Array, tau: Float64Array, tau0, tau0Source: 'option' | 'time column' }
+  WINDOWS: 'windows', // { channel, k: Uint32Array, tCentre: Float64Array, avar: Float64Array, termsValid: Uint32Array }
+  OVERALL: 'overall', // { channel, result: allan()-shaped result of everything read so far }
+  PROGRESS: 'progress', // { bytes, total, samples, wasmBytes }
+  DONE: 'done', // { report, samples, wasmBytes }
   ERROR: 'error', // { message }
 });

@@ -1,11 +1,12 @@
-// Engine worker: streams the chosen File in chunks through Reader → Davar (+ AllanStream for the whole record)
-// and posts results as they complete. Loaded from a Blob URL after the no-modules wasm glue (wasm_bindgen).
+// Engine worker: streams the chosen File in chunks through Reader → one Davar (+ AllanStream for the whole
+// record) per chosen column, and posts results as they complete. Loaded from a Blob URL after the no-modules
+// wasm glue (wasm_bindgen).
 'use strict';
 
 const CHUNK_BYTES = 4 << 20;
-const SLICE_SAMPLES = 1 << 16;
+const SLICE_RECORDS = 1 << 16;
 const OVERALL_EVERY_MS = 300;
-// Largest m of the whole-record curve: its ring holds 2·m samples (about 24 MiB here).
+// Largest m of the whole-record curve: it holds 2·m samples (about 16 MiB a channel here).
 const OVERALL_MAX_M = 1 << 20;
 
 function transferables(obj) {
@@ -16,52 +17,89 @@ function post(type, payload = {}) {
   self.postMessage({ type, ...payload }, transferables(payload));
 }
 
+/** Channel c of interleaved records. */
+function channelOf(records, width, c) {
+  if (width === 1) return records;
+  const out = new Float64Array(records.length / width);
+  for (let i = 0; i < out.length; i++) out[i] = records[i * width + c];
+  return out;
+}
+
 async function analyse({ wasm, file, options }) {
   wasm_bindgen.initSync({ module: wasm });
-  const column = /^\d+$/.test(options.column.trim()) ? Number(options.column) : options.column.trim();
-  const reader = new wasm_bindgen.Reader({ column });
-  const davar = new wasm_bindgen.Davar({
-    tau0: options.tau0, window: options.window, step: options.step, taus: options.taus, gaps: options.gaps,
-  });
-  const overallMaxM = Math.max(1, Math.min(OVERALL_MAX_M, Math.floor(file.size / 4)));
-  const overall = new wasm_bindgen.AllanStream({ tau0: options.tau0, maxM: overallMaxM, gaps: options.gaps });
-  post(MSG.META, { m: davar.m, tau: davar.tau, window: options.window });
-
+  const width = options.columns.length;
+  const readerOptions = { format: options.format, channels: options.channels, column: options.columns };
+  if (options.timeColumn !== null) readerOptions.timeColumn = options.timeColumn;
+  const reader = new wasm_bindgen.Reader(readerOptions);
+  let engines = null;
   let samples = 0;
   let lastOverall = 0;
+
+  // Engines start with the first samples: with a time column, τ0 is only known once the reader has seen it.
+  const startEngines = () => {
+    const inferred = options.timeColumn === null ? undefined : reader.report().tau0;
+    const tau0 = inferred === undefined ? options.tau0 : inferred;
+    const settings = { tau0, window: options.window, step: options.step, taus: options.taus, gaps: options.gaps };
+    const maxM = Math.max(1, Math.min(OVERALL_MAX_M, Math.floor(file.size / 4 / width)));
+    engines = options.columns.map(() => ({
+      davar: new wasm_bindgen.Davar(settings),
+      overall: new wasm_bindgen.AllanStream({ tau0, maxM, gaps: options.gaps }),
+    }));
+    const names = reader.report().columns;
+    const channels = options.columns.map((c) => (typeof c === 'number' && names ? names[c] : String(c)));
+    post(MSG.META, {
+      channels, m: engines[0].davar.m, tau: engines[0].davar.tau, tau0,
+      tau0Source: inferred === undefined ? 'option' : 'time column',
+    });
+  };
+
+  const sendOverall = () => {
+    engines.forEach((e, channel) => post(MSG.OVERALL, { channel, result: e.overall.result() }));
+    lastOverall = Date.now();
+  };
+
   // Engine work is fed in slices so that progress (and windows) flow even when a chunk is expensive.
-  const feed = (rate, bytesBefore, bytesAfter) => {
+  const feed = (records, bytesBefore, bytesAfter) => {
+    if (records.length === 0 && !engines) return;
+    if (!engines) startEngines();
     let at = 0;
     do {
-      const slice = rate.subarray(at, at + SLICE_SAMPLES);
+      const slice = records.subarray(at, at + SLICE_RECORDS * width);
       at += slice.length;
-      samples += slice.length;
-      davar.push(slice);
-      overall.push(slice);
-      const windows = davar.take();
-      if (windows.count > 0) post(MSG.WINDOWS, windows);
-      const done = rate.length ? at / rate.length : 1;
-      post(MSG.PROGRESS, { bytes: bytesBefore + done * (bytesAfter - bytesBefore), total: file.size, samples });
-      if (Date.now() - lastOverall > OVERALL_EVERY_MS) {
-        post(MSG.OVERALL, overall.result());
-        lastOverall = Date.now();
-      }
-    } while (at < rate.length);
+      samples += slice.length / width;
+      engines.forEach((e, channel) => {
+        const rate = channelOf(slice, width, channel);
+        e.davar.push(rate);
+        e.overall.push(rate);
+        const windows = e.davar.take();
+        if (windows.count > 0) post(MSG.WINDOWS, { channel, ...windows });
+      });
+      const done = records.length ? at / records.length : 1;
+      post(MSG.PROGRESS, {
+        bytes: bytesBefore + done * (bytesAfter - bytesBefore), total: file.size, samples,
+        wasmBytes: wasm_bindgen.wasmMemoryBytes(),
+      });
+      if (Date.now() - lastOverall > OVERALL_EVERY_MS) sendOverall();
+    } while (at < records.length);
   };
+
   for (let offset = 0; offset < file.size; offset += CHUNK_BYTES) {
     const end = Math.min(offset + CHUNK_BYTES, file.size);
     const bytes = new Uint8Array(await file.slice(offset, end).arrayBuffer());
     feed(reader.push(bytes), offset, end);
   }
   feed(reader.finish(), file.size, file.size);
-  const windows = davar.finish();
-  if (windows.count > 0) post(MSG.WINDOWS, windows);
-  post(MSG.OVERALL, overall.result());
+  if (!engines) throw new Error(`${file.name} holds no samples`);
+  engines.forEach((e, channel) => {
+    const windows = e.davar.finish();
+    if (windows.count > 0) post(MSG.WINDOWS, { channel, ...windows });
+  });
+  sendOverall();
   const report = reader.report();
   if (samples < options.window) {
     report.warnings.push(`the recording has ${samples} samples, fewer than one window of ${options.window}: no DAVAR window`);
   }
-  post(MSG.DONE, { report, samples });
+  post(MSG.DONE, { report, samples, wasmBytes: wasm_bindgen.wasmMemoryBytes() });
 }
 
 self.onmessage = (event) => {

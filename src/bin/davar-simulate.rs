@@ -1,6 +1,7 @@
 //! Writes a simulated rate recording (one sample a line) for the bundled examples and for tests.
 //!
-//! `davar-simulate <x1|x2|x3> <seed> <output file>`: the three signals of Wang et al. (2016), in °/h at τ0 = 0.01 s.
+//! `davar-simulate <x1|x2|x3|fog> <seed> <output file>`: the three signals of Wang et al. (2016), in °/h at
+//! τ0 = 0.01 s, or the bundled FOG recording (400 Hz, three gyros, time column, vibration and lost telemetry).
 
 use std::io::Write;
 
@@ -10,7 +11,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     if let Err(message) = run(&args) {
         eprintln!(
-            "davar-simulate: {message}\nusage: davar-simulate <x1|x2|x3> <seed> <output file>"
+            "davar-simulate: {message}\nusage: davar-simulate <x1|x2|x3|fog> <seed> <output file>"
         );
         std::process::exit(2);
     }
@@ -23,6 +24,10 @@ fn run(args: &[String]) -> Result<(), String> {
     let seed: u64 = seed
         .parse()
         .map_err(|_| format!("seed \"{seed}\" is not a non-negative integer"))?;
+    if signal == "fog" {
+        return std::fs::write(out, davar::simulate::fog_example_csv(seed))
+            .map_err(|e| format!("cannot write {out}: {e}"));
+    }
     let (description, rate) = match signal.as_str() {
         "x1" => (
             "x1: white noise, sigma 1 deg/h, 6000 samples",

@@ -21,34 +21,23 @@ impl BinaryFormat {
         }
     }
 
-    /// The likeliest type of a binary recording from its first bytes: floats whose values are finite and of
-    /// sane magnitude, else 32-bit integers that stay small, else 16-bit integers.
+    /// The likeliest type of a binary recording from its first bytes. f32 is tried first: true f64 data read
+    /// as f32 shows the random low halves of its mantissas as wild exponents (or, for round values, zeros in
+    /// every other place), while f32 data read as f64 can look plausible. Then f64, then 32-bit integers that
+    /// stay small, else 16-bit integers.
     pub fn guess(bytes: &[u8]) -> Self {
         let head = &bytes[..bytes.len().min(4096)];
-        let plausible_share = |format: Self| {
-            let values: Vec<f64> = head
-                .chunks_exact(format.width())
-                .map(|b| format.decode(b))
-                .collect();
-            let good = values
-                .iter()
-                .filter(|v| **v == 0.0 || (v.is_finite() && (1e-9..1e9).contains(&v.abs())))
-                .count();
-            if values.is_empty() {
-                0.0
-            } else {
-                good as f64 / values.len() as f64
-            }
-        };
-        let small_i32 = head
-            .chunks_exact(4)
-            .filter(|b| Self::I32Le.decode(b).abs() < (1 << 24) as f64)
-            .count();
-        if head.len() >= 8 && plausible_share(Self::F64Le) >= 0.95 {
-            Self::F64Le
-        } else if head.len() >= 4 && plausible_share(Self::F32Le) >= 0.95 {
+        let values = |format: Self| -> Vec<f64> { head.chunks_exact(format.width()).map(|b| format.decode(b)).collect() };
+        let plausible = |v: &f64| *v == 0.0 || (v.is_finite() && (1e-9..1e9).contains(&v.abs()));
+        let share = |v: &[f64], keep: &dyn Fn(&f64) -> bool| if v.is_empty() { 0.0 } else { v.iter().filter(|x| keep(x)).count() as f64 / v.len() as f64 };
+        let as_f32 = values(Self::F32Le);
+        let low_halves: Vec<f64> = as_f32.iter().step_by(2).copied().collect();
+        let f64_round_values = share(&low_halves, &|v| *v == 0.0) > 0.5 && share(&as_f32, &|v| *v == 0.0) < 0.75;
+        if !as_f32.is_empty() && share(&as_f32, &plausible) >= 0.95 && !f64_round_values {
             Self::F32Le
-        } else if head.len() >= 4 && small_i32 * 20 >= (head.len() / 4) * 19 {
+        } else if head.len() >= 8 && share(&values(Self::F64Le), &plausible) >= 0.95 {
+            Self::F64Le
+        } else if share(&values(Self::I32Le), &|v| v.abs() < (1 << 24) as f64) >= 0.95 {
             Self::I32Le
         } else {
             Self::I16Le

@@ -35,12 +35,14 @@ impl Format {
             "f64le" => Self::Binary(BinaryFormat::F64Le),
             "i16le" => Self::Binary(BinaryFormat::I16Le),
             "i32le" => Self::Binary(BinaryFormat::I32Le),
-            other => return Err(OptionError::new(
-                "format",
-                format!(
+            other => {
+                return Err(OptionError::new(
+                    "format",
+                    format!(
                     "unknown format \"{other}\"; expected auto, text, f32le, f64le, i16le or i32le"
                 ),
-            )),
+                ))
+            }
         })
     }
 }

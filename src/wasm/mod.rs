@@ -57,6 +57,18 @@ fn davar_windows(w: &DavarWindows) -> JsValue {
     ])
 }
 
+/// The bundled FOG example recording (CSV bytes, about 18 MB): see `simulate::fog_example_csv`.
+#[wasm_bindgen(js_name = fogExample)]
+pub fn fog_example(seed: u32) -> Vec<u8> {
+    crate::simulate::fog_example_csv(seed as u64)
+}
+
+/// Bytes of linear memory this module holds now (for the page's memory readout).
+#[wasm_bindgen(js_name = wasmMemoryBytes)]
+pub fn wasm_memory_bytes() -> f64 {
+    (core::arch::wasm32::memory_size(0) * 65536) as f64
+}
+
 /// Overlapping Allan variance of a whole record.
 #[wasm_bindgen]
 pub fn allan(rate: &[f64], opts: JsValue) -> Result<JsValue, JsError> {

@@ -63,7 +63,8 @@ test('analyse a recording from file://, draw, export the CSV, run again, with no
   const first = { tau0: 0.01, window: 500, step: 37, taus: 'octave', gaps: 'omit', column: 'gyro_x' };
   assert.equal(await analyse(page, file, first), 'done', await page.textContent('[data-testid=error]'));
   assert.match(await page.textContent('[data-testid=status]'), /6,000 samples/);
-  assert.match(await page.textContent('[data-testid=error]'), /line 2002: unreadable value "ERR#"/);
+  assert.match(await page.textContent('[data-testid=status]'), /301 unreadable values/);
+  assert.match(await page.textContent('[data-testid=error]'), /^line 902: unreadable value "NaN" taken as missing/);
   for (const canvas of ['plot-adev', 'plot-surface', 'plot-coeffs']) {
     assert.ok((await inkedFraction(page, canvas)) > 0.05, `${canvas} has drawn`);
   }
@@ -88,13 +89,21 @@ test('bad options and a malformed file give a clear error and the page keeps wor
   assert.match(await page.textContent('[data-testid=error]'), /window/);
   assert.equal(await analyse(page, file, { window: 100, step: 1.5 }), 'error');
   assert.match(await page.textContent('[data-testid=error]'), /step/);
+  const utf16 = join(dir, 'utf16.txt');
+  writeFileSync(utf16, Buffer.from('rate\n1.5\n2.5\n'.repeat(200), 'utf16le'));
+  assert.equal(await analyse(page, utf16, { window: 100, step: 10 }), 'error');
+  assert.match(await page.textContent('[data-testid=error]'), /UTF-16/);
   const binary = join(dir, 'binary.bin');
-  writeFileSync(binary, Buffer.from([0, 1, 2, 3, 255, 0, 7, 9]));
-  assert.equal(await analyse(page, binary, { window: 100, step: 10 }), 'error');
-  assert.match(await page.textContent('[data-testid=error]'), /binary format/);
+  writeFileSync(binary, Buffer.from(new Float32Array(Array.from({ length: 500 }, (_, j) => 15 + Math.sin(j))).buffer));
+  assert.equal(await analyse(page, binary, { window: 100, step: 10 }), 'done');
+  assert.match(await page.textContent('[data-testid=error]'), /read as f32le/);
+  assert.equal(await analyse(page, binary, { window: 100, step: 10, format: 'i16le', channels: 2, column: '1' }), 'done');
+  assert.match(await page.textContent('[data-testid=status]'), /500 samples/);
+  assert.equal(await analyse(page, binary, { window: 100, step: 10, format: 'f32le', channels: 2, column: '2' }), 'error');
+  assert.match(await page.textContent('[data-testid=error]'), /channel 2 does not exist/);
   assert.equal(await analyse(page, file, { window: 100, step: 10, column: 'gz' }), 'error');
   assert.match(await page.textContent('[data-testid=error]'), /"gz"/);
-  assert.equal(await analyse(page, file, { window: 100, step: 10, column: '0' }), 'done');
+  assert.equal(await analyse(page, file, { window: 100, step: 10, column: '0', format: 'auto', channels: 1 }), 'done');
 });
 
 test('cancel stops a long run promptly and the next run works', async () => {
