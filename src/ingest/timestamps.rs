@@ -135,7 +135,9 @@ impl Timeline {
         }
         intervals.sort_by(f64::total_cmp);
         // The lower median: dropouts only ever lengthen intervals.
-        self.tau0 = Some(intervals[(intervals.len() - 1) / 2]);
+        // Differences of decimal timestamps carry binary rounding (0.0025000000000000022): keep 12 digits.
+        let median = intervals[(intervals.len() - 1) / 2];
+        self.tau0 = Some(format!("{median:.11e}").parse().unwrap_or(median));
         report.tau0 = self.tau0;
         let held = std::mem::take(&mut self.held);
         for (time, at, line) in std::mem::take(&mut self.pending) {

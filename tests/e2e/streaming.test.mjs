@@ -1,0 +1,75 @@
+// End-to-end: the bundled FOG example through its button, and a 200 MB text file streamed with bounded memory.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdtempSync, openSync, writeSync, closeSync, statSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { launch, openPage, exportCsv } from './browser.mjs';
+
+const dir = mkdtempSync(join(tmpdir(), 'davar-stream-'));
+let browser;
+before(async () => { browser = await launch(); });
+after(async () => { await browser.close(); });
+
+const state = (page) => page.getAttribute('[data-testid=status]', 'data-state');
+
+test('the FOG example is one click away: three gyros, τ0 from the time column, the lost telemetry seen', async () => {
+  const { page, requests } = await openPage(browser);
+  await page.click('[data-testid=example]');
+  await page.waitForFunction(() => ['done', 'error'].includes(document.querySelector('[data-testid=status]').dataset.state), null, { timeout: 120_000 });
+  const status = await page.textContent('[data-testid=status]');
+  assert.equal(await state(page), 'done', `${status} ${await page.textContent('[data-testid=error]')}`);
+  assert.match(status, /372,000 samples/);
+  assert.match(status, /3 channels/);
+  assert.match(status, /τ0 = 0\.0025 s from the time column/);
+  assert.match(status, /21,600 unreadable values/); // 18 s × 400 Hz × 3 gyros of "####"
+  assert.deepEqual(await page.$$eval('[data-testid=opt-channel] option', (o) => o.map((x) => x.textContent)), ['gx', 'gy', 'gz']);
+  await page.selectOption('[data-testid=opt-channel]', '1');
+  const rows = (await exportCsv(page)).trim().split('\n').slice(1).map((l) => l.split(','));
+  // (372000 − 40000)/4000 + 1 = 84 windows of the octave grid.
+  const windows = new Set(rows.map((r) => r[0]));
+  assert.equal(windows.size, 84);
+  // Windows overlapping 432–450 s miss terms at m = 1; the others are complete.
+  for (const [, t, m, , , , valid, total] of rows.filter((r) => r[2] === '1')) {
+    const overlaps = Math.abs(Number(t) - 441) < 50 + 9;
+    assert.equal(Number(valid) < Number(total), overlaps, `window at ${t} s`);
+  }
+  // The vibration (330–630 s) raises the short-τ ADEV several times over.
+  const adev1 = rows.filter((r) => r[2] === '1').map((r) => [Number(r[1]), Number(r[5])]);
+  const mean = (a) => a.reduce((s, v) => s + v, 0) / a.length;
+  const quiet = mean(adev1.filter(([t]) => t < 300 || t > 680).map((x) => x[1]));
+  const shaking = mean(adev1.filter(([t]) => t > 380 && t < 580).map((x) => x[1]).filter(Number.isFinite));
+  assert.ok(shaking > 4 * quiet, `${shaking} vs ${quiet}`);
+  assert.deepEqual(requests.filter((u) => !/^(file|blob|data):/.test(u)), []);
+});
+
+test('a 200 MB recording streams with bounded memory, a responsive page and a working cancel', async () => {
+  const file = join(dir, 'big.txt');
+  const fd = openSync(file, 'w');
+  const line = (j) => `${(15 + Math.sin(j * 0.001) + ((j * 7919) % 1000) / 1000).toFixed(6)}\n`;
+  let block = '';
+  for (let j = 0; j < 100_000; j++) block += line(j);
+  while (statSync(file).size < 200 * 1024 * 1024) writeSync(fd, block);
+  closeSync(fd);
+  const { page } = await openPage(browser);
+  await page.setInputFiles('[data-testid=file-input]', file);
+  await page.fill('[data-testid=opt-window]', '4000');
+  await page.fill('[data-testid=opt-step]', '4000');
+  await page.click('[data-testid=run]');
+  const progress = () => page.$eval('[data-testid=progress]', (p) => p.value);
+  await page.waitForFunction(() => document.querySelector('[data-testid=progress]').value > 0.05, null, { timeout: 60_000 });
+  const early = await progress();
+  await page.waitForFunction((p) => document.querySelector('[data-testid=progress]').value > p + 0.1, early, { timeout: 60_000 });
+  // The main thread answers within a frame or two while the worker streams.
+  const frame = await page.evaluate(() => new Promise((resolve) => { const t = performance.now(); requestAnimationFrame(() => resolve(performance.now() - t)); }));
+  assert.ok(frame < 250, `a frame took ${frame} ms`);
+  await page.waitForFunction(() => document.querySelector('[data-testid=progress]').value > 0.6, null, { timeout: 120_000 });
+  const wasmBytes = Number(await page.getAttribute('[data-testid=memory]', 'data-bytes'));
+  assert.ok(wasmBytes > 0 && wasmBytes < 96 * 1024 * 1024, `engine memory ${wasmBytes} bytes for a 200 MB file`);
+  const heap = await page.evaluate(() => performance.memory ? performance.memory.usedJSHeapSize : 0);
+  assert.ok(heap < 64 * 1024 * 1024, `page heap ${heap} bytes`);
+  assert.equal(await state(page), 'running');
+  await page.click('[data-testid=cancel]');
+  await page.waitForFunction(() => document.querySelector('[data-testid=status]').dataset.state === 'cancelled', null, { timeout: 2_000 });
+  console.log(`200 MB stream: engine memory ${(wasmBytes / 1048576).toFixed(1)} MiB, page heap ${(heap / 1048576).toFixed(1)} MiB, frame ${frame.toFixed(0)} ms`);
+});
