@@ -37,5 +37,7 @@ test-wasm:
 test-e2e:
 	node --test --test-reporter=spec tests/e2e/
 
-bench:
+bench: setup
+	wasm-pack build --release --target nodejs --out-dir pkg/node
+	node benches/reader-wasm.mjs
 	cargo bench --bench speed

@@ -5,6 +5,7 @@
 
 use std::time::Instant;
 
+use davar::ingest::{BinaryFormat, ColumnSelector, Format, Reader, ReaderOptions};
 use davar::simulate::{self, Gaussian};
 use davar::stats::{allan, Algorithm, AllanOptions, Davar, DavarConfig, TauGrid};
 
@@ -187,11 +188,71 @@ fn drift_check(samples: usize) {
     );
 }
 
+/// Decoding speed of the streaming reader fed 1 MiB at a time, as the page's worker feeds it.
+fn reader_speed() {
+    let mut g = Gaussian::new(9);
+    let mut text = Vec::with_capacity(110 << 20);
+    text.extend_from_slice(b"t_s,gx,gy\n");
+    let mut j = 0u64;
+    while text.len() < 100 << 20 {
+        use std::io::Write;
+        writeln!(
+            text,
+            "{:.4},{:.6},{:.6}",
+            j as f64 * 0.0025,
+            15.0 + g.next(),
+            -3.0 + g.next()
+        )
+        .unwrap();
+        j += 1;
+    }
+    let binary: Vec<u8> = (0..(100 << 20) / 4)
+        .flat_map(|_| (15.0 + g.next() as f32).to_le_bytes())
+        .collect();
+    let text_one = ReaderOptions {
+        columns: vec![ColumnSelector::Index(1)],
+        ..Default::default()
+    };
+    let text_two = ReaderOptions {
+        columns: vec![ColumnSelector::Index(1), ColumnSelector::Index(2)],
+        time_column: Some(ColumnSelector::Index(0)),
+        ..Default::default()
+    };
+    let f32s = ReaderOptions {
+        format: Format::Binary(BinaryFormat::F32Le),
+        ..Default::default()
+    };
+    let cases = [
+        ("text, 1 of 3 columns", &text, text_one),
+        ("text, 2 columns + time", &text, text_two),
+        ("binary f32le", &binary, f32s),
+    ];
+    for (name, bytes, options) in cases {
+        let mut best = f64::INFINITY;
+        for _ in 0..3 {
+            let t = Instant::now();
+            let mut reader = Reader::new(options.clone()).unwrap();
+            let mut n = 0;
+            for chunk in bytes.chunks(1 << 20) {
+                n += reader.push(chunk).unwrap().len();
+            }
+            n += reader.finish().unwrap().len();
+            assert!(n > 0);
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+        println!(
+            "reader (native) {name:<24} {:>8.0} MB/s",
+            bytes.len() as f64 / 1e6 / best
+        );
+    }
+}
+
 fn main() {
     let samples = std::env::args()
         .skip(1)
         .find_map(|a| a.parse::<f64>().ok())
         .map_or(100_000_000, |v| v as usize);
     speed_cases();
+    reader_speed();
     drift_check(samples);
 }

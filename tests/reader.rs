@@ -430,13 +430,28 @@ fn several_columns_come_out_interleaved_with_dropouts_filled_per_record() {
 
 #[test]
 fn auto_tells_the_binary_types_apart() {
-    let series: Vec<f64> = (0..300).map(|j| 15.0 + (j as f64 * 0.37).sin() * 3.0).collect();
-    let f32s: Vec<u8> = series.iter().flat_map(|&v| (v as f32).to_le_bytes()).collect();
+    let series: Vec<f64> = (0..300)
+        .map(|j| 15.0 + (j as f64 * 0.37).sin() * 3.0)
+        .collect();
+    let f32s: Vec<u8> = series
+        .iter()
+        .flat_map(|&v| (v as f32).to_le_bytes())
+        .collect();
     let f64s: Vec<u8> = series.iter().flat_map(|&v| v.to_le_bytes()).collect();
     let round_f64s: Vec<u8> = (0..300).flat_map(|j| (j as f64).to_le_bytes()).collect();
-    let i32s: Vec<u8> = (0..300).flat_map(|j: i32| (j * 1000 - 150_000).to_le_bytes()).collect();
-    let i16s: Vec<u8> = (0..600).flat_map(|j: i16| (j * 50 - 15_000).to_le_bytes()).collect();
-    for (bytes, want) in [(&f32s, "f32le"), (&f64s, "f64le"), (&round_f64s, "f64le"), (&i32s, "i32le"), (&i16s, "i16le")] {
+    let i32s: Vec<u8> = (0..300)
+        .flat_map(|j: i32| (j * 1000 - 150_000).to_le_bytes())
+        .collect();
+    let i16s: Vec<u8> = (0..600)
+        .flat_map(|j: i16| (j * 50 - 15_000).to_le_bytes())
+        .collect();
+    for (bytes, want) in [
+        (&f32s, "f32le"),
+        (&f64s, "f64le"),
+        (&round_f64s, "f64le"),
+        (&i32s, "i32le"),
+        (&i16s, "i16le"),
+    ] {
         assert_eq!(whole(bytes, ReaderOptions::default()).1.format, want);
     }
 }

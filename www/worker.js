@@ -3,7 +3,9 @@
 // wasm glue (wasm_bindgen).
 'use strict';
 
+// Files are read 4 MiB at a time and decoded 1 MiB at a time, which keeps the decoder's input and output in cache.
 const CHUNK_BYTES = 4 << 20;
+const DECODE_BYTES = 1 << 20;
 const SLICE_RECORDS = 1 << 16;
 const OVERALL_EVERY_MS = 300;
 // Largest m of the whole-record curve: it holds 2·m samples (about 16 MiB a channel here).
@@ -86,7 +88,10 @@ async function analyse({ wasm, file, options }) {
   for (let offset = 0; offset < file.size; offset += CHUNK_BYTES) {
     const end = Math.min(offset + CHUNK_BYTES, file.size);
     const bytes = new Uint8Array(await file.slice(offset, end).arrayBuffer());
-    feed(reader.push(bytes), offset, end);
+    for (let at = 0; at < bytes.length; at += DECODE_BYTES) {
+      const part = bytes.subarray(at, at + DECODE_BYTES);
+      feed(reader.push(part), offset + at, offset + at + part.length);
+    }
   }
   feed(reader.finish(), file.size, file.size);
   if (!engines) throw new Error(`${file.name} holds no samples`);

@@ -27,12 +27,23 @@ impl BinaryFormat {
     /// stay small, else 16-bit integers.
     pub fn guess(bytes: &[u8]) -> Self {
         let head = &bytes[..bytes.len().min(4096)];
-        let values = |format: Self| -> Vec<f64> { head.chunks_exact(format.width()).map(|b| format.decode(b)).collect() };
+        let values = |format: Self| -> Vec<f64> {
+            head.chunks_exact(format.width())
+                .map(|b| format.decode(b))
+                .collect()
+        };
         let plausible = |v: &f64| *v == 0.0 || (v.is_finite() && (1e-9..1e9).contains(&v.abs()));
-        let share = |v: &[f64], keep: &dyn Fn(&f64) -> bool| if v.is_empty() { 0.0 } else { v.iter().filter(|x| keep(x)).count() as f64 / v.len() as f64 };
+        let share = |v: &[f64], keep: &dyn Fn(&f64) -> bool| {
+            if v.is_empty() {
+                0.0
+            } else {
+                v.iter().filter(|x| keep(x)).count() as f64 / v.len() as f64
+            }
+        };
         let as_f32 = values(Self::F32Le);
         let low_halves: Vec<f64> = as_f32.iter().step_by(2).copied().collect();
-        let f64_round_values = share(&low_halves, &|v| *v == 0.0) > 0.5 && share(&as_f32, &|v| *v == 0.0) < 0.75;
+        let f64_round_values =
+            share(&low_halves, &|v| *v == 0.0) > 0.5 && share(&as_f32, &|v| *v == 0.0) < 0.75;
         if !as_f32.is_empty() && share(&as_f32, &plausible) >= 0.95 && !f64_round_values {
             Self::F32Le
         } else if head.len() >= 8 && share(&values(Self::F64Le), &plausible) >= 0.95 {
@@ -118,13 +129,72 @@ impl BinaryDecoder {
                 return;
             }
             let frame = std::mem::take(&mut self.carry);
-            self.frame_value(&frame, out, report);
+            self.decode_frames(&frame, out, report);
         }
         let whole = bytes.len() / self.frame * self.frame;
-        for frame in bytes[..whole].chunks_exact(self.frame) {
-            self.frame_value(frame, out, report);
-        }
+        out.reserve(whole / self.frame * self.selected.len());
+        self.decode_frames(&bytes[..whole], out, report);
         self.carry.extend_from_slice(&bytes[whole..]);
+    }
+
+    fn frames_of<const W: usize>(
+        &mut self,
+        bytes: &[u8],
+        out: &mut Vec<f64>,
+        report: &mut ReadReport,
+        decode: impl Fn([u8; W]) -> f64,
+    ) {
+        let value = |frame: &[u8], channel: usize| {
+            decode(
+                frame[channel * W..(channel + 1) * W]
+                    .try_into()
+                    .expect("W bytes"),
+            )
+        };
+        if let [channel] = self.selected[..] {
+            // The common case, one channel: a plain decoding loop, then one pass to find the non-finite values.
+            let first = out.len();
+            let scale = self.scale;
+            out.extend(
+                bytes
+                    .chunks_exact(self.frame)
+                    .map(|frame| value(frame, channel) * scale),
+            );
+            if out[first..].iter().any(|v| !v.is_finite()) {
+                for i in first..out.len() {
+                    if !out[i].is_finite() {
+                        let frame = self.frames + (i - first) as u64;
+                        self.report_missing(frame, channel, report);
+                        out[i] = f64::NAN;
+                    }
+                }
+            }
+            self.frames += (out.len() - first) as u64;
+            return;
+        }
+        for frame in bytes.chunks_exact(self.frame) {
+            for &channel in &self.selected {
+                let v = value(frame, channel);
+                if v.is_finite() {
+                    out.push(v * self.scale);
+                } else {
+                    self.report_missing(self.frames, channel, report);
+                    out.push(f64::NAN);
+                }
+            }
+            self.frames += 1;
+        }
+    }
+
+    fn report_missing(&self, frame: u64, channel: usize, report: &mut ReadReport) {
+        report.unreadable += 1;
+        let byte = frame * self.frame as u64 + (channel * self.format.width()) as u64;
+        warn(
+            report,
+            format!(
+                "frame {frame} (byte {byte} after the header): non-finite value taken as missing"
+            ),
+        );
     }
 
     pub fn finish(&mut self, report: &mut ReadReport) {
@@ -142,22 +212,20 @@ impl BinaryDecoder {
         }
     }
 
-    fn frame_value(&mut self, frame: &[u8], out: &mut Vec<f64>, report: &mut ReadReport) {
-        let width = self.format.width();
-        for &channel in &self.selected {
-            let value = self
-                .format
-                .decode(&frame[channel * width..(channel + 1) * width]);
-            if value.is_finite() {
-                out.push(value * self.scale);
-            } else {
-                report.unreadable += 1;
-                let byte = self.frames * self.frame as u64 + (channel * width) as u64;
-                warn(report, format!("frame {} (byte {byte} after the header): non-finite value taken as missing", self.frames));
-                out.push(f64::NAN);
+    /// Decodes whole frames; one monomorphic loop per type, since a per-value match costs more than decoding.
+    fn decode_frames(&mut self, frames: &[u8], out: &mut Vec<f64>, report: &mut ReadReport) {
+        match self.format {
+            BinaryFormat::F32Le => {
+                self.frames_of::<4>(frames, out, report, |b| f32::from_le_bytes(b) as f64)
+            }
+            BinaryFormat::F64Le => self.frames_of::<8>(frames, out, report, f64::from_le_bytes),
+            BinaryFormat::I16Le => {
+                self.frames_of::<2>(frames, out, report, |b| i16::from_le_bytes(b) as f64)
+            }
+            BinaryFormat::I32Le => {
+                self.frames_of::<4>(frames, out, report, |b| i32::from_le_bytes(b) as f64)
             }
         }
-        self.frames += 1;
     }
 }
 
