@@ -3,7 +3,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{log_range, plot_error, PlotResult};
+use super::{framed, log_range, placeholder, plot_error, PlotResult};
 
 pub struct AdevCurve<'a> {
     pub tau: &'a [f64],
@@ -37,19 +37,9 @@ pub fn draw_adev<DB: DrawingBackend>(
     let (Some((x0, x1)), Some((y0, y1))) =
         (log_range(points.iter().map(|p| p.0)), log_range(bounds))
     else {
-        area.draw(&Text::new(
-            "Allan deviation: no data yet",
-            (20, 20),
-            ("sans-serif", 16),
-        ))
-        .map_err(plot_error)?;
-        return Ok(());
+        return placeholder(area, "Allan deviation: no data yet");
     };
-    let mut chart = ChartBuilder::on(area)
-        .caption("Allan deviation (whole record)", ("sans-serif", 16))
-        .margin(10)
-        .x_label_area_size(36)
-        .y_label_area_size(64)
+    let mut chart = framed(area, "Allan deviation (whole record)")
         .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
         .map_err(plot_error)?;
     chart

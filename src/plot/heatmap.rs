@@ -4,7 +4,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::{ColorMap, ViridisRGB};
 
-use super::{plot_error, PlotResult};
+use super::{framed, placeholder, plot_error, PlotResult};
 
 pub struct Heatmap<'a> {
     /// Window centre times (s), one per row of `adev`.
@@ -25,13 +25,7 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     area.fill(&WHITE).map_err(plot_error)?;
     let (windows, taus) = (map.t_centre.len(), map.tau.len());
     if windows == 0 || taus == 0 || map.adev.len() != windows * taus {
-        area.draw(&Text::new(
-            "DAVAR surface: no windows yet",
-            (20, 20),
-            ("sans-serif", 16),
-        ))
-        .map_err(plot_error)?;
-        return Ok(());
+        return placeholder(area, "DAVAR surface: no windows yet");
     }
     let logs: Vec<f64> = map
         .adev
@@ -63,16 +57,12 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         map.t_centre[0] - half_step,
         map.t_centre[windows - 1] + half_step,
     );
-    let mut chart = ChartBuilder::on(area)
-        .caption(
-            format!("DAVAR: log10 ADEV from {lo:.2} (dark) to {hi:.2} (yellow)"),
-            ("sans-serif", 16),
-        )
-        .margin(10)
-        .x_label_area_size(36)
-        .y_label_area_size(64)
-        .build_cartesian_2d(t0..t1, (tau_edges[0]..tau_edges[taus]).log_scale())
-        .map_err(plot_error)?;
+    let mut chart = framed(
+        area,
+        &format!("DAVAR: log10 ADEV from {lo:.2} (dark) to {hi:.2} (yellow)"),
+    )
+    .build_cartesian_2d(t0..t1, (tau_edges[0]..tau_edges[taus]).log_scale())
+    .map_err(plot_error)?;
     chart
         .configure_mesh()
         .disable_mesh()

@@ -8,6 +8,9 @@ pub use adev::{draw_adev, AdevCurve};
 pub use heatmap::{draw_heatmap, Heatmap};
 pub use slices::draw_slices;
 
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
 /// A drawing failure, as text for the caller.
 pub type PlotResult = Result<(), String>;
 
@@ -26,4 +29,24 @@ fn log_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
         return None;
     }
     Some((lo / 1.5, hi * 1.5))
+}
+
+/// The frame every plot shares: caption on top, room for the axis labels.
+fn framed<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut builder = ChartBuilder::on(area);
+    builder
+        .caption(caption, ("sans-serif", 16))
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(64);
+    builder
+}
+
+/// A blank plot that says why it is blank.
+fn placeholder<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, message: &str) -> PlotResult {
+    area.draw(&Text::new(message, (20, 20), ("sans-serif", 16)))
+        .map_err(plot_error)
 }

@@ -5,7 +5,7 @@ use plotters::prelude::*;
 use plotters::style::colors::colormaps::{ColorMap, ViridisRGB};
 
 use super::heatmap::Heatmap;
-use super::{log_range, plot_error, PlotResult};
+use super::{framed, log_range, placeholder, plot_error, PlotResult};
 
 pub fn draw_slices<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &Heatmap) -> PlotResult {
     area.fill(&WHITE).map_err(plot_error)?;
@@ -15,26 +15,13 @@ pub fn draw_slices<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, map: &Heat
         range,
         windows > 0 && taus > 0 && map.adev.len() == windows * taus,
     ) else {
-        area.draw(&Text::new(
-            "ADEV over time: no windows yet",
-            (20, 20),
-            ("sans-serif", 16),
-        ))
-        .map_err(plot_error)?;
-        return Ok(());
+        return placeholder(area, "ADEV over time: no windows yet");
     };
     let (t0, t1) = (
         map.t_centre[0],
         map.t_centre[windows - 1].max(map.t_centre[0] + 1e-9),
     );
-    let mut chart = ChartBuilder::on(area)
-        .caption(
-            "ADEV over time at each τ (dark: shortest τ)",
-            ("sans-serif", 16),
-        )
-        .margin(10)
-        .x_label_area_size(36)
-        .y_label_area_size(64)
+    let mut chart = framed(area, "ADEV over time at each τ (dark: shortest τ)")
         .build_cartesian_2d(t0..t1, (y0..y1).log_scale())
         .map_err(plot_error)?;
     chart
