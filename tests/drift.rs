@@ -96,7 +96,7 @@ fn the_whole_record_stream_equals_allan() {
         let mut stream =
             AllanStream::new(0.01, &opts.taus, gaps, opts.min_coverage, 1 << 20).unwrap();
         for chunk in w.chunks(777) {
-            stream.push(chunk);
+            stream.push(chunk).unwrap();
         }
         let got = stream.result(true);
         assert_eq!(got.m, reference.m);

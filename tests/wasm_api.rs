@@ -204,7 +204,7 @@ fn reader_and_allan_stream_through_the_api() {
     let w = simulate::white(5000, 1.0, 3);
     let mut stream = AllanStreamJs::new(opts(r#"{"tau0": 0.5, "maxM": 4096}"#)).unwrap();
     for part in w.chunks(999) {
-        stream.push(part);
+        stream.push(part).unwrap();
     }
     let got = stream.result();
     let want = allan(&w, opts(r#"{"tau0": 0.5}"#)).unwrap();

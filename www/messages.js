@@ -3,6 +3,7 @@
 const MSG = Object.freeze({
   // page → worker
   START: 'start', // { wasm: ArrayBuffer, file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn } }
+  DEBUG_PANIC: 'debug-panic', // {}: makes the engine panic, to exercise the panic path
   // worker → page
   META: 'meta', // { channels: string[], m: Uint32Array, tau: Float64Array, tau0, tau0Source: 'option' | 'time column' }
   WINDOWS: 'windows', // { channel, k: Uint32Array, tCentre: Float64Array, avar: Float64Array, termsValid: Uint32Array }

@@ -107,7 +107,33 @@ async function analyse({ wasm, file, options }) {
   post(MSG.DONE, { report, samples, wasmBytes: wasm_bindgen.wasmMemoryBytes() });
 }
 
+/** An error for the page: a Rust panic (a wasm trap) is reported with the panic's own message. */
+function describe(e) {
+  if (e instanceof WebAssembly.RuntimeError) {
+    const panic = wasm_bindgen.lastPanic();
+    return `${panic || `the engine trapped: ${e.message}`} (the engine has been restarted; please report this)`;
+  }
+  return e && e.message ? e.message : String(e);
+}
+
+let failed = false;
+function fail(e) {
+  if (failed) return;
+  failed = true;
+  post(MSG.ERROR, { message: describe(e) });
+}
+
 self.onmessage = (event) => {
-  if (event.data.type !== MSG.START) return;
-  analyse(event.data).catch((e) => post(MSG.ERROR, { message: e && e.message ? e.message : String(e) }));
+  switch (event.data.type) {
+    case MSG.START:
+      analyse(event.data).catch(fail);
+      break;
+    case MSG.DEBUG_PANIC:
+      try {
+        wasm_bindgen.debugPanic();
+      } catch (e) {
+        fail(e);
+      }
+      break;
+  }
 };

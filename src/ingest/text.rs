@@ -123,6 +123,21 @@ impl TextDecoder {
         out: &mut Vec<f64>,
         report: &mut ReadReport,
     ) -> Result<(), ReadError> {
+        if self.line == 0 {
+            // Text never holds NUL bytes; in line 1 they mean UTF-16 or binary data, which should not be read
+            // as a megabyte-long unreadable line first.
+            let head = &bytes[..bytes
+                .iter()
+                .position(|&b| b == b'\n')
+                .unwrap_or(bytes.len())];
+            if head.contains(&0) {
+                return Err(ReadError(
+                    "line 1 holds NUL bytes: this is UTF-16 text or a binary file; save it as UTF-8 text or choose \
+                     its binary format"
+                        .into(),
+                ));
+            }
+        }
         let mut rest = bytes;
         while let Some(nl) = rest.iter().position(|&b| b == b'\n') {
             let (head, tail) = rest.split_at(nl);
@@ -167,13 +182,6 @@ impl TextDecoder {
         self.line += 1;
         let mut line = raw.strip_suffix(b"\r").unwrap_or(raw);
         if self.line == 1 {
-            if line.contains(&0) {
-                return Err(ReadError(
-                    "line 1 holds NUL bytes: this is UTF-16 text or a binary file; save it as UTF-8 text or choose its \
-                     binary format"
-                        .into(),
-                ));
-            }
             line = line.strip_prefix("\u{feff}".as_bytes()).unwrap_or(line);
         }
         // Leading separators are empty fields (a tab-separated line may start with one), so only blank and

@@ -121,6 +121,22 @@ pub fn validate_tau0(tau0: f64) -> Result<f64, OptionError> {
     }
 }
 
+/// The largest sample magnitude the engine accepts: squares of second differences over any m then stay far from
+/// f64 overflow. No physical rate comes near it; a sample beyond it is a decoding error upstream.
+pub const MAX_SAMPLE_MAGNITUDE: f64 = 1e100;
+
+/// The first sample that is infinite or beyond ±`MAX_SAMPLE_MAGNITUDE` (NaN, a missing sample, is fine).
+pub fn check_samples(rate: &[f64]) -> Result<(), (usize, f64)> {
+    match rate.iter().position(|w| w.abs() > MAX_SAMPLE_MAGNITUDE) {
+        Some(i) => Err((i, rate[i])),
+        None => Ok(()),
+    }
+}
+
+pub(crate) fn sample_message(index: u64, value: f64) -> String {
+    format!("sample {index} is {value}, beyond the engine's range of ±{MAX_SAMPLE_MAGNITUDE:e} (missing samples are NaN)")
+}
+
 /// The largest allowed m for a block of `samples` (DESIGN §1: `W/2 − 1`, so that every τ has ≥ 3 terms).
 pub fn max_m(samples: usize) -> u32 {
     (samples / 2).saturating_sub(1).min(u32::MAX as usize) as u32
@@ -130,6 +146,7 @@ pub fn max_m(samples: usize) -> u32 {
 pub fn allan(rate: &[f64], opts: &AllanOptions) -> Result<AllanResult, OptionError> {
     let tau0 = validate_tau0(opts.tau0)?;
     let coverage = Coverage::new(opts.gaps, opts.min_coverage)?;
+    check_samples(rate).map_err(|(i, v)| OptionError::new("rate", sample_message(i as u64, v)))?;
     let m = opts.taus.resolve(max_m(rate.len()))?;
     let integrated = Integrated::new(rate, tau0);
     let sums: Vec<TermSums> = m

@@ -90,15 +90,17 @@ impl PrefixBuffer {
         let s2 = &self.sums[lo + 2 * m..lo + 2 * m + n];
         let g0 = &self.missing[lo..lo + n];
         let g2 = &self.missing[lo + 2 * m..lo + 2 * m + n];
-        let mut valid = 0;
+        let (mut valid, mut magnitude) = (0, 0.0);
         for i in 0..n {
             // A term is invalid when any of the 2m samples it spans is missing.
             if g0[i] == g2[i] {
                 let d = s2[i] - 2.0 * s1[i] + s0[i];
                 acc.add(sign * (d * d));
+                magnitude += d * d;
                 valid += 1;
             }
         }
+        acc.note(magnitude, valid);
         valid
     }
 }

@@ -5,7 +5,8 @@
 //! curve of a file that is never held in memory.
 
 use super::avar::{
-    allan_from_sums, max_m, validate_tau0, AllanResult, Coverage, GapPolicy, TermSums,
+    allan_from_sums, check_samples, max_m, sample_message, validate_tau0, AllanResult, Coverage,
+    GapPolicy, TermSums,
 };
 use super::prefix::PrefixBuffer;
 use super::summation::CompensatedSum;
@@ -56,7 +57,11 @@ impl AllanStream {
         self.prefix.len()
     }
 
-    pub fn push(&mut self, mut rate: &[f64]) {
+    /// Feeds samples; refuses (and ignores) a chunk holding a sample beyond the engine's range.
+    pub fn push(&mut self, mut rate: &[f64]) -> Result<(), OptionError> {
+        let first = self.prefix.len();
+        check_samples(rate)
+            .map_err(|(i, v)| OptionError::new("rate", sample_message(first + i as u64, v)))?;
         const SLICE: u64 = 1 << 16;
         let reach = 2 * *self.m.last().expect("resolve never returns an empty grid") as u64;
         while !rate.is_empty() {
@@ -86,6 +91,7 @@ impl AllanStream {
                     .discard_before((newest + 1).saturating_sub(reach));
             }
         }
+        Ok(())
     }
 
     /// The AVAR of everything pushed so far, over the grid's m that the record is long enough for.

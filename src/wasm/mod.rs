@@ -57,6 +57,33 @@ fn davar_windows(w: &DavarWindows) -> JsValue {
     ])
 }
 
+thread_local! {
+    /// The message of the last Rust panic: wasm32 aborts on panic (a JS `RuntimeError: unreachable`), so the
+    /// hook keeps the message for `lastPanic()`.
+    static LAST_PANIC: std::cell::RefCell<String> = const { std::cell::RefCell::new(String::new()) };
+}
+
+#[wasm_bindgen(start)]
+fn install_panic_hook() {
+    std::panic::set_hook(Box::new(|info| {
+        let message = format!("internal error in the davar engine: {info}");
+        web_sys::console::error_1(&JsValue::from_str(&message));
+        LAST_PANIC.with(|last| *last.borrow_mut() = message);
+    }));
+}
+
+/// The last panic's message ("" if none). After a panic this module instance must be discarded.
+#[wasm_bindgen(js_name = lastPanic)]
+pub fn last_panic() -> String {
+    LAST_PANIC.with(|last| last.borrow().clone())
+}
+
+/// Panics on purpose, so that embedders and the page's tests can exercise the panic path.
+#[wasm_bindgen(js_name = debugPanic)]
+pub fn debug_panic() {
+    panic!("debugPanic() was called");
+}
+
 /// The bundled FOG example recording (CSV bytes, about 18 MB): see `simulate::fog_example_csv`.
 #[wasm_bindgen(js_name = fogExample)]
 pub fn fog_example(seed: u32) -> Vec<u8> {
@@ -134,9 +161,9 @@ impl AllanStreamJs {
         Ok(Self { inner })
     }
 
-    pub fn push(&mut self, rate: &[f64]) -> f64 {
-        self.inner.push(rate);
-        self.inner.samples() as f64
+    pub fn push(&mut self, rate: &[f64]) -> Result<f64, JsError> {
+        self.inner.push(rate).map_err(error)?;
+        Ok(self.inner.samples() as f64)
     }
 
     /// Same shape as `allan()`'s result.

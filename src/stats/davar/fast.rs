@@ -18,6 +18,8 @@ use super::{DavarWindows, Plan, WindowEngine};
 use crate::stats::prefix::PrefixBuffer;
 use crate::stats::summation::CompensatedSum;
 
+/// Relative accuracy every emitted sum is guaranteed to (else it is recomputed exactly).
+const ACCURACY: f64 = 1e-12;
 /// Windows of samples between exact recomputations, in units of W.
 const REANCHOR_SAMPLES_PER_WINDOW: usize = 8;
 /// Input is taken in slices of this many samples, which bounds the buffer to W + SLICE whatever `push` gets.
@@ -66,19 +68,14 @@ impl FastDavar {
         }
     }
 
-    /// Recomputes every τ's sum over the current window's terms directly from the buffer.
-    fn reanchor(&mut self, plan: &Plan) {
-        for (mi, &m) in plan.m.iter().enumerate() {
-            let mut sum = CompensatedSum::default();
-            self.valid[mi] = self.prefix.accumulate(
-                m as u64,
-                self.start,
-                self.start + plan.total_terms(m),
-                1.0,
-                &mut sum,
-            );
-            self.sums[mi] = sum;
-        }
+    /// Recomputes τ number `mi`'s sum over the current window's terms directly from the buffer.
+    fn recompute(&mut self, plan: &Plan, mi: usize) {
+        let m = plan.m[mi];
+        self.sums[mi] = CompensatedSum::default();
+        let end = self.start + plan.total_terms(m);
+        self.valid[mi] = self
+            .prefix
+            .accumulate(m as u64, self.start, end, 1.0, &mut self.sums[mi]);
     }
 
     /// Emits the window whose last sample just arrived, then removes the terms that leave with the next step.
@@ -86,8 +83,14 @@ impl FastDavar {
         self.windows_until_reanchor -= 1;
         if self.windows_until_reanchor == 0 {
             self.prefix.recentre();
-            self.reanchor(plan);
+            (0..plan.m.len()).for_each(|mi| self.recompute(plan, mi));
             self.windows_until_reanchor = self.reanchor_period;
+        }
+        // A sum that once held terms 10³⁰ times its value cannot promise its digits: recompute that τ exactly.
+        for mi in 0..plan.m.len() {
+            if !self.sums[mi].is_accurate_to(ACCURACY) {
+                self.recompute(plan, mi);
+            }
         }
         let tau0_sq = plan.tau0 * plan.tau0;
         plan.emit(

@@ -7,7 +7,7 @@
 mod classical;
 mod fast;
 
-use super::avar::{max_m, validate_tau0, Coverage, GapPolicy};
+use super::avar::{check_samples, max_m, sample_message, validate_tau0, Coverage, GapPolicy};
 use super::taus::TauGrid;
 use crate::OptionError;
 
@@ -142,23 +142,35 @@ trait WindowEngine {
     fn push(&mut self, plan: &Plan, rate: &[f64], out: &mut DavarWindows);
 }
 
-/// Push after finish is a usage error, reported rather than silently ignored.
+/// A push the engine refuses, leaving its state as it was.
 #[derive(Debug, Clone, PartialEq)]
-pub struct FinishedError;
+pub enum PushError {
+    /// Push after finish.
+    Finished,
+    /// A sample beyond the engine's range (see [`check_samples`](crate::stats::avar::check_samples)).
+    Sample { index: u64, value: f64 },
+}
 
-impl std::fmt::Display for FinishedError {
+impl std::fmt::Display for PushError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("this Davar has finished; create a new one for more data")
+        match self {
+            Self::Finished => {
+                f.write_str("this Davar has finished; create a new one for more data")
+            }
+            Self::Sample { index, value } => write!(f, "{}", sample_message(*index, *value)),
+        }
     }
 }
 
-impl std::error::Error for FinishedError {}
+impl std::error::Error for PushError {}
 
 pub struct Davar {
     plan: Plan,
     engine: Box<dyn WindowEngine + Send>,
     pending: DavarWindows,
     completed: u64,
+    /// Samples accepted so far (for the place named in errors).
+    samples: u64,
     finished: bool,
 }
 
@@ -174,6 +186,7 @@ impl Davar {
             engine,
             pending: DavarWindows::default(),
             completed: 0,
+            samples: 0,
             finished: false,
         })
     }
@@ -192,10 +205,15 @@ impl Davar {
     }
 
     /// Feeds samples (any chunk size); returns the number of windows completed so far.
-    pub fn push(&mut self, rate: &[f64]) -> Result<u64, FinishedError> {
+    pub fn push(&mut self, rate: &[f64]) -> Result<u64, PushError> {
         if self.finished {
-            return Err(FinishedError);
+            return Err(PushError::Finished);
         }
+        check_samples(rate).map_err(|(i, value)| PushError::Sample {
+            index: self.samples + i as u64,
+            value,
+        })?;
+        self.samples += rate.len() as u64;
         let before = self.pending.count();
         self.engine.push(&self.plan, rate, &mut self.pending);
         self.completed += (self.pending.count() - before) as u64;

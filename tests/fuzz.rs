@@ -1,0 +1,128 @@
+//! Fuzz-style property tests, sized for CI: random bytes into the reader and random options and data into the
+//! engine must never panic and must keep the documented invariants.
+#![cfg(not(target_arch = "wasm32"))]
+
+use davar::ingest::{BinaryFormat, ColumnSelector, Format, Reader, ReaderOptions};
+use davar::stats::{allan, Algorithm, AllanOptions, Davar, DavarConfig, GapPolicy, TauGrid};
+use proptest::prelude::*;
+
+fn format() -> impl Strategy<Value = Format> {
+    prop_oneof![
+        Just(Format::Auto),
+        Just(Format::Text),
+        Just(Format::Binary(BinaryFormat::F32Le)),
+        Just(Format::Binary(BinaryFormat::F64Le)),
+        Just(Format::Binary(BinaryFormat::I16Le)),
+        Just(Format::Binary(BinaryFormat::I32Le)),
+    ]
+}
+
+/// Bytes that look like text often enough to reach the text paths, and like anything else otherwise.
+fn bytes() -> impl Strategy<Value = Vec<u8>> {
+    let textish = prop::collection::vec(
+        prop::sample::select(b"0123456789.,;\t -+eE#\"nNaI\r\n\n\n".to_vec()),
+        0..3000,
+    );
+    prop_oneof![textish, prop::collection::vec(any::<u8>(), 0..3000)]
+}
+
+fn read(
+    input: &[u8],
+    options: &ReaderOptions,
+    chunks: &[usize],
+) -> Result<(Vec<u64>, davar::ingest::ReadReport), String> {
+    let mut reader = Reader::new(options.clone()).map_err(|e| e.to_string())?;
+    let mut out = Vec::new();
+    let mut rest = input;
+    let mut sizes = chunks.iter().cycle();
+    while !rest.is_empty() {
+        let (now, later) = rest.split_at((*sizes.next().unwrap()).clamp(1, rest.len()));
+        out.extend(
+            reader
+                .push(now)
+                .map_err(|e| e.to_string())?
+                .iter()
+                .map(|v| v.to_bits()),
+        );
+        rest = later;
+    }
+    out.extend(
+        reader
+            .finish()
+            .map_err(|e| e.to_string())?
+            .iter()
+            .map(|v| v.to_bits()),
+    );
+    Ok((out, reader.report().clone()))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3000, ..ProptestConfig::default() })]
+
+    #[test]
+    fn the_reader_never_panics_and_chunking_never_matters(
+        input in bytes(), format in format(), columns in prop::collection::vec(0usize..4, 1..3),
+        time in prop::option::of(0usize..4), channels in 1usize..5, header in 0usize..9,
+        chunks in prop::collection::vec(1usize..700, 1..6),
+    ) {
+        let options = ReaderOptions {
+            format,
+            columns: columns.into_iter().map(ColumnSelector::Index).collect(),
+            time_column: time.map(ColumnSelector::Index),
+            channels,
+            header_bytes: header,
+            ..Default::default()
+        };
+        let whole = read(&input, &options, &[usize::MAX]);
+        let chunked = read(&input, &options, &chunks);
+        match (&whole, &chunked) {
+            (Ok((a, ra)), Ok((b, rb))) => {
+                prop_assert_eq!(a, b);
+                prop_assert_eq!(ra, rb);
+                prop_assert_eq!(a.len() as u64, ra.samples * options.columns.len() as u64);
+                // Records dropped for a bad timestamp still had their unreadable values counted.
+                prop_assert!(ra.unreadable <= (ra.samples + ra.time_errors) * options.columns.len() as u64);
+                prop_assert!(a.iter().all(|&bits| f64::from_bits(bits).is_finite() || f64::from_bits(bits).is_nan()));
+            }
+            (Err(a), Err(b)) => {
+                prop_assert_eq!(a, b);
+                prop_assert!(!a.is_empty());
+            }
+            (a, b) => prop_assert!(false, "chunking changed the outcome: {:?} vs {:?}", a.as_ref().err(), b.as_ref().err()),
+        }
+    }
+
+    #[test]
+    fn the_engine_never_panics_and_keeps_its_invariants(
+        data in prop::collection::vec(prop_oneof![
+            8 => -1e6f64..1e6, 1 => Just(f64::NAN), 1 => Just(0.0), 1 => Just(1e90), 1 => Just(-1e-310),
+        ], 0..600),
+        window in 0usize..300, step in 0usize..50, tau0 in prop_oneof![Just(0.0), Just(-1.0), Just(f64::NAN), 1e-6f64..10.0],
+        grid in prop_oneof![Just(TauGrid::Octave), Just(TauGrid::All), prop::collection::vec(0u32..400, 0..5).prop_map(TauGrid::Explicit)],
+        zero in any::<bool>(), min_coverage in -0.5f64..1.5, classical in any::<bool>(), chunk in 1usize..200,
+    ) {
+        let gaps = if zero { GapPolicy::Zero } else { GapPolicy::Omit };
+        let algorithm = if classical { Algorithm::Classical } else { Algorithm::Fast };
+        let cfg = DavarConfig { taus: grid.clone(), algorithm, gaps, min_coverage, ..DavarConfig::new(tau0, window, step) };
+        if let Ok(mut davar) = Davar::new(&cfg) {
+            let m = davar.m().to_vec();
+            for part in data.chunks(chunk) {
+                davar.push(part).unwrap();
+            }
+            let out = davar.finish();
+            prop_assert_eq!(out.count(), if data.len() >= window { (data.len() - window) / step + 1 } else { 0 });
+            for (cell, (&avar, &valid)) in out.avar.iter().zip(&out.terms_valid).enumerate() {
+                let m = m[cell % m.len()] as usize;
+                prop_assert!(valid as usize <= window - 2 * m + 1);
+                prop_assert!(avar.is_nan() || avar >= 0.0, "AVAR {}", avar);
+            }
+        }
+        if let Ok(r) = allan(&data, &AllanOptions { taus: grid, gaps, min_coverage, ..AllanOptions::new(tau0) }) {
+            for i in 0..r.m.len() {
+                prop_assert!(r.avar[i].is_nan() || r.avar[i] >= 0.0);
+                prop_assert!(r.terms[i] as usize <= data.len() + 1 - 2 * r.m[i] as usize);
+                prop_assert!(!(r.adev_lo[i] > r.adev[i]) && !(r.adev[i] > r.adev_hi[i]));
+            }
+        }
+    }
+}
