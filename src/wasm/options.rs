@@ -36,10 +36,13 @@ fn parse<T: for<'de> Deserialize<'de>>(
     }
     serde_path_to_error::deserialize(serde_wasm_bindgen::Deserializer::from(value)).map_err(|e| {
         let path = e.path().to_string();
+        // serde-wasm-bindgen's errors are JS Errors, whose text starts with "Error: ".
+        let reason = e.inner().to_string();
+        let reason = reason.strip_prefix("Error: ").unwrap_or(&reason);
         if path == "." {
-            format!("{what}: {}", e.inner())
+            format!("{what}: {reason}")
         } else {
-            format!("option `{path}`: {}", e.inner())
+            format!("option `{path}`: {reason}")
         }
     })
 }
