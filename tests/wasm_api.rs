@@ -225,7 +225,15 @@ fn with_number(json: &str, key: &str, value: f64) -> JsValue {
 #[wasm_bindgen_test]
 fn every_impossible_option_is_a_clear_error() {
     let davar = r#"{"tau0": 0.01, "window": 100, "step": 10}"#;
-    for (key, value) in [("tau0", f64::NAN), ("tau0", f64::INFINITY), ("tau0", 0.0), ("tau0", -0.01), ("minCoverage", f64::NAN), ("minCoverage", -0.1), ("minCoverage", 1.01)] {
+    for (key, value) in [
+        ("tau0", f64::NAN),
+        ("tau0", f64::INFINITY),
+        ("tau0", 0.0),
+        ("tau0", -0.01),
+        ("minCoverage", f64::NAN),
+        ("minCoverage", -0.1),
+        ("minCoverage", 1.01),
+    ] {
         let r = DavarJs::new(with_number(davar, key, value));
         assert!(r.is_err(), "Davar {key} = {value} accepted");
         let m = message(r);
@@ -236,20 +244,62 @@ fn every_impossible_option_is_a_clear_error() {
         assert!(m.contains(key), "allan {key} = {value}: {m}");
     }
     for (json, needle) in [
-        (r#"{"tau0": 0.01, "window": 3, "step": 1}"#, "option `window`: must be between 4"),
-        (r#"{"tau0": 0.01, "window": -5, "step": 1}"#, "option `window`"),
-        (r#"{"tau0": 0.01, "window": 100, "step": -1}"#, "option `step`"),
-        (r#"{"tau0": 0.01, "window": 100, "step": 0}"#, "option `step`: must be at least 1"),
-        (r#"{"tau0": 0.01, "window": "100", "step": 1}"#, "option `window`: invalid type: string"),
-        (r#"{"tau0": 0.01, "window": 100, "step": 1, "taus": []}"#, "option `taus`: no m of the grid"),
-        (r#"{"tau0": 0.01, "window": 100, "step": 1, "taus": [50, 60]}"#, "option `taus`: no m of the grid lies in the allowed range 1..=49"),
-        (r#"{"tau0": 0.01, "window": 100, "step": 1, "taus": "hourly"}"#, "option `taus`: unknown grid"),
-        (r#"{"tau0": 0.01, "window": 100, "step": 1, "taus": {"m": 1}}"#, "option `taus`"),
-        (r#"{"tau0": 0.01, "window": 100, "step": 1, "gaps": "interpolate"}"#, "option `gaps`: unknown policy"),
-        (r#"{"tau0": 0.01, "window": 100, "step": 1, "gaps": 0}"#, "option `gaps`"),
-        (r#"{"tau0": 0.01, "window": 100, "step": 1, "algorithm": true}"#, "option `algorithm`"),
-        (r#"{"tau0": 0.01, "window": 100, "step": 1, "minCoverage": "half"}"#, "option `minCoverage`"),
-        (r#"{"tau0": 0.01, "window": 100, "step": 1, "Window": 5}"#, "option `Window`: unknown option"),
+        (
+            r#"{"tau0": 0.01, "window": 3, "step": 1}"#,
+            "option `window`: must be between 4",
+        ),
+        (
+            r#"{"tau0": 0.01, "window": -5, "step": 1}"#,
+            "option `window`",
+        ),
+        (
+            r#"{"tau0": 0.01, "window": 100, "step": -1}"#,
+            "option `step`",
+        ),
+        (
+            r#"{"tau0": 0.01, "window": 100, "step": 0}"#,
+            "option `step`: must be at least 1",
+        ),
+        (
+            r#"{"tau0": 0.01, "window": "100", "step": 1}"#,
+            "option `window`: invalid type: string",
+        ),
+        (
+            r#"{"tau0": 0.01, "window": 100, "step": 1, "taus": []}"#,
+            "option `taus`: no m of the grid",
+        ),
+        (
+            r#"{"tau0": 0.01, "window": 100, "step": 1, "taus": [50, 60]}"#,
+            "option `taus`: no m of the grid lies in the allowed range 1..=49",
+        ),
+        (
+            r#"{"tau0": 0.01, "window": 100, "step": 1, "taus": "hourly"}"#,
+            "option `taus`: unknown grid",
+        ),
+        (
+            r#"{"tau0": 0.01, "window": 100, "step": 1, "taus": {"m": 1}}"#,
+            "option `taus`",
+        ),
+        (
+            r#"{"tau0": 0.01, "window": 100, "step": 1, "gaps": "interpolate"}"#,
+            "option `gaps`: unknown policy",
+        ),
+        (
+            r#"{"tau0": 0.01, "window": 100, "step": 1, "gaps": 0}"#,
+            "option `gaps`",
+        ),
+        (
+            r#"{"tau0": 0.01, "window": 100, "step": 1, "algorithm": true}"#,
+            "option `algorithm`",
+        ),
+        (
+            r#"{"tau0": 0.01, "window": 100, "step": 1, "minCoverage": "half"}"#,
+            "option `minCoverage`",
+        ),
+        (
+            r#"{"tau0": 0.01, "window": 100, "step": 1, "Window": 5}"#,
+            "option `Window`: unknown option",
+        ),
         (r#"null"#, "Davar options: missing field `tau0`"),
     ] {
         let r = DavarJs::new(opts(json));
@@ -260,7 +310,10 @@ fn every_impossible_option_is_a_clear_error() {
     for (json, needle) in [
         (r#"{"column": -1}"#, "option `column`"),
         (r#"{"column": 1.5}"#, "option `column`"),
-        (r#"{"column": []}"#, "option `column`: choose between 1 and 16"),
+        (
+            r#"{"column": []}"#,
+            "option `column`: choose between 1 and 16",
+        ),
         (r#"{"channels": 0}"#, "option `channels`"),
         (r#"{"scale": 0}"#, "option `scale`"),
         (r#"{"format": "csv"}"#, "option `format`: unknown format"),

@@ -7,7 +7,7 @@
 //! - the owner re-centres the sums on the newest value now and then ([`PrefixBuffer::recentre`]), so they
 //!   never grow with the record.
 
-use super::summation::CompensatedSum;
+use super::summation::LaneSum;
 
 pub(crate) struct PrefixBuffer {
     sums: Vec<f64>,
@@ -68,14 +68,7 @@ impl PrefixBuffer {
 
     /// Adds `sign·(D_m[i]/τ0)²` for the valid terms `i` in `from..to` to `acc`; returns how many were valid.
     #[inline]
-    pub fn accumulate(
-        &self,
-        m: u64,
-        from: u64,
-        to: u64,
-        sign: f64,
-        acc: &mut CompensatedSum,
-    ) -> u64 {
+    pub fn accumulate(&self, m: u64, from: u64, to: u64, sign: f64, acc: &mut LaneSum) -> u64 {
         if from >= to {
             return 0;
         }
@@ -85,23 +78,143 @@ impl PrefixBuffer {
             (to - from) as usize,
             m as usize,
         );
-        let s0 = &self.sums[lo..lo + n];
-        let s1 = &self.sums[lo + m..lo + m + n];
-        let s2 = &self.sums[lo + 2 * m..lo + 2 * m + n];
-        let g0 = &self.missing[lo..lo + n];
-        let g2 = &self.missing[lo + 2 * m..lo + 2 * m + n];
+        let terms = Terms {
+            s0: &self.sums[lo..lo + n],
+            s1: &self.sums[lo + m..lo + m + n],
+            s2: &self.sums[lo + 2 * m..lo + 2 * m + n],
+            g0: &self.missing[lo..lo + n],
+            g2: &self.missing[lo + 2 * m..lo + 2 * m + n],
+        };
+        // Terms up to a multiple of 4 one by one, then four at a time (lanes i mod 4), then the rest.
+        let head = (((4 - from % 4) % 4) as usize).min(n);
+        let body = head + (n - head) / 4 * 4;
+        let (mut valid, mut magnitude) = terms.scalar(0..head, from, sign, acc);
+        let (v, g) = terms.blocks(head..body, sign, acc);
+        let (v2, g2) = terms.scalar(body..n, from, sign, acc);
+        valid += v + v2;
+        magnitude += g + g2;
+        acc.note(magnitude, valid);
+        valid
+    }
+}
+
+/// The slices one τ's terms are made of: `D_m[i]/τ0 = s2[k] − 2 s1[k] + s0[k]`, valid when `g0[k] == g2[k]`.
+struct Terms<'a> {
+    s0: &'a [f64],
+    s1: &'a [f64],
+    s2: &'a [f64],
+    g0: &'a [u32],
+    g2: &'a [u32],
+}
+
+impl Terms<'_> {
+    #[inline(always)]
+    fn square(&self, k: usize) -> f64 {
+        let d = self.s2[k] - 2.0 * self.s1[k] + self.s0[k];
+        d * d
+    }
+
+    /// Terms `k` in `range` (term number `first + k`) one at a time; returns (valid, Σ squares).
+    #[inline(always)]
+    fn scalar(
+        &self,
+        range: std::ops::Range<usize>,
+        first: u64,
+        sign: f64,
+        acc: &mut LaneSum,
+    ) -> (u64, f64) {
         let (mut valid, mut magnitude) = (0, 0.0);
-        for i in 0..n {
+        for k in range {
             // A term is invalid when any of the 2m samples it spans is missing.
-            if g0[i] == g2[i] {
-                let d = s2[i] - 2.0 * s1[i] + s0[i];
-                acc.add(sign * (d * d));
-                magnitude += d * d;
+            if self.g0[k] == self.g2[k] {
+                let x = self.square(k);
+                acc.add(first + k as u64, sign * x);
+                magnitude += x;
                 valid += 1;
             }
         }
-        acc.note(magnitude, valid);
-        valid
+        (valid, magnitude)
+    }
+
+    /// Terms in `range`, whose length is a multiple of 4 and whose first term number is a multiple of 4.
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+    #[inline(always)]
+    fn blocks(&self, range: std::ops::Range<usize>, sign: f64, acc: &mut LaneSum) -> (u64, f64) {
+        // Same operations as `scalar`, lane by lane; lane = k − range.start mod 4.
+        let (mut valid, mut magnitude) = (0, 0.0);
+        let r = range;
+        let blocks = self.s0[r.clone()]
+            .chunks_exact(4)
+            .zip(self.s1[r.clone()].chunks_exact(4))
+            .zip(self.s2[r.clone()].chunks_exact(4))
+            .zip(self.g0[r.clone()].chunks_exact(4).zip(self.g2[r].chunks_exact(4)));
+        for (((s0, s1), s2), (g0, g2)) in blocks {
+            for lane in 0..4 {
+                if g0[lane] == g2[lane] {
+                    let d = s2[lane] - 2.0 * s1[lane] + s0[lane];
+                    let x = d * d;
+                    acc.add(lane as u64, sign * x);
+                    magnitude += x;
+                    valid += 1;
+                }
+            }
+        }
+        (valid, magnitude)
+    }
+
+    /// simd128: lanes 0–1 and 2–3 as two f64x2 vectors; an invalid term adds an exact 0 (Neumaier's step with
+    /// x = 0 changes nothing), so results are bit-identical to the scalar path.
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    #[inline(always)]
+    fn blocks(&self, range: std::ops::Range<usize>, sign: f64, acc: &mut LaneSum) -> (u64, f64) {
+        use core::arch::wasm32::*;
+        let load = |s: &[f64], k: usize| f64x2(s[k], s[k + 1]);
+        let mask = |k: usize| {
+            let valid = |j: usize| if self.g0[j] == self.g2[j] { -1i64 } else { 0 };
+            i64x2(valid(k), valid(k + 1))
+        };
+        let (two, sign_v) = (f64x2_splat(2.0), f64x2_splat(sign));
+        let mut sum = [f64x2(acc.sum[0], acc.sum[1]), f64x2(acc.sum[2], acc.sum[3])];
+        let mut comp = [
+            f64x2(acc.compensation[0], acc.compensation[1]),
+            f64x2(acc.compensation[2], acc.compensation[3]),
+        ];
+        let (mut valid, mut magnitude) = (i64x2_splat(0), f64x2_splat(0.0));
+        for k in range.step_by(4) {
+            for half in 0..2 {
+                let j = k + 2 * half;
+                let d = f64x2_add(
+                    f64x2_sub(load(self.s2, j), f64x2_mul(two, load(self.s1, j))),
+                    load(self.s0, j),
+                );
+                let ok = mask(j);
+                let x = v128_and(f64x2_mul(d, d), ok);
+                let signed = f64x2_mul(sign_v, x);
+                let s = sum[half];
+                let t = f64x2_add(s, signed);
+                let bigger = f64x2_ge(f64x2_abs(s), f64x2_abs(signed));
+                let low = v128_bitselect(
+                    f64x2_add(f64x2_sub(s, t), signed),
+                    f64x2_add(f64x2_sub(signed, t), s),
+                    bigger,
+                );
+                comp[half] = f64x2_add(comp[half], low);
+                sum[half] = t;
+                magnitude = f64x2_add(magnitude, x);
+                valid = i64x2_sub(valid, ok);
+            }
+        }
+        for half in 0..2 {
+            acc.sum[2 * half] = f64x2_extract_lane::<0>(sum[half]);
+            acc.sum[2 * half + 1] = f64x2_extract_lane::<1>(sum[half]);
+            acc.compensation[2 * half] = f64x2_extract_lane::<0>(comp[half]);
+            acc.compensation[2 * half + 1] = f64x2_extract_lane::<1>(comp[half]);
+        }
+        let valid = (i64x2_extract_lane::<0>(valid) + i64x2_extract_lane::<1>(valid)) as u64;
+        (
+            valid,
+            f64x2_extract_lane::<0>(magnitude) + f64x2_extract_lane::<1>(magnitude),
+        )
     }
 }
 
@@ -129,7 +242,7 @@ mod tests {
             p.discard_before(c.saturating_sub(40));
             if c >= 40 {
                 let (from, to) = (c - 40, c - 8 + 1);
-                let mut acc = CompensatedSum::default();
+                let mut acc = LaneSum::default();
                 assert_eq!(p.accumulate(4, from, to, 1.0, &mut acc), to - from);
                 let want: f64 = (from..to).map(|i| direct(&w, i as usize, 4)).sum();
                 assert!((acc.value() / want - 1.0).abs() < 1e-12, "at {c}");
@@ -146,7 +259,7 @@ mod tests {
                 .collect::<Vec<_>>(),
         );
         // m = 2: term i uses w[i..i+3]; w[4] is used by i = 1..=4, so 4 of i = 0..=8 are invalid.
-        let mut acc = CompensatedSum::default();
+        let mut acc = LaneSum::default();
         assert_eq!(p.accumulate(2, 0, 9, 1.0, &mut acc), 5);
     }
 }

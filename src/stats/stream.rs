@@ -9,7 +9,7 @@ use super::avar::{
     GapPolicy, TermSums,
 };
 use super::prefix::PrefixBuffer;
-use super::summation::CompensatedSum;
+use super::summation::LaneSum;
 use super::taus::TauGrid;
 use crate::OptionError;
 
@@ -21,7 +21,7 @@ pub struct AllanStream {
     coverage: Coverage,
     m: Vec<u32>,
     prefix: PrefixBuffer,
-    sums: Vec<CompensatedSum>,
+    sums: Vec<LaneSum>,
     valid: Vec<u64>,
 }
 
@@ -47,7 +47,7 @@ impl AllanStream {
             tau0,
             coverage,
             prefix: PrefixBuffer::new(),
-            sums: vec![CompensatedSum::default(); m.len()],
+            sums: vec![LaneSum::default(); m.len()],
             valid: vec![0; m.len()],
             m,
         })

@@ -2,31 +2,65 @@
 //!
 //! A plain running sum that has terms added and removed hundreds of millions of times loses the small
 //! window's value in the rounding of the large ones it once held; the compensation term carries that loss.
-//! It still has a limit (dynamic ranges beyond about 10³⁰), so the sum also tracks its own error bound.
+//! It still has a limit (dynamic ranges beyond about 10³⁰), so the streaming sums also track their error bound.
+
+/// Unit roundoff of f64.
+const U: f64 = f64::EPSILON / 2.0;
+
+/// One step of Neumaier (1974): add `x` to `sum`, keeping in `compensation` the low-order bits of whichever
+/// operand was smaller.
+#[inline(always)]
+fn neumaier(sum: &mut f64, compensation: &mut f64, x: f64) {
+    let t = *sum + x;
+    *compensation += if sum.abs() >= x.abs() {
+        (*sum - t) + x
+    } else {
+        (x - t) + *sum
+    };
+    *sum = t;
+}
 
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct CompensatedSum {
     sum: f64,
     compensation: f64,
+}
+
+impl CompensatedSum {
+    #[inline]
+    pub fn add(&mut self, x: f64) {
+        neumaier(&mut self.sum, &mut self.compensation, x);
+    }
+
+    #[inline]
+    pub fn value(&self) -> f64 {
+        self.sum + self.compensation
+    }
+}
+
+/// Four compensated sums side by side, term `i` always going to lane `i mod 4`: four independent dependency
+/// chains (two simd128 vectors in wasm) instead of one, and, since a term's lane never depends on how the
+/// stream was cut, the same bits whatever the chunking. The value is the lanes' sum, in a fixed order.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct LaneSum {
+    pub(crate) sum: [f64; 4],
+    pub(crate) compensation: [f64; 4],
     /// Σ|x| and the number of terms, for the error bound.
     magnitude: f64,
     terms: u64,
 }
 
-/// Unit roundoff of f64.
-const U: f64 = f64::EPSILON / 2.0;
+impl LaneSum {
+    /// Adds term number `i`'s value.
+    #[inline(always)]
+    pub fn add(&mut self, i: u64, x: f64) {
+        let lane = (i & 3) as usize;
+        neumaier(&mut self.sum[lane], &mut self.compensation[lane], x);
+    }
 
-impl CompensatedSum {
-    #[inline]
-    pub fn add(&mut self, x: f64) {
-        let t = self.sum + x;
-        // Neumaier (1974): recover the low-order bits of whichever operand was smaller.
-        if self.sum.abs() >= x.abs() {
-            self.compensation += (self.sum - t) + x;
-        } else {
-            self.compensation += (x - t) + self.sum;
-        }
-        self.sum = t;
+    pub fn value(&self) -> f64 {
+        let lane = |l: usize| self.sum[l] + self.compensation[l];
+        (lane(0) + lane(1)) + (lane(2) + lane(3))
     }
 
     /// Records that `terms` values of total magnitude Σ|x| = `magnitude` were added, for the error bound
@@ -38,16 +72,12 @@ impl CompensatedSum {
     }
 
     /// Whether `value()` is within `relative` of the exact sum, by the bound `2u|S| + 4n u² Σ|x|` of compensated
-    /// summation (Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., §4.3).
+    /// summation (Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., §4.3), plus the lanes' sum.
     pub fn is_accurate_to(&self, relative: f64) -> bool {
         let value = self.value().abs();
-        2.0 * U * value + 4.0 * self.terms as f64 * U * U * self.magnitude <= relative * value
-            || self.magnitude == 0.0
-    }
-
-    #[inline]
-    pub fn value(&self) -> f64 {
-        self.sum + self.compensation
+        self.magnitude == 0.0
+            || 5.0 * U * value + 4.0 * self.terms as f64 * U * U * self.magnitude
+                <= relative * value
     }
 }
 
@@ -61,24 +91,31 @@ mod tests {
         s.add(1e16);
         s.add(1.0);
         s.add(-1e16);
-        s.note(2e16 + 1.0, 3);
         assert_eq!(s.value(), 1.0);
         let plain = 1e16 + 1.0 - 1e16;
         assert_ne!(plain, 1.0, "the case must defeat plain summation");
-        assert!(s.is_accurate_to(1e-12));
     }
 
     #[test]
-    fn knows_when_the_dynamic_range_is_too_large() {
-        let mut s = CompensatedSum::default();
-        for x in [1e180, 1.0, -1e180] {
-            s.add(x);
-            s.note(x.abs(), 1);
+    fn lanes_cancel_exactly_and_know_their_limits() {
+        let mut s = LaneSum::default();
+        for (i, x) in [1e16, 1.0, 3.0, 5.0, 7.0].into_iter().enumerate() {
+            s.add(i as u64, x);
+            s.note(x, 1);
+        }
+        s.add(0, -1e16);
+        s.note(1e16, 1);
+        assert_eq!(s.value(), 16.0);
+        assert!(s.is_accurate_to(1e-12));
+        let mut wide = LaneSum::default();
+        for (i, x) in [1e180, 1.0, -1e180].into_iter().enumerate() {
+            wide.add(i as u64 * 4, x);
+            wide.note(x.abs(), 1);
         }
         assert!(
-            !s.is_accurate_to(1e-12),
+            !wide.is_accurate_to(1e-12),
             "1e180 against 1 is beyond what compensation can promise"
         );
-        assert!(CompensatedSum::default().is_accurate_to(1e-12));
+        assert!(LaneSum::default().is_accurate_to(1e-12));
     }
 }

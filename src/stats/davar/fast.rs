@@ -16,7 +16,7 @@
 
 use super::{DavarWindows, Plan, WindowEngine};
 use crate::stats::prefix::PrefixBuffer;
-use crate::stats::summation::CompensatedSum;
+use crate::stats::summation::LaneSum;
 
 /// Relative accuracy every emitted sum is guaranteed to (else it is recomputed exactly).
 const ACCURACY: f64 = 1e-12;
@@ -28,7 +28,7 @@ const SLICE: usize = 1 << 16;
 pub(super) struct FastDavar {
     prefix: PrefixBuffer,
     /// Per τ: Σ (D_m/τ0)² over the terms of the current window added so far, and how many were valid.
-    sums: Vec<CompensatedSum>,
+    sums: Vec<LaneSum>,
     valid: Vec<u64>,
     /// Next window to complete and its first sample.
     k: u64,
@@ -46,7 +46,7 @@ impl FastDavar {
             .max(1);
         Self {
             prefix: PrefixBuffer::new(),
-            sums: vec![CompensatedSum::default(); plan.m.len()],
+            sums: vec![LaneSum::default(); plan.m.len()],
             valid: vec![0; plan.m.len()],
             k: 0,
             start: 0,
@@ -71,7 +71,7 @@ impl FastDavar {
     /// Recomputes τ number `mi`'s sum over the current window's terms directly from the buffer.
     fn recompute(&mut self, plan: &Plan, mi: usize) {
         let m = plan.m[mi];
-        self.sums[mi] = CompensatedSum::default();
+        self.sums[mi] = LaneSum::default();
         let end = self.start + plan.total_terms(m);
         self.valid[mi] = self
             .prefix
@@ -119,7 +119,7 @@ impl FastDavar {
             if self.valid[mi] == 0 {
                 // No term left (or none shared with the next window): the sum is exactly zero, not the
                 // rounding left by the ones removed.
-                self.sums[mi] = CompensatedSum::default();
+                self.sums[mi] = LaneSum::default();
             }
         }
         self.start = next_start;
