@@ -55,6 +55,34 @@ pub fn paper_x1(seed: u64) -> Vec<f64> {
     white(6000, 1.0, seed)
 }
 
+/// IEEE-952 noise terms of a simulated gyro, in the units `fit_noise` reports for a rate unit u and τ in s:
+/// Q (u·s), N (u·√s), K (u/√s), R (u/s). (Bias instability, flicker noise, is not simulated here.)
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct NoiseTerms {
+    pub q: f64,
+    pub n: f64,
+    pub k: f64,
+    pub r: f64,
+}
+
+/// A rate record with the given terms (IEEE Std 952-1997, Annex C scaling): white angle noise of σ = Q
+/// differentiated (σ² = 3Q²/τ²), white rate noise of σ = N/√τ0 (N²/τ), a random walk of the rate with steps
+/// of σ = K√τ0 (K²τ/3), and a ramp R·t (R²τ²/2).
+pub fn gyro(samples: usize, tau0: f64, terms: NoiseTerms, seed: u64) -> Vec<f64> {
+    let mut g = Gaussian::new(seed);
+    let mut angle = terms.q * g.next();
+    let mut walk = 0.0;
+    (0..samples)
+        .map(|j| {
+            let next_angle = terms.q * g.next();
+            let quantization = (next_angle - angle) / tau0;
+            angle = next_angle;
+            walk += terms.k * tau0.sqrt() * g.next();
+            quantization + terms.n / tau0.sqrt() * g.next() + walk + terms.r * j as f64 * tau0
+        })
+        .collect()
+}
+
 /// The bundled FOG example, after the paper's experiment: 400 Hz, three gyros (°/h), static 0–330 s, vibration
 /// 330–630 s (white noise ×6 plus a 37 Hz line), static again to 930 s, and the telemetry words of 432–450 s
 /// unreadable (`####`). Text with a time column: `t_s,gx,gy,gz`.

@@ -4,10 +4,12 @@ pub mod avar;
 pub mod davar;
 pub mod edf;
 mod integrated;
+pub mod noise_fit;
 mod prefix;
 pub mod stream;
 mod summation;
 pub mod taus;
+pub mod units;
 
 pub use avar::{allan, AllanOptions, AllanResult, GapPolicy};
 pub use davar::{Algorithm, Davar, DavarConfig, DavarWindows};

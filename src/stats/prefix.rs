@@ -147,7 +147,11 @@ impl Terms<'_> {
             .chunks_exact(4)
             .zip(self.s1[r.clone()].chunks_exact(4))
             .zip(self.s2[r.clone()].chunks_exact(4))
-            .zip(self.g0[r.clone()].chunks_exact(4).zip(self.g2[r].chunks_exact(4)));
+            .zip(
+                self.g0[r.clone()]
+                    .chunks_exact(4)
+                    .zip(self.g2[r].chunks_exact(4)),
+            );
         for (((s0, s1), s2), (g0, g2)) in blocks {
             for lane in 0..4 {
                 if g0[lane] == g2[lane] {

@@ -105,6 +105,45 @@ pub fn allan(rate: &[f64], opts: JsValue) -> Result<JsValue, JsError> {
         .map_err(error)
 }
 
+/// IEEE-952 noise terms fitted to an AVAR curve (shared/DESIGN.md §2).
+#[wasm_bindgen(js_name = fitNoise)]
+pub fn fit_noise(tau: &[f64], avar: &[f64], opts: JsValue) -> Result<JsValue, JsError> {
+    let o = options::fit_options(opts).map_err(error)?;
+    let fit = stats::noise_fit::fit_noise(tau, avar, o.edf.as_deref(), o.terms).map_err(error)?;
+    let per_term = |values: [f64; 5]| {
+        object(
+            stats::noise_fit::TERMS
+                .iter()
+                .zip(values)
+                .map(|(&name, v)| (name, JsValue::from(v)))
+                .collect(),
+        )
+    };
+    let mut entries: Vec<(&str, JsValue)> = stats::noise_fit::TERMS
+        .iter()
+        .zip(fit.coefficients)
+        .map(|(&name, v)| (name, JsValue::from(v)))
+        .collect();
+    entries.push(("err", per_term(fit.errors)));
+    entries.push(("fitted", f64s(&fit.fitted)));
+    Ok(object(entries))
+}
+
+/// Q…R fitted to a rate in °/h (τ in s) in datasheet units: Q in arcsec and µrad, N in °/√h, B in °/h,
+/// K in °/h/√h, R in °/h².
+#[wasm_bindgen(js_name = gyroUnits)]
+pub fn gyro_units(q: f64, n: f64, b: f64, k: f64, r: f64) -> JsValue {
+    let u = stats::units::gyro_units([q, n, b, k, r]);
+    object(vec![
+        ("Q_arcsec", u.q_arcsec.into()),
+        ("Q_urad", u.q_microrad.into()),
+        ("N_deg_per_sqrt_h", u.n_deg_per_sqrt_h.into()),
+        ("B_deg_per_h", u.b_deg_per_h.into()),
+        ("K_deg_per_h_per_sqrt_h", u.k_deg_per_h_per_sqrt_h.into()),
+        ("R_deg_per_h2", u.r_deg_per_h2.into()),
+    ])
+}
+
 /// Streaming dynamic Allan variance.
 #[wasm_bindgen(js_name = Davar)]
 pub struct DavarJs {

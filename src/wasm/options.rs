@@ -290,3 +290,36 @@ pub fn reader_options(value: JsValue) -> Result<ReaderOptions, String> {
         header_bytes: o.header_bytes.unwrap_or(defaults.header_bytes),
     })
 }
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct FitJs {
+    edf: Option<Vec<f64>>,
+    terms: Option<Vec<String>>,
+}
+
+pub struct FitOptions {
+    pub edf: Option<Vec<f64>>,
+    pub terms: [bool; 5],
+}
+
+pub fn fit_options(value: JsValue) -> Result<FitOptions, String> {
+    let o: FitJs = parse(value, "fitNoise options", &["edf", "terms"])?;
+    let terms = match o.terms {
+        None => [true; 5],
+        Some(names) => {
+            let mut on = [false; 5];
+            for name in names {
+                let j = crate::stats::noise_fit::TERMS
+                    .iter()
+                    .position(|t| *t == name)
+                    .ok_or_else(|| {
+                        format!("option `terms`: unknown term \"{name}\"; expected Q, N, B, K or R")
+                    })?;
+                on[j] = true;
+            }
+            on
+        }
+    };
+    Ok(FitOptions { edf: o.edf, terms })
+}
