@@ -334,3 +334,34 @@ fn every_impossible_option_is_a_clear_error() {
     let mut d = DavarJs::new(opts(r#"{"tau0": 1, "window": 10, "step": 1}"#)).unwrap();
     assert!(message(d.push(&[1.0, 2.0, f64::INFINITY])).contains("sample 2 is inf"));
 }
+
+#[wasm_bindgen_test]
+fn fit_noise_and_gyro_units_through_the_api() {
+    use davar::wasm::{fit_noise, gyro_units};
+    let tau: Vec<f64> = (0..30).map(|i| 0.01 * 1.5f64.powi(i)).collect();
+    // N = 0.1 and B = 0.3: σ² = N²/τ + (2 ln2/π) B².
+    let avar: Vec<f64> = tau
+        .iter()
+        .map(|t| 0.01 / t + 2.0 * std::f64::consts::LN_2 / std::f64::consts::PI * 0.09)
+        .collect();
+    let fit = fit_noise(&tau, &avar, JsValue::UNDEFINED).unwrap();
+    assert!((get(&fit, "N").as_f64().unwrap() - 0.1).abs() < 1e-6);
+    assert!((get(&fit, "B").as_f64().unwrap() - 0.3).abs() < 1e-6);
+    assert_eq!(get(&fit, "Q").as_f64(), Some(0.0));
+    assert!(get(&get(&fit, "err"), "N").as_f64().unwrap().is_finite());
+    assert_eq!(f64s(&fit, "fitted").len(), tau.len());
+    let only_n = fit_noise(&tau, &avar, opts(r#"{"terms": ["N"]}"#)).unwrap();
+    assert_eq!(get(&only_n, "B").as_f64(), Some(0.0));
+    let edf = Float64Array::from(&vec![50.0; tau.len()][..]);
+    let with_edf = opts("{}");
+    Reflect::set(&with_edf, &JsValue::from_str("edf"), &edf).unwrap();
+    assert!(fit_noise(&tau, &avar, with_edf).is_ok());
+    assert!(
+        message(fit_noise(&tau, &avar, opts(r#"{"terms": ["N", "X"]}"#)))
+            .contains("unknown term \"X\"")
+    );
+    assert!(message(fit_noise(&tau, &avar[1..], JsValue::UNDEFINED)).contains("same length"));
+    let u = gyro_units(0.0, 6.0, 0.5, 1.0 / 60.0, 1.0);
+    assert_eq!(get(&u, "N_deg_per_sqrt_h").as_f64(), Some(0.1));
+    assert_eq!(get(&u, "K_deg_per_h_per_sqrt_h").as_f64(), Some(1.0));
+}

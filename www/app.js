@@ -7,7 +7,7 @@ const ui = {
   gaps: $('opt-gaps'), format: $('opt-format'), channels: $('opt-channels'), column: $('opt-column'), timeColumn: $('opt-time-column'), channel: $('opt-channel'),
   run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'), example: $('example'),
   progress: $('progress'), status: $('status'), error: $('error'), memory: $('memory'),
-  adev: $('plot-adev'), surface: $('plot-surface'), coeffs: $('plot-coeffs'),
+  adev: $('plot-adev'), surface: $('plot-surface'), coeffs: $('plot-coeffs'), fitTable: $('fit-table'),
 };
 
 const engine = { ready: null, wasmBytes: null, workerUrl: null };
@@ -219,13 +219,52 @@ function scheduleDraw(current) {
   });
 }
 
+/** The IEEE-952 fit of a channel's whole-record curve, or null while there are too few points. */
+function noiseFit(overall) {
+  if (!overall || overall.tau.length === 0) return null;
+  try {
+    return wasm_bindgen.fitNoise(overall.tau, overall.avar, { edf: overall.edf });
+  } catch (e) {
+    return null;
+  }
+}
+
+const FIT_ROWS = [
+  ['Q', 'quantization', 'Q_arcsec', 'arcsec'],
+  ['N', 'angle random walk', 'N_deg_per_sqrt_h', '°/√h'],
+  ['B', 'bias instability', 'B_deg_per_h', '°/h'],
+  ['K', 'rate random walk', 'K_deg_per_h_per_sqrt_h', '°/h/√h'],
+  ['R', 'rate ramp', 'R_deg_per_h2', '°/h²'],
+];
+
+function showFit(fit) {
+  const body = ui.fitTable.tBodies[0];
+  if (!fit) {
+    body.replaceChildren();
+    return;
+  }
+  const value = wasm_bindgen.gyroUnits(fit.Q, fit.N, fit.B, fit.K, fit.R);
+  const error = wasm_bindgen.gyroUnits(fit.err.Q, fit.err.N, fit.err.B, fit.err.K, fit.err.R);
+  const cell = (text) => Object.assign(document.createElement('td'), { textContent: text });
+  const number = (v) => (Number.isFinite(v) ? v.toPrecision(3) : '—');
+  body.replaceChildren(...FIT_ROWS.map(([term, name, key, unit]) => {
+    const row = document.createElement('tr');
+    row.dataset.term = term;
+    row.append(cell(`${term} (${name})`), cell(number(value[key])), cell(number(error[key])), cell(unit));
+    return row;
+  }));
+}
+
 function drawAll(current) {
   try {
     const c = shown(current) || newChannel('');
     const o = c.overall;
     const none = new Float64Array(0);
     const label = c.name ? `σ(τ) of ${c.name}` : 'σ(τ)';
-    wasm_bindgen.drawAdev(ui.adev, o ? o.tau : none, o ? o.adev : none, o ? o.adevLo : none, o ? o.adevHi : none, label);
+    const fit = noiseFit(o);
+    showFit(fit);
+    wasm_bindgen.drawAdev(ui.adev, o ? o.tau : none, o ? o.adev : none, o ? o.adevLo : none, o ? o.adevHi : none, label,
+      fit ? fit.fitted.map(Math.sqrt) : none);
     const w = windowsOf(c);
     const adev = w.avar.map(Math.sqrt);
     const tau = current.tau || none;

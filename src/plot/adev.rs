@@ -12,9 +12,12 @@ pub struct AdevCurve<'a> {
     pub adev_hi: &'a [f64],
     /// Axis label of σ(τ), e.g. "σ(τ) (°/h)".
     pub y_label: &'a str,
+    /// The IEEE-952 fit's ADEV at each τ, or empty.
+    pub fitted: &'a [f64],
 }
 
 const CURVE: RGBColor = RGBColor(31, 119, 180);
+const FIT: RGBColor = RGBColor(214, 96, 39);
 
 pub fn draw_adev<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -73,5 +76,26 @@ pub fn draw_adev<DB: DrawingBackend>(
     chart
         .draw_series(points.iter().map(|&p| Circle::new(p, 3, CURVE.filled())))
         .map_err(plot_error)?;
+    if curve.fitted.len() == curve.tau.len() {
+        let fit = curve
+            .tau
+            .iter()
+            .zip(curve.fitted)
+            .filter(|(_, f)| f.is_finite() && **f > 0.0);
+        chart
+            .draw_series(LineSeries::new(
+                fit.map(|(&t, &f)| (t, f)),
+                FIT.stroke_width(2),
+            ))
+            .map_err(plot_error)?
+            .label("IEEE-952 fit")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], FIT.stroke_width(2)));
+        chart
+            .configure_series_labels()
+            .border_style(BLACK.mix(0.3))
+            .background_style(WHITE.mix(0.8))
+            .draw()
+            .map_err(plot_error)?;
+    }
     area.present().map_err(plot_error)
 }

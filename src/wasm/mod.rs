@@ -290,7 +290,7 @@ fn check_grid(what: &str, t_centre: &[f64], tau: &[f64], adev: &[f64]) -> Result
     }
 }
 
-/// Draws the overall ADEV with its confidence interval on a canvas.
+/// Draws the overall ADEV with its confidence interval, and the IEEE-952 fit's ADEV when given, on a canvas.
 #[wasm_bindgen(js_name = drawAdev)]
 pub fn draw_adev(
     canvas: HtmlCanvasElement,
@@ -299,10 +299,16 @@ pub fn draw_adev(
     adev_lo: &[f64],
     adev_hi: &[f64],
     y_label: &str,
+    fitted_adev: &[f64],
 ) -> Result<(), JsError> {
     if adev.len() != tau.len() || adev_lo.len() != tau.len() || adev_hi.len() != tau.len() {
         return Err(error(
             "drawAdev: tau, adev, adevLo and adevHi must have the same length",
+        ));
+    }
+    if !fitted_adev.is_empty() && fitted_adev.len() != tau.len() {
+        return Err(error(
+            "drawAdev: fittedAdev must be empty or as long as tau",
         ));
     }
     on_canvas(canvas, "drawAdev", |area| {
@@ -314,6 +320,7 @@ pub fn draw_adev(
                 adev_lo,
                 adev_hi,
                 y_label,
+                fitted: fitted_adev,
             },
         )
     })

@@ -128,3 +128,17 @@ test('cancel stops a long run promptly and the next run works', async () => {
   writeFileSync(small, Array.from({ length: 2000 }, () => next().toFixed(6)).join('\n'));
   assert.equal(await analyse(page, small, { window: 200, step: 20, taus: 'octave' }), 'done');
 });
+
+test('the fit table reads the angle random walk of white noise off the whole-record curve', async () => {
+  const { page } = await openPage(browser);
+  const next = gaussian(11);
+  // σ = 1 °/h at τ0 = 0.01 s: N = σ·√τ0 = 0.1 (°/h)·√s = 0.1/60 °/√h.
+  const file = join(dir, 'white.txt');
+  writeFileSync(file, Array.from({ length: 200_000 }, () => next().toFixed(6)).join('\n'));
+  assert.equal(await analyse(page, file, { tau0: 0.01, window: 20000, step: 5000, taus: 'octave', gaps: 'omit', column: '0' }), 'done');
+  const rows = await page.$$eval('[data-testid=fit-table] tbody tr', (r) => r.map((tr) => [tr.dataset.term, ...[...tr.cells].map((c) => c.textContent)]));
+  assert.deepEqual(rows.map((r) => r[0]), ['Q', 'N', 'B', 'K', 'R']);
+  const n = Number(rows[1][2]);
+  assert.ok(Math.abs(n / (0.1 / 60) - 1) < 0.05, `N = ${n} °/√h`);
+  assert.equal(rows[1][4], '°/√h');
+});
