@@ -77,7 +77,7 @@ function newRun(file, options) {
 }
 
 function newChannel(name) {
-  return { name, count: 0, k: [], tCentre: [], avar: [], termsValid: [], overall: null };
+  return { name, count: 0, k: [], tCentre: [], avar: [], termsValid: [], coefficients: [], errors: [], overall: null };
 }
 
 /** The channel on display. */
@@ -146,6 +146,8 @@ function onWorkerMessage(current, msg) {
       c.tCentre.push(msg.tCentre);
       c.avar.push(msg.avar);
       c.termsValid.push(msg.termsValid);
+      c.coefficients.push(msg.coefficients);
+      c.errors.push(msg.errors);
       c.count += msg.k.length;
       scheduleDraw(current);
       break;
@@ -204,10 +206,12 @@ function concat(parts, Type) {
 
 /** Merges a channel's received chunks into single arrays (once per draw or export). */
 function windowsOf(channel) {
-  for (const [key, Type] of [['k', Uint32Array], ['tCentre', Float64Array], ['avar', Float64Array], ['termsValid', Uint32Array]]) {
+  const keys = [['k', Uint32Array], ['tCentre', Float64Array], ['avar', Float64Array], ['termsValid', Uint32Array],
+    ['coefficients', Float64Array], ['errors', Float64Array]];
+  for (const [key, Type] of keys) {
     if (channel[key].length !== 1) channel[key] = [concat(channel[key], Type)];
   }
-  return { k: channel.k[0], tCentre: channel.tCentre[0], avar: channel.avar[0], termsValid: channel.termsValid[0] };
+  return Object.fromEntries(keys.map(([key]) => [key, channel[key][0]]));
 }
 
 function scheduleDraw(current) {
@@ -269,7 +273,7 @@ function drawAll(current) {
     const adev = w.avar.map(Math.sqrt);
     const tau = current.tau || none;
     wasm_bindgen.drawHeatmap(ui.surface, w.tCentre, tau, adev);
-    wasm_bindgen.drawSlices(ui.coeffs, w.tCentre, tau, adev);
+    wasm_bindgen.drawCoefficients(ui.coeffs, w.tCentre, w.coefficients, w.errors);
   } catch (e) {
     fail(`Drawing failed: ${e.message}`);
   }

@@ -6,7 +6,7 @@ const MSG = Object.freeze({
   DEBUG_PANIC: 'debug-panic', // {}: makes the engine panic, to exercise the panic path
   // worker → page
   META: 'meta', // { channels: string[], m: Uint32Array, tau: Float64Array, tau0, tau0Source: 'option' | 'time column' }
-  WINDOWS: 'windows', // { channel, k: Uint32Array, tCentre: Float64Array, avar: Float64Array, termsValid: Uint32Array }
+  WINDOWS: 'windows', // { channel, k, tCentre, avar, termsValid, coefficients, errors: Float64Array (count × 5: Q…R) }
   OVERALL: 'overall', // { channel, result: allan()-shaped result of everything read so far }
   PROGRESS: 'progress', // { bytes, total, samples, wasmBytes }
   DONE: 'done', // { report, samples, wasmBytes }

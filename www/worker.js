@@ -55,6 +55,14 @@ async function analyse({ wasm, file, options }) {
     });
   };
 
+  // New windows go out with their IEEE-952 fit, computed here rather than on the page's thread.
+  const sendWindows = (channel, windows) => {
+    if (windows.count === 0) return;
+    const { m, tau } = engines[channel].davar;
+    const fit = wasm_bindgen.fitWindows(tau, m, windows.avar, windows.termsValid);
+    post(MSG.WINDOWS, { channel, ...windows, coefficients: fit.coefficients, errors: fit.errors });
+  };
+
   const sendOverall = () => {
     engines.forEach((e, channel) => post(MSG.OVERALL, { channel, result: e.overall.result() }));
     lastOverall = Date.now();
@@ -73,8 +81,7 @@ async function analyse({ wasm, file, options }) {
         const rate = channelOf(slice, width, channel);
         e.davar.push(rate);
         e.overall.push(rate);
-        const windows = e.davar.take();
-        if (windows.count > 0) post(MSG.WINDOWS, { channel, ...windows });
+        sendWindows(channel, e.davar.take());
       });
       const done = records.length ? at / records.length : 1;
       post(MSG.PROGRESS, {
@@ -95,10 +102,7 @@ async function analyse({ wasm, file, options }) {
   }
   feed(reader.finish(), file.size, file.size);
   if (!engines) throw new Error(`${file.name} holds no samples`);
-  engines.forEach((e, channel) => {
-    const windows = e.davar.finish();
-    if (windows.count > 0) post(MSG.WINDOWS, { channel, ...windows });
-  });
+  engines.forEach((e, channel) => sendWindows(channel, e.davar.finish()));
   sendOverall();
   const report = reader.report();
   if (samples < options.window) {

@@ -1,12 +1,12 @@
 //! Plots drawn with plotters, generic over its `DrawingBackend`: the page draws on a canvas.
 
 mod adev;
+mod coefficients;
 mod heatmap;
-mod slices;
 
 pub use adev::{draw_adev, AdevCurve};
+pub use coefficients::{draw_coefficients, CoefficientTraces};
 pub use heatmap::{draw_heatmap, Heatmap};
-pub use slices::draw_slices;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -1,6 +1,7 @@
 //! Statistics: τ grids, the overlapping Allan variance, confidence intervals and the dynamic Allan variance.
 
 pub mod avar;
+pub mod coefficients;
 pub mod davar;
 pub mod edf;
 mod integrated;

@@ -9,7 +9,7 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 use crate::ingest;
-use crate::plot::{self, AdevCurve, Heatmap};
+use crate::plot::{self, AdevCurve, CoefficientTraces, Heatmap};
 use crate::stats::{self, AllanResult, DavarWindows};
 
 fn error(message: impl std::fmt::Display) -> JsError {
@@ -127,6 +127,32 @@ pub fn fit_noise(tau: &[f64], avar: &[f64], opts: JsValue) -> Result<JsValue, Js
     entries.push(("err", per_term(fit.errors)));
     entries.push(("fitted", f64s(&fit.fitted)));
     Ok(object(entries))
+}
+
+/// The noise fit of every DAVAR window (`avar`, `termsValid` row-major `[window][tau]` as `Davar.take()` gives
+/// them): `{ coefficients, errors }`, rows of Q, N, B, K, R per window (NaN where a window determines none).
+#[wasm_bindgen(js_name = fitWindows)]
+pub fn fit_windows(
+    tau: &[f64],
+    m: &[u32],
+    avar: &[f64],
+    terms_valid: &[u32],
+    opts: JsValue,
+) -> Result<JsValue, JsError> {
+    if m.len() != tau.len()
+        || avar.len() != terms_valid.len()
+        || (!tau.is_empty() && avar.len() % tau.len() != 0)
+    {
+        return Err(error(
+            "fitWindows: m must match tau, and avar and termsValid hold whole rows of tau.length",
+        ));
+    }
+    let o = options::fit_options(opts).map_err(error)?;
+    let c = stats::coefficients::fit_windows(tau, m, avar, terms_valid, o.terms);
+    Ok(object(vec![
+        ("coefficients", f64s(&c.coefficients)),
+        ("errors", f64s(&c.errors)),
+    ]))
 }
 
 /// Q…R fitted to a rate in °/h (τ in s) in datasheet units: Q in arcsec and µrad, N in °/√h, B in °/h,
@@ -347,22 +373,26 @@ pub fn draw_heatmap(
     })
 }
 
-/// Draws ADEV over time, one line per τ (`adev` row-major `[window][tau]`), on a canvas.
-#[wasm_bindgen(js_name = drawSlices)]
-pub fn draw_slices(
+/// Draws the IEEE-952 coefficients over time (rows of Q, N, B, K, R per window, as `fitWindows` gives them).
+#[wasm_bindgen(js_name = drawCoefficients)]
+pub fn draw_coefficients(
     canvas: HtmlCanvasElement,
     t_centre: &[f64],
-    tau: &[f64],
-    adev: &[f64],
+    coefficients: &[f64],
+    errors: &[f64],
 ) -> Result<(), JsError> {
-    check_grid("drawSlices", t_centre, tau, adev)?;
-    on_canvas(canvas, "drawSlices", |area| {
-        plot::draw_slices(
+    if coefficients.len() != 5 * t_centre.len() || errors.len() != coefficients.len() {
+        return Err(error(
+            "drawCoefficients: coefficients and errors must hold 5 values per window",
+        ));
+    }
+    on_canvas(canvas, "drawCoefficients", |area| {
+        plot::draw_coefficients(
             area,
-            &Heatmap {
+            &CoefficientTraces {
                 t_centre,
-                tau,
-                adev,
+                coefficients,
+                errors,
             },
         )
     })
