@@ -151,3 +151,27 @@ fn impossible_options_name_the_option() {
         "taus"
     );
 }
+
+#[test]
+fn the_68_percent_interval_covers_the_true_adev_of_white_noise_in_68_percent_of_runs() {
+    // White rate noise σ = 1 at τ0 = 1: true AVAR(m) = 1/m. 1000 seeded records of 1000 samples.
+    let ms = [1u32, 4, 16, 64];
+    let mut covered = [0u32; 4];
+    for seed in 0..1000 {
+        let w = davar::simulate::white(1000, 1.0, seed);
+        let r = allan(&w, &opts(TauGrid::Explicit(ms.to_vec()))).unwrap();
+        for (j, &m) in ms.iter().enumerate() {
+            let truth = (1.0 / m as f64).sqrt();
+            if r.adev_lo[j] <= truth && truth <= r.adev_hi[j] {
+                covered[j] += 1;
+            }
+        }
+    }
+    for (j, &c) in covered.iter().enumerate() {
+        assert!(
+            (650..=716).contains(&c),
+            "m = {}: covered in {c} of 1000 runs",
+            ms[j]
+        );
+    }
+}

@@ -87,6 +87,11 @@ fn values_near_f64_max_are_refused_with_their_place() {
     assert!(e.starts_with("sample 72 is "), "{e}");
     // The refused chunk left the engine as it was.
     assert_eq!(d.push(&[1.0; 10]).unwrap(), 31);
+    let e = Davar::run(&DavarConfig::new(1.0, 10, 1), &w).unwrap_err();
+    assert_eq!(
+        (e.option, e.reason.starts_with("sample 42 is ")),
+        ("rate", true)
+    );
     w[42] = f64::NEG_INFINITY;
     assert!(allan(&w, &AllanOptions::new(1.0))
         .unwrap_err()

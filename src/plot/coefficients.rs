@@ -50,67 +50,92 @@ pub fn draw_coefficients<DB: DrawingBackend>(
     }
     let values: Vec<[f64; 5]> = traces.coefficients.chunks_exact(5).map(datasheet).collect();
     let errors: Vec<[f64; 5]> = traces.errors.chunks_exact(5).map(datasheet).collect();
+    // A term is drawn where it is significant (more than 2σ from zero), and gets a panel when it is in at
+    // least a tenth of the windows: short windows leave the minor terms to chance.
+    let significant =
+        |k: usize, j: usize| values[k][j].is_finite() && values[k][j] > 2.0 * errors[k][j].max(0.0);
     let present: Vec<usize> = (0..5)
-        .filter(|&j| values.iter().any(|v| v[j].is_finite() && v[j] > 0.0))
+        .filter(|&j| (0..windows).filter(|&k| significant(k, j)).count() * 10 >= windows)
         .collect();
     if present.is_empty() {
-        return placeholder(area, "Noise coefficients over time: no term found yet");
+        return placeholder(
+            area,
+            "Noise coefficients over time: no significant term yet",
+        );
     }
-    let (title, panels) = area.split_vertically(24);
+    let (title, rest) = area.split_vertically(24);
     title
         .draw(&Text::new(
-            "IEEE-952 coefficients per window (±1σ, rate taken as °/h)",
+            "IEEE-952 coefficients per window where significant (±1σ, rate taken as °/h)",
             (10, 4),
             ("sans-serif", 15),
         ))
         .map_err(plot_error)?;
+    let axis = 34;
+    let height = (rest.dim_in_pixel().1 as i32 - axis) / present.len() as i32;
     let (t0, t1) = (
         traces.t_centre[0],
         traces.t_centre[windows - 1].max(traces.t_centre[0] + 1e-9),
     );
-    for (panel, &j) in panels.split_evenly((present.len(), 1)).iter().zip(&present) {
-        let bounds = values
-            .iter()
-            .zip(&errors)
-            .flat_map(|(v, e)| [v[j], v[j] - e[j], v[j] + e[j]]);
-        let Some((y0, y1)) = log_range(bounds.chain(values.iter().map(|v| v[j]))) else {
+    let mut remaining = rest;
+    for (p, &j) in present.iter().enumerate() {
+        let last = p + 1 == present.len();
+        let (panel, below) = if last {
+            (remaining.clone(), remaining.clone())
+        } else {
+            remaining.split_vertically(height)
+        };
+        remaining = below;
+        let bounds = (0..windows).filter(|&k| significant(k, j)).flat_map(|k| {
+            [
+                values[k][j] - errors[k][j],
+                values[k][j] + errors[k][j],
+                values[k][j],
+            ]
+        });
+        let Some((y0, y1)) = log_range(bounds) else {
             continue;
         };
-        let mut chart = ChartBuilder::on(panel)
+        let mut chart = ChartBuilder::on(&panel)
             .margin_right(10)
-            .x_label_area_size(if j == *present.last().unwrap() { 30 } else { 0 })
-            .y_label_area_size(64)
+            .x_label_area_size(if last { axis as u32 } else { 0 })
+            .y_label_area_size(84)
             .build_cartesian_2d(t0..t1, (y0..y1).log_scale())
             .map_err(plot_error)?;
         chart
             .configure_mesh()
+            .disable_mesh()
             .y_desc(LABELS[j])
             .y_labels(3)
             .y_label_formatter(&|v| format!("{v:.1e}"))
             .x_desc("window centre (s)")
             .draw()
             .map_err(plot_error)?;
-        let points = |f: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
-            (0..windows)
-                .filter_map(|k| {
-                    Some((traces.t_centre[k], f(k))).filter(|p| p.1.is_finite() && p.1 > 0.0)
-                })
-                .collect()
+        // Runs of consecutive significant windows, so that lines never bridge a gap.
+        let runs = |f: &dyn Fn(usize) -> f64| -> Vec<Vec<(f64, f64)>> {
+            let mut runs = vec![Vec::new()];
+            for k in 0..windows {
+                let v = f(k);
+                if significant(k, j) && v.is_finite() && v > 0.0 {
+                    runs.last_mut().unwrap().push((traces.t_centre[k], v));
+                } else if !runs.last().unwrap().is_empty() {
+                    runs.push(Vec::new());
+                }
+            }
+            runs
         };
-        for band in [
-            points(&|k| values[k][j] - errors[k][j]),
-            points(&|k| values[k][j] + errors[k][j]),
-        ] {
+        let lower = runs(&|k| values[k][j] - errors[k][j]);
+        let upper = runs(&|k| values[k][j] + errors[k][j]);
+        for band in lower.into_iter().chain(upper) {
             chart
                 .draw_series(LineSeries::new(band, LINE.mix(0.35)))
                 .map_err(plot_error)?;
         }
-        chart
-            .draw_series(LineSeries::new(
-                points(&|k| values[k][j]),
-                LINE.stroke_width(2),
-            ))
-            .map_err(plot_error)?;
+        for run in runs(&|k| values[k][j]) {
+            chart
+                .draw_series(LineSeries::new(run, LINE.stroke_width(2)))
+                .map_err(plot_error)?;
+        }
     }
     area.present().map_err(plot_error)
 }

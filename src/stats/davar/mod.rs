@@ -234,7 +234,9 @@ impl Davar {
     /// Runs a whole record through a new engine.
     pub fn run(cfg: &DavarConfig, rate: &[f64]) -> Result<DavarWindows, OptionError> {
         let mut davar = Self::new(cfg)?;
-        davar.push(rate).expect("a new Davar accepts samples");
+        davar
+            .push(rate)
+            .map_err(|e| OptionError::new("rate", e.to_string()))?;
         Ok(davar.finish())
     }
 }
