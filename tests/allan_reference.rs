@@ -175,3 +175,37 @@ fn the_68_percent_interval_covers_the_true_adev_of_white_noise_in_68_percent_of_
         );
     }
 }
+
+#[test]
+fn the_68_percent_interval_covers_the_true_adev_of_a_rate_random_walk_in_68_percent_of_runs() {
+    // w[j] = Σ ε, ε ~ N(0, 1), τ0 = 1: the exact overlapping AVAR is (2m² + 1)/(6m). At m = 1 the second
+    // differences are the independent steps themselves, which no continuous noise model describes (coverage
+    // there is 72 %, the interval slightly wide); from m = 2 on the walk is a walk.
+    let ms = [2u32, 4, 16, 64];
+    let mut covered = [0u32; 4];
+    for seed in 0..1000 {
+        let mut walk = 0.0;
+        let w: Vec<f64> = davar::simulate::white(1000, 1.0, 10_000 + seed)
+            .into_iter()
+            .map(|e| {
+                walk += e;
+                walk
+            })
+            .collect();
+        let r = allan(&w, &opts(TauGrid::Explicit(ms.to_vec()))).unwrap();
+        for (j, &m) in ms.iter().enumerate() {
+            let m_f = m as f64;
+            let truth = ((2.0 * m_f * m_f + 1.0) / (6.0 * m_f)).sqrt();
+            if r.adev_lo[j] <= truth && truth <= r.adev_hi[j] {
+                covered[j] += 1;
+            }
+        }
+    }
+    for (j, &c) in covered.iter().enumerate() {
+        assert!(
+            (650..=716).contains(&c),
+            "m = {}: covered in {c} of 1000 runs",
+            ms[j]
+        );
+    }
+}

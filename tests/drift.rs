@@ -103,13 +103,17 @@ fn the_whole_record_stream_equals_allan() {
         assert_eq!(got.terms, reference.terms);
         let close =
             |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan()) || (a / b - 1.0).abs() < 1e-9;
-        for (a, b) in got
-            .avar
-            .iter()
-            .zip(&reference.avar)
-            .chain(got.adev_hi.iter().zip(&reference.adev_hi))
-        {
+        for (a, b) in got.avar.iter().zip(&reference.avar) {
             assert!(close(*a, *b), "{a} vs {b}");
+        }
+        // The stream types the noise from the curve's slopes, allan() from the data: intervals may differ a
+        // little, but always bracket the estimate.
+        for i in 0..got.m.len() {
+            assert!(
+                !(got.adev_lo[i] > got.adev[i]) && !(got.adev[i] > got.adev_hi[i]),
+                "m = {}",
+                got.m[i]
+            );
         }
     }
 }

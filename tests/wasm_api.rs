@@ -72,6 +72,23 @@ fn allan_returns_typed_arrays_equal_to_the_engine() {
     ] {
         assert!(same(&f64s(&r, key), want), "{key}");
     }
+    assert_eq!(
+        get(&r, "alpha")
+            .dyn_into::<js_sys::Int32Array>()
+            .unwrap()
+            .to_vec(),
+        native.alpha
+    );
+    let wide = allan(
+        &w,
+        opts(r#"{"tau0": 0.1, "taus": "decade", "confidence": 0.95}"#),
+    )
+    .unwrap();
+    assert!(f64s(&wide, "adevHi")[0] > f64s(&r, "adevHi")[0]);
+    assert!(
+        message(allan(&w, opts(r#"{"tau0": 0.1, "confidence": 1.5}"#)))
+            .contains("option `confidence`")
+    );
     let explicit = allan(
         &w,
         opts(r#"{"tau0": 1, "taus": [3, 1, 3], "gaps": "zero", "minCoverage": 0, "ci": false}"#),

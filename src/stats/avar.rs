@@ -1,6 +1,6 @@
 //! The overlapping Allan variance of a whole record (DESIGN §1), with gap policies and confidence intervals.
 
-use super::edf::{adev_interval, edf_white_rate};
+use super::edf::{adev_interval, edf_overlapping_allan, identify_noise, CONFIDENCE};
 use super::integrated::Integrated;
 use super::taus::TauGrid;
 use crate::OptionError;
@@ -82,6 +82,8 @@ pub struct AllanOptions {
     pub gaps: GapPolicy,
     pub min_coverage: f64,
     pub ci: bool,
+    /// Two-sided probability of `adev_lo..adev_hi`.
+    pub confidence: f64,
 }
 
 impl AllanOptions {
@@ -92,6 +94,7 @@ impl AllanOptions {
             gaps: GapPolicy::Omit,
             min_coverage: Coverage::DEFAULT_MIN_COVERAGE,
             ci: true,
+            confidence: CONFIDENCE,
         }
     }
 }
@@ -108,6 +111,30 @@ pub struct AllanResult {
     pub edf: Vec<f64>,
     pub adev_lo: Vec<f64>,
     pub adev_hi: Vec<f64>,
+    /// The noise exponent α used for each EDF (2 white angle … −2 rate random walk; see [`super::edf`]).
+    pub alpha: Vec<i32>,
+}
+
+/// Confidence options, validated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Intervals {
+    pub enabled: bool,
+    pub confidence: f64,
+}
+
+impl Intervals {
+    pub fn new(enabled: bool, confidence: f64) -> Result<Self, OptionError> {
+        if !(confidence > 0.0 && confidence < 1.0) {
+            return Err(OptionError::new(
+                "confidence",
+                format!("must be a probability between 0 and 1 (got {confidence})"),
+            ));
+        }
+        Ok(Self {
+            enabled,
+            confidence,
+        })
+    }
 }
 
 pub fn validate_tau0(tau0: f64) -> Result<f64, OptionError> {
@@ -148,32 +175,67 @@ pub fn allan(rate: &[f64], opts: &AllanOptions) -> Result<AllanResult, OptionErr
     let coverage = Coverage::new(opts.gaps, opts.min_coverage)?;
     check_samples(rate).map_err(|(i, v)| OptionError::new("rate", sample_message(i as u64, v)))?;
     let m = opts.taus.resolve(max_m(rate.len()))?;
+    let intervals = Intervals::new(opts.ci, opts.confidence)?;
     let integrated = Integrated::new(rate, tau0);
     let sums: Vec<TermSums> = m
         .iter()
         .map(|&m| integrated.term_sums(m as usize))
         .collect();
-    Ok(allan_from_sums(&m, tau0, &sums, coverage, opts.ci))
+    // The noise type at each τ from the data. Power-law noises give way to steeper ones as τ grows (angle noise,
+    // then angle random walk, bias instability, rate random walk), so α never rises with τ: an identification
+    // from few blocks at long τ cannot turn a random walk back into white angle noise. Where too few blocks
+    // remain, the previous type carries on.
+    let mut last = 2;
+    let alpha: Vec<i32> = m
+        .iter()
+        .map(|&m| {
+            last = identify_noise(rate, m as usize).map_or(last, |a| a.min(last));
+            last
+        })
+        .collect();
+    Ok(allan_from_sums(
+        &m, tau0, &sums, coverage, intervals, &alpha,
+    ))
 }
 
-/// Assembles an [`AllanResult`] from per-m term sums (shared by [`allan`] and the streaming estimator).
+/// The noise exponent at each τ from the curve's own local log-log slope μ (AVAR ∝ τ^μ, μ = −α − 1), for when
+/// the data are no longer at hand (a stream). A slope cannot tell white from flicker angle noise (both
+/// μ = −2); it is taken as white angle noise, the gyro's quantization.
+pub(crate) fn alpha_from_slopes(tau: &[f64], avar: &[f64]) -> Vec<i32> {
+    let n = tau.len();
+    let slope = |a: usize, b: usize| (avar[b] / avar[a]).ln() / (tau[b] / tau[a]).ln();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            let mu = if a == b { f64::NAN } else { slope(a, b) };
+            match mu {
+                mu if !mu.is_finite() => 0,
+                mu if mu < -1.5 => 2,
+                mu => (-mu - 1.0).round().clamp(-2.0, 0.0) as i32,
+            }
+        })
+        .collect()
+}
+
+/// Assembles an [`AllanResult`] from per-m term sums and noise types (shared by [`allan`] and the stream).
 pub(crate) fn allan_from_sums(
     m: &[u32],
     tau0: f64,
     sums: &[TermSums],
     coverage: Coverage,
-    ci: bool,
+    intervals: Intervals,
+    alpha: &[i32],
 ) -> AllanResult {
     let mut out = AllanResult::default();
-    for (&m, s) in m.iter().zip(sums) {
+    for ((&m, s), &alpha) in m.iter().zip(sums).zip(alpha) {
         let tau = m as f64 * tau0;
         let avar = coverage.avar(s.sum_sq, tau, s.valid, s.total);
-        let edf = if ci && avar.is_finite() {
-            edf_white_rate(m, s.valid)
+        let edf = if intervals.enabled && avar.is_finite() {
+            edf_overlapping_allan(alpha, m, s.valid)
         } else {
             f64::NAN
         };
-        let (lo, hi) = adev_interval(avar, edf);
+        let (lo, hi) = adev_interval(avar, edf, intervals.confidence);
         out.m.push(m);
         out.tau.push(tau);
         out.avar.push(avar);
@@ -182,6 +244,7 @@ pub(crate) fn allan_from_sums(
         out.edf.push(edf);
         out.adev_lo.push(lo);
         out.adev_hi.push(hi);
+        out.alpha.push(alpha);
     }
     out
 }

@@ -1,13 +1,20 @@
 //! Equivalent degrees of freedom and χ² confidence intervals of the overlapping Allan variance.
+//!
+//! The EDF depends on the noise type: power-law noise of the rate (the "frequency" of time and frequency
+//! work) with spectrum ∝ f^α, α = 2 white angle noise (quantization), 1 flicker angle noise, 0 white rate
+//! noise (angle random walk), −1 flicker rate noise (bias instability), −2 rate random walk. It is computed
+//! by the algorithm of Greenhall & Riley ("Uncertainty of stability variances based on finite differences",
+//! 35th PTTI, 2003), which Stable32 uses; the noise type at each τ by the lag-1 autocorrelation method of
+//! Riley & Greenhall (2004).
 
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 
-/// Two-sided probability of the interval reported as `adevLo..adevHi` (one sigma of a normal law).
-pub const CONFIDENCE: f64 = 0.683;
+/// Two-sided probability of the default interval reported as `adevLo..adevHi`: one sigma of a normal law.
+pub const CONFIDENCE: f64 = 0.682_689_492_137_085_9;
 
-/// EDF of the overlapping AVAR for white rate noise (angle random walk, the dominant gyro noise at short τ):
-/// Howe, Allan & Barnes (1981), NIST SP 1065 Table 5, `edf = [3(N−1)/2m − 2(N−2)/N]·4m²/(4m²+5)`,
-/// with `N` phase points; with gaps, `N = C + 2m` from the `C` valid terms.
+/// EDF of the overlapping AVAR for white rate noise by the classic closed form (Howe, Allan & Barnes 1981;
+/// NIST SP 1065 Table 5): `edf = [3(N−1)/2m − 2(N−2)/N]·4m²/(4m²+5)`, `N` phase points; with gaps
+/// `N = C + 2m` from the `C` valid terms. Used where the noise type is not identified (DAVAR windows).
 pub fn edf_white_rate(m: u32, valid_terms: u64) -> f64 {
     if valid_terms == 0 {
         return f64::NAN;
@@ -20,17 +27,178 @@ pub fn edf_white_rate(m: u32, valid_terms: u64) -> f64 {
     edf.max(1.0)
 }
 
-/// The `CONFIDENCE` interval of σ from σ̂² and its EDF: `σ̂²·edf/χ²_{(1±p)/2}(edf)` (NIST SP 1065 eq. 42).
-pub fn adev_interval(avar: f64, edf: f64) -> (f64, f64) {
+/// Greenhall & Riley's `sw(t)` (their eq. 7) for noise exponent `alpha` (−2…2 here, −4…2 in general).
+fn sw(t: f64, alpha: i32) -> f64 {
+    let log_term = |power: i32| {
+        if t == 0.0 {
+            0.0
+        } else {
+            t.powi(power) * t.abs().ln()
+        }
+    };
+    match alpha {
+        2 => -t.abs(),
+        1 => log_term(2),
+        0 => t.abs().powi(3),
+        -1 => log_term(4),
+        -2 => t.abs().powi(5),
+        -3 => log_term(6),
+        _ => t.abs().powi(7),
+    }
+}
+
+/// `sx(t)` (eq. 8); `f = None` is the limit F → ∞.
+fn sx(t: f64, f: Option<f64>, alpha: i32) -> f64 {
+    match f {
+        None => sw(t, alpha + 2),
+        Some(f) => f * f * (2.0 * sw(t, alpha) - sw(t - 1.0 / f, alpha) - sw(t + 1.0 / f, alpha)),
+    }
+}
+
+/// `sz(t)` (eq. 9) for the second difference (d = 2, the Allan variance).
+fn sz(t: f64, f: Option<f64>, alpha: i32) -> f64 {
+    6.0 * sx(t, f, alpha) - 4.0 * sx(t - 1.0, f, alpha) - 4.0 * sx(t + 1.0, f, alpha)
+        + sx(t - 2.0, f, alpha)
+        + sx(t + 2.0, f, alpha)
+}
+
+/// The basic sum (eq. 10).
+fn basic_sum(j: f64, m_terms: f64, s: f64, f: Option<f64>, alpha: i32) -> f64 {
+    let term = |k: f64| sz(k / s, f, alpha).powi(2);
+    let mut sum = term(0.0) + (1.0 - j / m_terms) * term(j);
+    let mut k = 1.0;
+    while k < j {
+        sum += 2.0 * (1.0 - k / m_terms) * term(k);
+        k += 1.0;
+    }
+    sum
+}
+
+/// Beyond this many lags the sum is replaced by Greenhall & Riley's asymptotic forms.
+const J_MAX: f64 = 100.0;
+
+/// EDF of the overlapping Allan variance (d = 2, F = S = m) at averaging factor `m` with `terms` valid second
+/// differences, for noise exponent `alpha`, by Greenhall & Riley (2003), their cases 2–4 and Tables 2–3.
+pub fn edf_overlapping_allan(alpha: i32, m: u32, terms: u64) -> f64 {
+    if terms == 0 {
+        return f64::NAN;
+    }
+    let alpha = alpha.clamp(-2, 2);
+    let (m, big_m) = (m as f64, terms as f64);
+    let (s, d) = (m, 2.0);
+    let j = big_m.min((d + 1.0) * s);
+    let r = big_m / s;
+    let inverse = match alpha {
+        // Case 4, white angle noise: closed form, a0 = C(4d, 2d)/C(2d, d)², a1 = d/2.
+        2 => {
+            if r.ceil() <= d {
+                // Not covered by the paper's closed form: the classic formula (NIST SP 1065 Table 5).
+                let n = big_m + 2.0 * m;
+                return ((n + 1.0) * (n - 2.0 * m) / (2.0 * (n - m))).max(1.0);
+            }
+            (70.0 / 36.0 - 1.0 / r) / big_m
+        }
+        // Case 3, flicker angle noise.
+        1 => {
+            let (a0, a1, b0, b1) = (790.0, 410.0, 15.23, 12.0);
+            if j <= J_MAX {
+                basic_sum(j, big_m, s, Some(m), 1) / (sz(0.0, Some(m), 1).powi(2) * big_m)
+            } else if r > d + 1.0 {
+                (a0 - a1 / r) / ((b0 + b1 * m.ln()).powi(2) * r)
+            } else {
+                let m_prime = J_MAX / r;
+                basic_sum(J_MAX, J_MAX, m_prime, Some(m_prime), 1)
+                    / ((b0 + b1 * m.ln()).powi(2) * J_MAX)
+            }
+        }
+        // Case 2, α ≤ 0: rate noises.
+        _ => {
+            if j <= J_MAX {
+                // Greenhall & Riley's variant (b), F → ∞: the phase sampled at the sample times, which is what
+                // a rate sample (the average over its interval) makes of it. Their variant (a), F = m, models
+                // an extra averaging a gyro's samples do not have: on white rate noise at m = 1 it gives 782
+                // degrees of freedom where the exact value is 4n²/(6n−2) = 666 (n = 999 terms).
+                basic_sum(j, big_m, s, None, alpha) / (sz(0.0, None, alpha).powi(2) * big_m)
+            } else if r > d + 1.0 {
+                let (a0, a1) = match alpha {
+                    0 => (2.0 / 3.0, 1.0 / 3.0),
+                    -1 => (0.852, 0.375),
+                    _ => (1.079, 0.368),
+                };
+                (a0 - a1 / r) / r
+            } else {
+                let m_prime = J_MAX / r;
+                basic_sum(J_MAX, J_MAX, m_prime, None, alpha)
+                    / (sz(0.0, None, alpha).powi(2) * J_MAX)
+            }
+        }
+    };
+    (1.0 / inverse).max(1.0)
+}
+
+/// The noise exponent α at averaging factor `m` by the lag-1 autocorrelation of the rate averaged over
+/// blocks of m samples (Riley & Greenhall 2004): detrend, difference d times until ρ = r1/(1+r1) < 0.25
+/// (at most twice), then α = −2ρ − 2d rounded. `None` when fewer than 30 complete blocks remain.
+pub fn identify_noise(rate: &[f64], m: usize) -> Option<i32> {
+    let mut x: Vec<f64> = rate
+        .chunks_exact(m.max(1))
+        .filter(|b| b.iter().all(|v| !v.is_nan()))
+        .map(|b| b.iter().sum::<f64>() / m as f64)
+        .collect();
+    if x.len() < 30 {
+        return None;
+    }
+    detrend_linear(&mut x);
+    let mut d = 0;
+    loop {
+        let r1 = lag1_autocorrelation(&x);
+        let rho = r1 / (1.0 + r1);
+        if rho < 0.25 || d >= 2 {
+            return Some(((-2.0 * rho).round() as i32 - 2 * d).clamp(-2, 2));
+        }
+        x = x.windows(2).map(|p| p[1] - p[0]).collect();
+        d += 1;
+    }
+}
+
+fn lag1_autocorrelation(x: &[f64]) -> f64 {
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let num: f64 = x.windows(2).map(|p| (p[0] - mean) * (p[1] - mean)).sum();
+    let den: f64 = x.iter().map(|v| (v - mean).powi(2)).sum();
+    if den > 0.0 {
+        num / den
+    } else {
+        0.0
+    }
+}
+
+/// Removes the least-squares straight line (a frequency drift, in time-and-frequency terms).
+fn detrend_linear(x: &mut [f64]) {
+    let n = x.len() as f64;
+    let t_mean = (n - 1.0) / 2.0;
+    let x_mean = x.iter().sum::<f64>() / n;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (i, v) in x.iter().enumerate() {
+        let dt = i as f64 - t_mean;
+        sxy += dt * (v - x_mean);
+        sxx += dt * dt;
+    }
+    let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+    for (i, v) in x.iter_mut().enumerate() {
+        *v -= x_mean + slope * (i as f64 - t_mean);
+    }
+}
+
+/// The `confidence` interval of σ from σ̂² and its EDF: `σ̂²·edf/χ²_{(1±p)/2}(edf)` (NIST SP 1065 eq. 42).
+pub fn adev_interval(avar: f64, edf: f64, confidence: f64) -> (f64, f64) {
     if !(avar.is_finite() && edf.is_finite() && edf > 0.0) {
         return (f64::NAN, f64::NAN);
     }
-    let chi2 = match ChiSquared::new(edf) {
-        Ok(d) => d,
-        Err(_) => return (f64::NAN, f64::NAN),
+    let Ok(chi2) = ChiSquared::new(edf) else {
+        return (f64::NAN, f64::NAN);
     };
-    let upper_tail = chi2.inverse_cdf((1.0 + CONFIDENCE) / 2.0);
-    let lower_tail = chi2.inverse_cdf((1.0 - CONFIDENCE) / 2.0);
+    let upper_tail = chi2.inverse_cdf((1.0 + confidence) / 2.0);
+    let lower_tail = chi2.inverse_cdf((1.0 - confidence) / 2.0);
     (
         (avar * edf / upper_tail).sqrt(),
         (avar * edf / lower_tail).sqrt(),
@@ -40,12 +208,12 @@ pub fn adev_interval(avar: f64, edf: f64) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simulate;
 
     #[test]
     fn edf_grows_with_terms_and_shrinks_with_m() {
         assert!(edf_white_rate(1, 1000) > edf_white_rate(1, 100));
         assert!(edf_white_rate(1, 1000) > edf_white_rate(10, 1000));
-        // NIST SP 1065 example magnitude: N = 1001, m = 1 → about 2/3 of 3(N−1)/2 ≈ 1500 minus small terms.
         let e = edf_white_rate(1, 999);
         assert!(
             (e - (1500.0 - 2.0 * 999.0 / 1001.0) * 4.0 / 9.0).abs() < 1e-9,
@@ -54,13 +222,64 @@ mod tests {
     }
 
     #[test]
+    fn greenhall_edf_agrees_with_the_closed_forms_where_they_hold() {
+        // White rate noise, many terms: Greenhall's asymptote (1/r)(2/3 − 1/3r), r = C/m, against NIST's
+        // closed form; and the exact sum at small m against the same closed form.
+        for (m, terms) in [
+            (1u32, 999u64),
+            (4, 993),
+            (16, 969),
+            (64, 5000),
+            (256, 100_000),
+        ] {
+            let greenhall = edf_overlapping_allan(0, m, terms);
+            let classic = edf_white_rate(m, terms);
+            assert!(
+                (greenhall / classic - 1.0).abs() < 0.05,
+                "m = {m}: {greenhall} vs {classic}"
+            );
+        }
+        // Rate random walk has far fewer degrees of freedom than white noise at the same τ.
+        assert!(edf_overlapping_allan(-2, 64, 5000) < 0.7 * edf_overlapping_allan(0, 64, 5000));
+        // Continuous across the case boundaries (J = 100 and r = 3).
+        for alpha in [-2, -1, 0, 1] {
+            let below = edf_overlapping_allan(alpha, 33, 2000);
+            let above = edf_overlapping_allan(alpha, 34, 2000);
+            assert!(
+                (below / above - 1.0).abs() < 0.15,
+                "α = {alpha}: {below} vs {above}"
+            );
+        }
+    }
+
+    #[test]
+    fn noise_types_are_identified() {
+        let white = simulate::white(20_000, 1.0, 1);
+        let walk: Vec<f64> = white
+            .iter()
+            .scan(0.0, |s, v| {
+                *s += v;
+                Some(*s)
+            })
+            .collect();
+        let angle: Vec<f64> = white.windows(2).map(|p| p[1] - p[0]).collect();
+        for m in [1, 4, 16, 64] {
+            assert_eq!(identify_noise(&white, m), Some(0), "white, m = {m}");
+            assert_eq!(identify_noise(&walk, m), Some(-2), "walk, m = {m}");
+        }
+        assert_eq!(identify_noise(&angle, 1), Some(2));
+        assert_eq!(identify_noise(&white, 1000), None, "20 blocks are too few");
+    }
+
+    #[test]
     fn interval_brackets_the_estimate_and_narrows_with_edf() {
-        let (lo, hi) = adev_interval(4.0, 10.0);
+        let (lo, hi) = adev_interval(4.0, 10.0, CONFIDENCE);
         assert!(lo < 2.0 && 2.0 < hi);
-        let (lo2, hi2) = adev_interval(4.0, 1000.0);
+        let (lo2, hi2) = adev_interval(4.0, 1000.0, CONFIDENCE);
         assert!(hi2 - lo2 < hi - lo);
-        // Large edf: relative half-width ≈ 1/√(2·edf).
         assert!(((hi2 - lo2) / 2.0 / 2.0 - 1.0 / (2000f64).sqrt()).abs() < 2e-3);
-        assert!(adev_interval(f64::NAN, 3.0).0.is_nan());
+        let (lo95, hi95) = adev_interval(4.0, 10.0, 0.95);
+        assert!(lo95 < lo && hi95 > hi);
+        assert!(adev_interval(f64::NAN, 3.0, CONFIDENCE).0.is_nan());
     }
 }

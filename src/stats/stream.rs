@@ -5,9 +5,10 @@
 //! curve of a file that is never held in memory.
 
 use super::avar::{
-    allan_from_sums, check_samples, max_m, sample_message, validate_tau0, AllanResult, Coverage,
-    GapPolicy, TermSums,
+    allan_from_sums, alpha_from_slopes, check_samples, max_m, sample_message, validate_tau0,
+    AllanResult, Coverage, GapPolicy, Intervals, TermSums,
 };
+use super::edf::CONFIDENCE;
 use super::prefix::PrefixBuffer;
 use super::summation::LaneSum;
 use super::taus::TauGrid;
@@ -116,6 +117,24 @@ impl AllanStream {
                 )
             })
             .unzip();
-        allan_from_sums(&m, self.tau0, &sums, self.coverage, ci)
+        let intervals = Intervals {
+            enabled: ci,
+            confidence: CONFIDENCE,
+        };
+        // Without the data at hand, the noise type comes from the curve's slopes.
+        let tau: Vec<f64> = m.iter().map(|&m| m as f64 * self.tau0).collect();
+        let avar: Vec<f64> = sums
+            .iter()
+            .zip(&tau)
+            .map(|(s, &t)| self.coverage.avar(s.sum_sq, t, s.valid, s.total))
+            .collect();
+        allan_from_sums(
+            &m,
+            self.tau0,
+            &sums,
+            self.coverage,
+            intervals,
+            &alpha_from_slopes(&tau, &avar),
+        )
     }
 }

@@ -44,6 +44,7 @@ fn allan_result(r: &AllanResult) -> JsValue {
         ("edf", f64s(&r.edf)),
         ("adevLo", f64s(&r.adev_lo)),
         ("adevHi", f64s(&r.adev_hi)),
+        ("alpha", js_sys::Int32Array::from(&r.alpha[..]).into()),
     ])
 }
 

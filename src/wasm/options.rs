@@ -165,13 +165,14 @@ struct AllanJs {
     gaps: Option<String>,
     min_coverage: Option<f64>,
     ci: Option<bool>,
+    confidence: Option<f64>,
 }
 
 pub fn allan_options(value: JsValue) -> Result<AllanOptions, String> {
     let o: AllanJs = parse(
         value,
         "allan options",
-        &["tau0", "taus", "gaps", "minCoverage", "ci"],
+        &["tau0", "taus", "gaps", "minCoverage", "ci", "confidence"],
     )?;
     Ok(AllanOptions {
         tau0: o.tau0,
@@ -179,6 +180,7 @@ pub fn allan_options(value: JsValue) -> Result<AllanOptions, String> {
         gaps: gaps(o.gaps)?,
         min_coverage: o.min_coverage.unwrap_or(Coverage::DEFAULT_MIN_COVERAGE),
         ci: o.ci.unwrap_or(true),
+        confidence: o.confidence.unwrap_or(crate::stats::edf::CONFIDENCE),
     })
 }
 
