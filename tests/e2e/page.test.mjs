@@ -65,8 +65,10 @@ test('analyse a recording from file://, draw, export the CSV, run again, with no
   assert.match(await page.textContent('[data-testid=status]'), /6,000 samples/);
   assert.match(await page.textContent('[data-testid=status]'), /301 unreadable values/);
   assert.match(await page.textContent('[data-testid=error]'), /^line 902: unreadable value "NaN" taken as missing/);
-  for (const canvas of ['plot-adev', 'plot-surface', 'plot-coeffs']) {
-    assert.ok((await inkedFraction(page, canvas)) > 0.05, `${canvas} has drawn`);
+  // The surface fills its canvas; the curve and the coefficient traces are lines on white.
+  for (const [canvas, share] of [['plot-adev', 0.05], ['plot-surface', 0.3], ['plot-coeffs', 0.01]]) {
+    const inked = await inkedFraction(page, canvas);
+    assert.ok(inked > share, `${canvas} has drawn (${(100 * inked).toFixed(1)} % inked)`);
   }
   const nan = compareCsv(await exportCsv(page), davarRows(w, { ...first, grid: octave }));
   assert.ok(nan > 0, 'windows inside the lost stretch are NaN under "omit"');
