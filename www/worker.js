@@ -15,6 +15,22 @@ function transferables(obj) {
   return Object.values(obj).filter((v) => ArrayBuffer.isView(v)).map((v) => v.buffer);
 }
 
+// Long analyses hand the event loop back every YIELD_EVERY_MS, so that messages (a debug panic, or anything
+// else the page sends) are handled promptly; a MessageChannel round trip is not clamped like setTimeout.
+const YIELD_EVERY_MS = 50;
+const yieldChannel = new MessageChannel();
+const yieldQueue = [];
+yieldChannel.port1.onmessage = () => yieldQueue.shift()();
+let lastYield = 0;
+function breathe() {
+  if (performance.now() - lastYield < YIELD_EVERY_MS) return null;
+  lastYield = performance.now();
+  return new Promise((resolve) => {
+    yieldQueue.push(resolve);
+    yieldChannel.port2.postMessage(null);
+  });
+}
+
 function post(type, payload = {}) {
   self.postMessage({ type, ...payload }, transferables(payload));
 }
@@ -69,7 +85,7 @@ async function analyse({ wasm, file, options }) {
   };
 
   // Engine work is fed in slices so that progress (and windows) flow even when a chunk is expensive.
-  const feed = (records, bytesBefore, bytesAfter) => {
+  const feed = async (records, bytesBefore, bytesAfter) => {
     if (records.length === 0 && !engines) return;
     if (!engines) startEngines();
     let at = 0;
@@ -89,6 +105,7 @@ async function analyse({ wasm, file, options }) {
         wasmBytes: wasm_bindgen.wasmMemoryBytes(),
       });
       if (Date.now() - lastOverall > OVERALL_EVERY_MS) sendOverall();
+      await breathe();
     } while (at < records.length);
   };
 
@@ -97,10 +114,10 @@ async function analyse({ wasm, file, options }) {
     const bytes = new Uint8Array(await file.slice(offset, end).arrayBuffer());
     for (let at = 0; at < bytes.length; at += DECODE_BYTES) {
       const part = bytes.subarray(at, at + DECODE_BYTES);
-      feed(reader.push(part), offset + at, offset + at + part.length);
+      await feed(reader.push(part), offset + at, offset + at + part.length);
     }
   }
-  feed(reader.finish(), file.size, file.size);
+  await feed(reader.finish(), file.size, file.size);
   if (!engines) throw new Error(`${file.name} holds no samples`);
   engines.forEach((e, channel) => sendWindows(channel, e.davar.finish()));
   sendOverall();

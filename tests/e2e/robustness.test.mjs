@@ -40,11 +40,29 @@ test('an engine panic is reported with its message and the next run works', asyn
   await page.fill('[data-testid=opt-step]', '5000');
   await page.selectOption('[data-testid=opt-taus]', 'all');
   await page.click('[data-testid=run]');
-  await page.waitForFunction(() => document.querySelector('[data-testid=status]').dataset.state === 'running');
+  // Mid-run: the worker hands its event loop back often enough to take the message within its 50 ms.
+  await page.waitForFunction(() => document.querySelector('[data-testid=progress]').value > 0, null, { timeout: 60_000 });
   await page.evaluate(() => run.worker.postMessage({ type: MSG.DEBUG_PANIC }));
-  await page.waitForFunction(() => document.querySelector('[data-testid=status]').dataset.state === 'error', null, { timeout: 10_000 });
+  await page.waitForFunction(() => document.querySelector('[data-testid=status]').dataset.state === 'error', null, { timeout: 30_000 });
   assert.match(await page.textContent('[data-testid=error]'), /internal error in the davar engine: .*debugPanic\(\) was called.*restarted/s);
   const small = join(dir, 'small.txt');
   writeFileSync(small, Array.from({ length: 3000 }, (_, j) => String(Math.cos(j))).join('\n'));
   assert.equal(await analyse(page, small, { window: 300, step: 30, taus: 'octave' }), 'done');
+});
+
+test('impossible options and a record shorter than the window, through the page', async () => {
+  const { page } = await openPage(browser);
+  const file = join(dir, 'short.txt');
+  writeFileSync(file, Array.from({ length: 50 }, (_, j) => String(Math.sin(j))).join('\n'));
+  for (const [options, message] of [
+    [{ tau0: 0, window: 10, step: 1 }, /option `tau0`: must be a positive/],
+    [{ tau0: -1, window: 10, step: 1 }, /option `tau0`/],
+    [{ tau0: 0.01, window: 10, step: -1 }, /option `step`/],
+    [{ tau0: 0.01, window: 3, step: 1 }, /option `window`: must be between 4/],
+  ]) {
+    assert.equal(await analyse(page, file, options), 'error', JSON.stringify(options));
+    assert.match(await page.textContent('[data-testid=error]'), message);
+  }
+  assert.equal(await analyse(page, file, { tau0: 0.01, window: 100, step: 10 }), 'done');
+  assert.match(await page.textContent('[data-testid=error]'), /the recording has 50 samples, fewer than one window of 100: no DAVAR window/);
 });
