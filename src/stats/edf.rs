@@ -253,6 +253,41 @@ mod tests {
     }
 
     #[test]
+    fn greenhall_edf_equals_allantools_where_both_use_the_same_variant() {
+        // AllanTools 2019 `edf_greenhall(alpha, d=2, m, N, overlapping=True)`, N = 100001 phase points (1001 for
+        // α = 2). Below m = 34 AllanTools uses variant (a) for α ≤ 0, which this crate replaces (see above).
+        let reference = [
+            (1, 34, 12322.95369326853),
+            (1, 1000, 1200.7473374792703),
+            (0, 34, 4409.5589511366015),
+            (0, 100, 1497.765375936081),
+            (0, 1000, 147.75534611439883),
+            (-1, 64, 1832.1078521374293),
+            (-1, 1000, 115.54357572543017),
+            (-2, 34, 2724.32528124794),
+            (-2, 1000, 91.14295421785638),
+        ];
+        for (alpha, m, want) in reference {
+            let got = edf_overlapping_allan(alpha, m, 100_001 - 2 * m as u64);
+            assert!(
+                (got / want - 1.0).abs() < 1e-9,
+                "α = {alpha}, m = {m}: {got} vs {want}"
+            );
+        }
+        for (m, want) in [
+            (1, 514.0360545969612),
+            (16, 502.610937639397),
+            (64, 466.5619834710743),
+        ] {
+            let got = edf_overlapping_allan(2, m, 1001 - 2 * m as u64);
+            assert!(
+                (got / want - 1.0).abs() < 1e-9,
+                "α = 2, m = {m}: {got} vs {want}"
+            );
+        }
+    }
+
+    #[test]
     fn noise_types_are_identified() {
         let white = simulate::white(20_000, 1.0, 1);
         let walk: Vec<f64> = white
