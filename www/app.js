@@ -8,6 +8,7 @@ const ui = {
   run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'), example: $('example'),
   progress: $('progress'), status: $('status'), error: $('error'), memory: $('memory'),
   adev: $('plot-adev'), surface: $('plot-surface'), coeffs: $('plot-coeffs'), fitTable: $('fit-table'),
+  readings: $('line-readings'),
 };
 
 const engine = { ready: null, wasmBytes: null, workerUrl: null };
@@ -241,6 +242,19 @@ const FIT_ROWS = [
   ['R', 'rate ramp', 'R_deg_per_h2', '°/h²'],
 ];
 
+/** The datasheet readings off the curve itself: ARW at τ = 1 s and the flat minimum / 0.664. */
+function showReadings(overall) {
+  if (!overall || overall.tau.length === 0) {
+    ui.readings.textContent = '';
+    return;
+  }
+  const r = wasm_bindgen.lineReadings(overall.tau, overall.adev);
+  const u = wasm_bindgen.gyroUnits(0, r.arw, r.biasInstability, 0, 0);
+  const arw = Number.isFinite(u.N_deg_per_sqrt_h) ? `${u.N_deg_per_sqrt_h.toPrecision(3)} °/√h` : 'τ = 1 s not covered';
+  const bias = Number.isFinite(u.B_deg_per_h) ? `${u.B_deg_per_h.toPrecision(3)} °/h at τ = ${r.biasTau.toPrecision(3)} s` : '—';
+  ui.readings.textContent = `Read off the curve: angle random walk at τ = 1 s ${arw}; bias instability (minimum / 0.664) ${bias}.`;
+}
+
 function showFit(fit) {
   const body = ui.fitTable.tBodies[0];
   if (!fit) {
@@ -267,6 +281,7 @@ function drawAll(current) {
     const label = c.name ? `σ(τ) of ${c.name}` : 'σ(τ)';
     const fit = noiseFit(o);
     showFit(fit);
+    showReadings(o);
     wasm_bindgen.drawAdev(ui.adev, o ? o.tau : none, o ? o.adev : none, o ? o.adevLo : none, o ? o.adevHi : none, label,
       fit ? fit.fitted.map(Math.sqrt) : none);
     const w = windowsOf(c);

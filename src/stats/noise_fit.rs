@@ -329,3 +329,83 @@ mod tests {
         );
     }
 }
+
+/// The classic readings off an ADEV curve that datasheets quote (IEEE Std 952-1997, Annex C): the angle random
+/// walk read on the −½ slope at τ = 1 s, and the bias instability as the flat minimum over 0.664 (= √(2 ln2/π)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineReadings {
+    /// σ(τ = 1 s)·√(1 s), log-log interpolated (NaN when the curve does not span 1 s), in unit·√s.
+    pub arw: f64,
+    /// min σ / 0.664, in the rate's unit, and the τ of that minimum.
+    pub bias_instability: f64,
+    pub bias_tau: f64,
+}
+
+pub fn line_readings(tau: &[f64], adev: &[f64]) -> LineReadings {
+    let points: Vec<(f64, f64)> = tau
+        .iter()
+        .zip(adev)
+        .filter(|(t, a)| t.is_finite() && **t > 0.0 && a.is_finite() && **a > 0.0)
+        .map(|(&t, &a)| (t, a))
+        .collect();
+    let arw = points
+        .windows(2)
+        .find(|p| p[0].0 <= 1.0 && 1.0 <= p[1].0)
+        .map_or(f64::NAN, |p| {
+            let ((t0, a0), (t1, a1)) = (p[0], p[1]);
+            if t1 == t0 {
+                return a0;
+            }
+            let f = (1.0f64.ln() - t0.ln()) / (t1.ln() - t0.ln());
+            (a0.ln() + f * (a1.ln() - a0.ln())).exp()
+        });
+    let (bias_tau, minimum) = points
+        .iter()
+        .copied()
+        .fold((f64::NAN, f64::INFINITY), |best, p| {
+            if p.1 < best.1 {
+                p
+            } else {
+                best
+            }
+        });
+    let flat = (2.0 * std::f64::consts::LN_2 / std::f64::consts::PI).sqrt();
+    LineReadings {
+        arw,
+        bias_instability: if minimum.is_finite() {
+            minimum / flat
+        } else {
+            f64::NAN
+        },
+        bias_tau,
+    }
+}
+
+#[cfg(test)]
+mod line_tests {
+    use super::*;
+
+    #[test]
+    fn readings_off_a_white_plus_flicker_curve() {
+        // σ² = N²/τ + (2 ln2/π) B², N = 0.1, B = 0.02: σ(1 s) ≈ N, and the flat floor is B·0.664.
+        let tau: Vec<f64> = (0..40).map(|i| 0.01 * 1.5f64.powi(i)).collect();
+        let adev: Vec<f64> = tau
+            .iter()
+            .map(|t| (0.01 / t + 2.0 * std::f64::consts::LN_2 / std::f64::consts::PI * 4e-4).sqrt())
+            .collect();
+        let r = line_readings(&tau, &adev);
+        let exact = (0.01f64 + 2.0 * std::f64::consts::LN_2 / std::f64::consts::PI * 4e-4).sqrt();
+        assert!((r.arw / exact - 1.0).abs() < 1e-3, "{} vs {exact}", r.arw);
+        assert!(
+            (r.bias_instability / 0.02 - 1.0).abs() < 0.02,
+            "{}",
+            r.bias_instability
+        );
+        assert_eq!(
+            r.bias_tau,
+            *tau.last().unwrap(),
+            "a flat curve keeps falling towards its floor"
+        );
+        assert!(line_readings(&[10.0, 20.0], &[1.0, 0.5]).arw.is_nan());
+    }
+}

@@ -156,6 +156,22 @@ pub fn fit_windows(
     ]))
 }
 
+/// The datasheet readings off an ADEV curve: `{ arw, biasInstability, biasTau }` (see `noise_fit::line_readings`).
+#[wasm_bindgen(js_name = lineReadings)]
+pub fn line_readings(tau: &[f64], adev: &[f64]) -> Result<JsValue, JsError> {
+    if tau.len() != adev.len() {
+        return Err(error(
+            "lineReadings: tau and adev must have the same length",
+        ));
+    }
+    let r = stats::noise_fit::line_readings(tau, adev);
+    Ok(object(vec![
+        ("arw", r.arw.into()),
+        ("biasInstability", r.bias_instability.into()),
+        ("biasTau", r.bias_tau.into()),
+    ]))
+}
+
 /// Q…R fitted to a rate in °/h (τ in s) in datasheet units: Q in arcsec and µrad, N in °/√h, B in °/h,
 /// K in °/h/√h, R in °/h².
 #[wasm_bindgen(js_name = gyroUnits)]

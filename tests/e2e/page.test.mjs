@@ -143,4 +143,8 @@ test('the fit table reads the angle random walk of white noise off the whole-rec
   const n = Number(rows[1][2]);
   assert.ok(Math.abs(n / (0.1 / 60) - 1) < 0.05, `N = ${n} °/√h`);
   assert.equal(rows[1][4], '°/√h');
+  // Read at τ = 1 s the curve gives the same ARW.
+  const readings = await page.textContent('[data-testid=line-readings]');
+  const read = Number(readings.match(/angle random walk at τ = 1 s ([0-9.e-]+) °\/√h/)[1]);
+  assert.ok(Math.abs(read / (0.1 / 60) - 1) < 0.05, readings);
 });
