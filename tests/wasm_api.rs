@@ -378,7 +378,9 @@ fn fit_noise_and_gyro_units_through_the_api() {
             .contains("unknown term \"X\"")
     );
     assert!(message(fit_noise(&tau, &avar[1..], JsValue::UNDEFINED)).contains("same length"));
-    let readings = davar::wasm::line_readings(&tau, &avar.iter().map(|v| v.sqrt()).collect::<Vec<_>>()).unwrap();
+    let readings =
+        davar::wasm::line_readings(&tau, &avar.iter().map(|v| v.sqrt()).collect::<Vec<_>>())
+            .unwrap();
     assert!(get(&readings, "biasInstability").as_f64().unwrap() > 0.3 * 0.99);
     assert!(message(davar::wasm::line_readings(&tau, &avar[1..])).contains("same length"));
     let u = gyro_units(0.0, 6.0, 0.5, 1.0 / 60.0, 1.0);

@@ -5,7 +5,8 @@ const $ = (id) => document.getElementById(id);
 const ui = {
   file: $('file-input'), tau0: $('opt-tau0'), window: $('opt-window'), step: $('opt-step'), taus: $('opt-taus'),
   gaps: $('opt-gaps'), format: $('opt-format'), channels: $('opt-channels'), column: $('opt-column'), timeColumn: $('opt-time-column'), channel: $('opt-channel'),
-  run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'), example: $('example'),
+  run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'), exportEvents: $('export-events'), example: $('example'),
+  events: $('events'),
   progress: $('progress'), status: $('status'), error: $('error'), memory: $('memory'),
   adev: $('plot-adev'), surface: $('plot-surface'), coeffs: $('plot-coeffs'), fitTable: $('fit-table'),
   readings: $('line-readings'),
@@ -23,6 +24,7 @@ function setState(state, text) {
   ui.example.disabled = running;
   ui.cancel.disabled = !running;
   ui.exportCsv.disabled = !(run && shown(run) && shown(run).count > 0 && !running);
+  ui.exportEvents.disabled = !(run && state === 'done');
 }
 
 function fail(message) {
@@ -78,7 +80,7 @@ function newRun(file, options) {
 }
 
 function newChannel(name) {
-  return { name, count: 0, k: [], tCentre: [], avar: [], termsValid: [], coefficients: [], errors: [], overall: null };
+  return { name, count: 0, k: [], tCentre: [], avar: [], termsValid: [], coefficients: [], errors: [], overall: null, events: [] };
 }
 
 /** The channel on display. */
@@ -166,6 +168,7 @@ function onWorkerMessage(current, msg) {
     }
     case MSG.DONE: {
       finishWorker(current);
+      findEvents(current, msg.lost);
       ui.progress.value = 1;
       showMemory(msg.wasmBytes);
       drawAll(current);
@@ -186,6 +189,35 @@ function onWorkerMessage(current, msg) {
       fail(msg.message);
       break;
   }
+}
+
+/** Episodes of each channel: variance changes from its DAVAR, lost data from the stream. */
+function findEvents(current, lost) {
+  const rows = (e) => Array.from(e.start, (start, i) => ({ kind: e.kind[i], start, end: e.end[i], strength: e.strength[i] }));
+  current.channels.forEach((c, i) => {
+    const w = windowsOf(c);
+    const variance = c.count > 0 ? rows(wasm_bindgen.findVarianceEvents(w.tCentre, current.m, w.avar, w.termsValid)) : [];
+    c.events = [...variance, ...rows(lost[i])].sort((a, b) => a.start - b.start);
+  });
+}
+
+function showEvents(channel) {
+  const describe = (e) => {
+    const span = `${e.start.toFixed(2)}–${e.end.toFixed(2)} s`;
+    if (e.kind === 'lost data') return `lost data ${span} (${e.strength.toLocaleString()} samples)`;
+    const how = e.strength > 1 ? `${e.strength.toPrecision(3)}× the typical variance` : `${(1 / e.strength).toPrecision(3)}× quieter`;
+    return `variance ${span}: ${how}`;
+  };
+  ui.events.replaceChildren(...channel.events.map((e) => Object.assign(document.createElement('li'), { textContent: describe(e) })));
+}
+
+const EVENTS_HEADER = 'channel,kind,start_s,end_s,strength';
+
+function exportEvents() {
+  if (!run) return;
+  const lines = [EVENTS_HEADER];
+  for (const c of run.channels) for (const e of c.events) lines.push(`${c.name},${e.kind},${e.start},${e.end},${e.strength}`);
+  download(`${run.file.name.replace(/\.[^.]*$/, '')}-events.csv`, lines.join('\n') + '\n');
 }
 
 function cancel() {
@@ -287,7 +319,10 @@ function drawAll(current) {
     const w = windowsOf(c);
     const adev = w.avar.map(Math.sqrt);
     const tau = current.tau || none;
-    wasm_bindgen.drawHeatmap(ui.surface, w.tCentre, tau, adev);
+    showEvents(c);
+    const starts = Float64Array.from(c.events, (e) => e.start);
+    const ends = Float64Array.from(c.events, (e) => e.end);
+    wasm_bindgen.drawHeatmap(ui.surface, w.tCentre, tau, adev, starts, ends);
     wasm_bindgen.drawCoefficients(ui.coeffs, w.tCentre, w.coefficients, w.errors);
   } catch (e) {
     fail(`Drawing failed: ${e.message}`);
@@ -310,18 +345,22 @@ function davarCsv(current, channel) {
   return lines.join('\n') + '\n';
 }
 
-function exportCsv() {
-  const channel = run && shown(run);
-  if (!channel || channel.count === 0) return;
-  const url = URL.createObjectURL(new Blob([davarCsv(run, channel)], { type: 'text/csv' }));
+function download(name, text) {
+  const url = URL.createObjectURL(new Blob([text], { type: 'text/csv' }));
   const a = document.createElement('a');
   a.href = url;
-  const base = run.file.name.replace(/\.[^.]*$/, '');
-  a.download = run.channels.length > 1 ? `${base}-${channel.name}-davar.csv` : `${base}-davar.csv`;
+  a.download = name;
   document.body.appendChild(a);
   a.click();
   a.remove();
   setTimeout(() => URL.revokeObjectURL(url), 60_000);
+}
+
+function exportCsv() {
+  const channel = run && shown(run);
+  if (!channel || channel.count === 0) return;
+  const base = run.file.name.replace(/\.[^.]*$/, '');
+  download(run.channels.length > 1 ? `${base}-${channel.name}-davar.csv` : `${base}-davar.csv`, davarCsv(run, channel));
 }
 
 /** The bundled FOG recording, simulated here by the engine (no file to fetch from disk). */
@@ -339,6 +378,7 @@ ui.run.addEventListener('click', () => engine.ready.then(() => start(ui.file.fil
 ui.example.addEventListener('click', () => engine.ready.then(runExample));
 ui.cancel.addEventListener('click', cancel);
 ui.exportCsv.addEventListener('click', exportCsv);
+ui.exportEvents.addEventListener('click', exportEvents);
 ui.channel.addEventListener('change', () => {
   if (run) drawAll(run);
   setState(ui.status.dataset.state, ui.status.textContent);

@@ -9,6 +9,6 @@ const MSG = Object.freeze({
   WINDOWS: 'windows', // { channel, k, tCentre, avar, termsValid, coefficients, errors: Float64Array (count × 5: Q…R) }
   OVERALL: 'overall', // { channel, result: allan()-shaped result of everything read so far }
   PROGRESS: 'progress', // { bytes, total, samples, wasmBytes }
-  DONE: 'done', // { report, samples, wasmBytes }
+  DONE: 'done', // { report, samples, lost: per channel { start, end, kind, strength } of missing data, wasmBytes }
   ERROR: 'error', // { message }
 });

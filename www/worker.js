@@ -60,8 +60,10 @@ async function analyse({ wasm, file, options }) {
     const settings = { tau0, window: options.window, step: options.step, taus: options.taus, gaps: options.gaps };
     const maxM = Math.max(1, Math.min(OVERALL_MAX_M, Math.floor(file.size / 4 / width)));
     engines = options.columns.map(() => ({
+      tau0,
       davar: new wasm_bindgen.Davar(settings),
       overall: new wasm_bindgen.AllanStream({ tau0, maxM, gaps: options.gaps }),
+      gaps: new wasm_bindgen.GapFinder(),
     }));
     const names = reader.report().columns;
     const channels = options.columns.map((c) => (typeof c === 'number' && names ? names[c] : String(c)));
@@ -97,6 +99,7 @@ async function analyse({ wasm, file, options }) {
         const rate = channelOf(slice, width, channel);
         e.davar.push(rate);
         e.overall.push(rate);
+        e.gaps.push(rate);
         sendWindows(channel, e.davar.take());
       });
       const done = records.length ? at / records.length : 1;
@@ -125,7 +128,8 @@ async function analyse({ wasm, file, options }) {
   if (samples < options.window) {
     report.warnings.push(`the recording has ${samples} samples, fewer than one window of ${options.window}: no DAVAR window`);
   }
-  post(MSG.DONE, { report, samples, wasmBytes: wasm_bindgen.wasmMemoryBytes() });
+  const lost = engines.map((e) => e.gaps.events(e.tau0));
+  post(MSG.DONE, { report, samples, lost, wasmBytes: wasm_bindgen.wasmMemoryBytes() });
 }
 
 /** An error for the page: a Rust panic (a wasm trap) is reported with the panic's own message. */

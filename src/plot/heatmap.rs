@@ -12,11 +12,14 @@ pub struct Heatmap<'a> {
     pub tau: &'a [f64],
     /// Row-major `[window][tau]`.
     pub adev: &'a [f64],
+    /// Episodes to mark, as (start, end) in seconds.
+    pub events: &'a [(f64, f64)],
 }
 
 /// More columns than this are thinned: a canvas has fewer pixels than a long record has windows.
 const MAX_COLUMNS: usize = 1200;
 const MISSING: RGBColor = RGBColor(220, 220, 220);
+const EVENT: RGBColor = RGBColor(230, 40, 40);
 
 pub fn draw_heatmap<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -92,6 +95,17 @@ pub fn draw_heatmap<DB: DrawingBackend>(
             )
         });
     chart.draw_series(cells).map_err(plot_error)?;
+    // Episodes as outlined bands over every τ (a single instant gets a thin band).
+    let (lo, hi) = (tau_edges[0], tau_edges[taus]);
+    let bands = map.events.iter().map(|&(s, e)| {
+        let pad = if e > s {
+            0.0
+        } else {
+            half_step.max(1e-9) / 2.0
+        };
+        Rectangle::new([(s - pad, lo), (e + pad, hi)], EVENT.stroke_width(2))
+    });
+    chart.draw_series(bands).map_err(plot_error)?;
     area.present().map_err(plot_error)
 }
 

@@ -4,6 +4,7 @@ pub mod avar;
 pub mod coefficients;
 pub mod davar;
 pub mod edf;
+pub mod events;
 mod integrated;
 pub mod noise_fit;
 mod prefix;

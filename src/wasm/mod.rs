@@ -156,6 +156,74 @@ pub fn fit_windows(
     ]))
 }
 
+fn events_object(events: &[stats::events::Event]) -> JsValue {
+    let kinds: js_sys::Array = events
+        .iter()
+        .map(|e| JsValue::from_str(e.kind.name()))
+        .collect();
+    object(vec![
+        (
+            "start",
+            f64s(&events.iter().map(|e| e.start).collect::<Vec<_>>()),
+        ),
+        (
+            "end",
+            f64s(&events.iter().map(|e| e.end).collect::<Vec<_>>()),
+        ),
+        ("kind", kinds.into()),
+        (
+            "strength",
+            f64s(&events.iter().map(|e| e.strength).collect::<Vec<_>>()),
+        ),
+    ])
+}
+
+/// Variance episodes in DAVAR windows (`avar`, `termsValid` row-major `[window][tau]`), from the shortest τ:
+/// `{ start, end, kind, strength }` (see `stats::events`).
+#[wasm_bindgen(js_name = findVarianceEvents)]
+pub fn find_variance_events(
+    t_centre: &[f64],
+    m: &[u32],
+    avar: &[f64],
+    terms_valid: &[u32],
+) -> Result<JsValue, JsError> {
+    let taus = m.len();
+    if taus == 0 || avar.len() != t_centre.len() * taus || terms_valid.len() != avar.len() {
+        return Err(error(
+            "findVarianceEvents: avar and termsValid must hold tCentre.length × m.length values",
+        ));
+    }
+    let first: Vec<f64> = avar.iter().step_by(taus).copied().collect();
+    let valid: Vec<u32> = terms_valid.iter().step_by(taus).copied().collect();
+    Ok(events_object(&stats::events::variance_events(
+        t_centre, &first, &valid, m[0],
+    )))
+}
+
+/// Exact runs of missing samples in a stream.
+#[wasm_bindgen(js_name = GapFinder)]
+#[derive(Default)]
+pub struct GapFinderJs {
+    inner: stats::events::GapFinder,
+}
+
+#[wasm_bindgen(js_class = GapFinder)]
+impl GapFinderJs {
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> GapFinderJs {
+        Self::default()
+    }
+
+    pub fn push(&mut self, rate: &[f64]) {
+        self.inner.push(rate);
+    }
+
+    /// Lost-data events so far, in seconds at `tau0`: `{ start, end, kind, strength }` (strength = samples).
+    pub fn events(&self, tau0: f64) -> JsValue {
+        events_object(&self.inner.events(tau0))
+    }
+}
+
 /// The datasheet readings off an ADEV curve: `{ arw, biasInstability, biasTau }` (see `noise_fit::line_readings`).
 #[wasm_bindgen(js_name = lineReadings)]
 pub fn line_readings(tau: &[f64], adev: &[f64]) -> Result<JsValue, JsError> {
@@ -369,22 +437,35 @@ pub fn draw_adev(
     })
 }
 
-/// Draws the DAVAR heatmap (`adev` row-major `[window][tau]`) on a canvas.
+/// Draws the DAVAR heatmap (`adev` row-major `[window][tau]`) with event bands `[eventStart, eventEnd]` (s).
 #[wasm_bindgen(js_name = drawHeatmap)]
 pub fn draw_heatmap(
     canvas: HtmlCanvasElement,
     t_centre: &[f64],
     tau: &[f64],
     adev: &[f64],
+    event_start: &[f64],
+    event_end: &[f64],
 ) -> Result<(), JsError> {
+    if event_start.len() != event_end.len() {
+        return Err(error(
+            "drawHeatmap: eventStart and eventEnd must have the same length",
+        ));
+    }
     check_grid("drawHeatmap", t_centre, tau, adev)?;
     on_canvas(canvas, "drawHeatmap", |area| {
+        let events: Vec<(f64, f64)> = event_start
+            .iter()
+            .copied()
+            .zip(event_end.iter().copied())
+            .collect();
         plot::draw_heatmap(
             area,
             &Heatmap {
                 t_centre,
                 tau,
                 adev,
+                events: &events,
             },
         )
     })

@@ -40,6 +40,16 @@ test('the FOG example is one click away: three gyros, τ0 from the time column, 
   const quiet = mean(adev1.filter(([t]) => t < 300 || t > 680).map((x) => x[1]));
   const shaking = mean(adev1.filter(([t]) => t > 380 && t < 580).map((x) => x[1]).filter(Number.isFinite));
   assert.ok(shaking > 4 * quiet, `${shaking} vs ${quiet}`);
+  // The episodes: the vibration (edges within a window length, 100 s) and the lost telemetry, exactly.
+  const events = await page.$$eval('[data-testid=events] li', (li) => li.map((x) => x.textContent));
+  assert.ok(events.some((e) => e === 'lost data 432.00–450.00 s (7,200 samples)'), events.join(' | '));
+  const vibration = events.map((e) => e.match(/^variance ([0-9.]+)–([0-9.]+) s: .*the typical variance$/)).filter(Boolean);
+  assert.equal(vibration.length, 1, events.join(' | '));
+  assert.ok(Math.abs(Number(vibration[0][1]) - 330) <= 100 && Math.abs(Number(vibration[0][2]) - 630) <= 100, vibration[0][0]);
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid=export-events]')]);
+  const csv = (await new Promise((resolve) => { const parts = []; download.createReadStream().then((s) => { s.on('data', (d) => parts.push(d)); s.on('end', () => resolve(Buffer.concat(parts).toString())); }); }));
+  assert.match(csv, /^channel,kind,start_s,end_s,strength\n/);
+  assert.match(csv, /\ngy,lost data,432,450,7200\n/);
   assert.deepEqual(requests.filter((u) => !/^(file|blob|data):/.test(u)), []);
 });
 
