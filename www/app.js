@@ -179,8 +179,11 @@ function onWorkerMessage(current, msg) {
       if (r.unreadable > 0) notes.push(`${r.unreadable.toLocaleString()} unreadable values (treated as missing)`);
       if (r.inserted > 0) notes.push(`${r.dropouts} dropouts filled with ${r.inserted.toLocaleString()} missing samples`);
       setState('done', `Done: ${notes.join(', ')}.`);
-      const warnings = r.warnings.slice();
-      if (r.moreWarnings > 0) warnings.push(`… and ${r.moreWarnings.toLocaleString()} more`);
+      // The first few findings, each with its place; the rest counted.
+      const shownWarnings = 5;
+      const warnings = r.warnings.slice(0, shownWarnings);
+      const more = r.warnings.length - warnings.length + r.moreWarnings;
+      if (more > 0) warnings.push(`… and ${more.toLocaleString()} more`);
       if (warnings.length) ui.error.textContent = warnings.join('\n');
       break;
     }

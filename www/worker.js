@@ -126,7 +126,7 @@ async function analyse({ wasm, file, options }) {
   sendOverall();
   const report = reader.report();
   if (samples < options.window) {
-    report.warnings.push(`the recording has ${samples} samples, fewer than one window of ${options.window}: no DAVAR window`);
+    report.warnings.unshift(`the recording has ${samples} samples, fewer than one window of ${options.window}: no DAVAR window`);
   }
   const lost = engines.map((e) => e.gaps.events(e.tau0));
   post(MSG.DONE, { report, samples, lost, wasmBytes: wasm_bindgen.wasmMemoryBytes() });
