@@ -387,3 +387,23 @@ fn fit_noise_and_gyro_units_through_the_api() {
     assert_eq!(get(&u, "N_deg_per_sqrt_h").as_f64(), Some(0.1));
     assert_eq!(get(&u, "K_deg_per_h_per_sqrt_h").as_f64(), Some(1.0));
 }
+
+#[wasm_bindgen_test]
+fn episodes_through_the_api() {
+    use davar::wasm::{find_variance_events, GapFinderJs};
+    let mut rate = simulate::white(20_000, 1.0, 4);
+    rate[8_000..10_000].iter_mut().for_each(|w| *w *= 5.0);
+    rate[15_000..15_010].iter_mut().for_each(|w| *w = f64::NAN);
+    let mut d = DavarJs::new(opts(r#"{"tau0": 0.01, "window": 500, "step": 100}"#)).unwrap();
+    d.push(&rate).unwrap();
+    let w = d.finish();
+    let events = find_variance_events(&f64s(&w, "tCentre"), &d.m(), &f64s(&w, "avar"), &u32s(&w, "termsValid")).unwrap();
+    let (start, end) = (f64s(&events, "start"), f64s(&events, "end"));
+    assert_eq!(start.len(), 1, "{start:?} {end:?}");
+    assert!((start[0] - 80.0).abs() <= 5.0 && (end[0] - 100.0).abs() <= 5.0, "{start:?} {end:?}");
+    let mut gaps = GapFinderJs::new();
+    gaps.push(&rate);
+    let lost = gaps.events(0.01);
+    assert_eq!((f64s(&lost, "start"), f64s(&lost, "end"), f64s(&lost, "strength")), (vec![150.0], vec![150.1], vec![10.0]));
+    assert!(message(find_variance_events(&[1.0], &[1], &[], &[])).contains("findVarianceEvents"));
+}
