@@ -397,13 +397,29 @@ fn episodes_through_the_api() {
     let mut d = DavarJs::new(opts(r#"{"tau0": 0.01, "window": 500, "step": 100}"#)).unwrap();
     d.push(&rate).unwrap();
     let w = d.finish();
-    let events = find_variance_events(&f64s(&w, "tCentre"), &d.m(), &f64s(&w, "avar"), &u32s(&w, "termsValid")).unwrap();
+    let events = find_variance_events(
+        &f64s(&w, "tCentre"),
+        &d.m(),
+        &f64s(&w, "avar"),
+        &u32s(&w, "termsValid"),
+    )
+    .unwrap();
     let (start, end) = (f64s(&events, "start"), f64s(&events, "end"));
     assert_eq!(start.len(), 1, "{start:?} {end:?}");
-    assert!((start[0] - 80.0).abs() <= 5.0 && (end[0] - 100.0).abs() <= 5.0, "{start:?} {end:?}");
+    assert!(
+        (start[0] - 80.0).abs() <= 5.0 && (end[0] - 100.0).abs() <= 5.0,
+        "{start:?} {end:?}"
+    );
     let mut gaps = GapFinderJs::new();
     gaps.push(&rate);
     let lost = gaps.events(0.01);
-    assert_eq!((f64s(&lost, "start"), f64s(&lost, "end"), f64s(&lost, "strength")), (vec![150.0], vec![150.1], vec![10.0]));
+    assert_eq!(
+        (
+            f64s(&lost, "start"),
+            f64s(&lost, "end"),
+            f64s(&lost, "strength")
+        ),
+        (vec![150.0], vec![150.1], vec![10.0])
+    );
     assert!(message(find_variance_events(&[1.0], &[1], &[], &[])).contains("findVarianceEvents"));
 }

@@ -318,7 +318,7 @@ function drawAll(current) {
     showFit(fit);
     showReadings(o);
     wasm_bindgen.drawAdev(ui.adev, o ? o.tau : none, o ? o.adev : none, o ? o.adevLo : none, o ? o.adevHi : none, label,
-      fit ? fit.fitted.map(Math.sqrt) : none);
+      fit ? Float64Array.of(fit.Q, fit.N, fit.B, fit.K, fit.R) : none);
     const w = windowsOf(c);
     const adev = w.avar.map(Math.sqrt);
     const tau = current.tau || none;

@@ -4,6 +4,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{framed, log_range, placeholder, plot_error, PlotResult};
+use crate::stats::noise_fit::basis;
 
 pub struct AdevCurve<'a> {
     pub tau: &'a [f64],
@@ -12,12 +13,20 @@ pub struct AdevCurve<'a> {
     pub adev_hi: &'a [f64],
     /// Axis label of σ(τ), e.g. "σ(τ) (°/h)".
     pub y_label: &'a str,
-    /// The IEEE-952 fit's ADEV at each τ, or empty.
-    pub fitted: &'a [f64],
+    /// The IEEE-952 fit (Q, N, B, K, R as `fit_noise` gives them), drawn as the model and each term's asymptote.
+    pub fit: Option<[f64; 5]>,
 }
 
 const CURVE: RGBColor = RGBColor(31, 119, 180);
 const FIT: RGBColor = RGBColor(214, 96, 39);
+const TERM_NAMES: [&str; 5] = ["Q", "N", "B", "K", "R"];
+const TERM_COLOURS: [RGBColor; 5] = [
+    RGBColor(148, 103, 189),
+    RGBColor(44, 160, 44),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
 
 pub fn draw_adev<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -76,17 +85,36 @@ pub fn draw_adev<DB: DrawingBackend>(
     chart
         .draw_series(points.iter().map(|&p| Circle::new(p, 3, CURVE.filled())))
         .map_err(plot_error)?;
-    if curve.fitted.len() == curve.tau.len() {
-        let fit = curve
-            .tau
-            .iter()
-            .zip(curve.fitted)
-            .filter(|(_, f)| f.is_finite() && **f > 0.0);
+    if let Some(c) = curve.fit {
+        // The model and each present term on a fine log grid across the plot.
+        let grid: Vec<f64> = (0..=80)
+            .map(|i| (x0.ln() + (x1.ln() - x0.ln()) * i as f64 / 80.0).exp())
+            .collect();
+        let line = |sigma: &dyn Fn(f64) -> f64| -> Vec<(f64, f64)> {
+            grid.iter()
+                .map(|&t| (t, sigma(t)))
+                .filter(|p| p.1.is_finite() && p.1 >= y0 && p.1 <= y1)
+                .collect()
+        };
+        for j in (0..5).filter(|&j| c[j] > 0.0) {
+            let colour = TERM_COLOURS[j];
+            chart
+                .draw_series(LineSeries::new(
+                    line(&|t| (c[j] * c[j] * basis(j, t)).sqrt()),
+                    colour.mix(0.8),
+                ))
+                .map_err(plot_error)?
+                .label(format!("{} term", TERM_NAMES[j]))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour));
+        }
+        let model = |t: f64| {
+            (0..5)
+                .map(|j| c[j] * c[j] * basis(j, t))
+                .sum::<f64>()
+                .sqrt()
+        };
         chart
-            .draw_series(LineSeries::new(
-                fit.map(|(&t, &f)| (t, f)),
-                FIT.stroke_width(2),
-            ))
+            .draw_series(LineSeries::new(line(&model), FIT.stroke_width(2)))
             .map_err(plot_error)?
             .label("IEEE-952 fit")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], FIT.stroke_width(2)));

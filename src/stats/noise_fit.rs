@@ -14,7 +14,7 @@ use crate::OptionError;
 pub const TERMS: [&str; 5] = ["Q", "N", "B", "K", "R"];
 
 /// `σ²(τ)` contributed by a unit `p_j` (IEEE-952 Annex C, Table C.1 in terms of AVAR).
-fn basis(term: usize, tau: f64) -> f64 {
+pub fn basis(term: usize, tau: f64) -> f64 {
     match term {
         0 => 3.0 / (tau * tau),
         1 => 1.0 / tau,

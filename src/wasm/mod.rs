@@ -401,7 +401,8 @@ fn check_grid(what: &str, t_centre: &[f64], tau: &[f64], adev: &[f64]) -> Result
     }
 }
 
-/// Draws the overall ADEV with its confidence interval, and the IEEE-952 fit's ADEV when given, on a canvas.
+/// Draws the overall ADEV with its confidence interval and, given Q, N, B, K, R, the IEEE-952 fit with each
+/// term's asymptote, on a canvas.
 #[wasm_bindgen(js_name = drawAdev)]
 pub fn draw_adev(
     canvas: HtmlCanvasElement,
@@ -410,18 +411,22 @@ pub fn draw_adev(
     adev_lo: &[f64],
     adev_hi: &[f64],
     y_label: &str,
-    fitted_adev: &[f64],
+    fit: &[f64],
 ) -> Result<(), JsError> {
     if adev.len() != tau.len() || adev_lo.len() != tau.len() || adev_hi.len() != tau.len() {
         return Err(error(
             "drawAdev: tau, adev, adevLo and adevHi must have the same length",
         ));
     }
-    if !fitted_adev.is_empty() && fitted_adev.len() != tau.len() {
-        return Err(error(
-            "drawAdev: fittedAdev must be empty or as long as tau",
-        ));
-    }
+    let fit: Option<[f64; 5]> = match fit.len() {
+        0 => None,
+        5 => Some([fit[0], fit[1], fit[2], fit[3], fit[4]]),
+        _ => {
+            return Err(error(
+                "drawAdev: fit must be empty or the five coefficients Q, N, B, K, R",
+            ))
+        }
+    };
     on_canvas(canvas, "drawAdev", |area| {
         plot::draw_adev(
             area,
@@ -431,7 +436,7 @@ pub fn draw_adev(
                 adev_lo,
                 adev_hi,
                 y_label,
-                fitted: fitted_adev,
+                fit,
             },
         )
     })
