@@ -6,6 +6,7 @@ const ui = {
   file: $('file-input'), tau0: $('opt-tau0'), window: $('opt-window'), step: $('opt-step'), taus: $('opt-taus'),
   gaps: $('opt-gaps'), format: $('opt-format'), channels: $('opt-channels'), column: $('opt-column'), timeColumn: $('opt-time-column'), channel: $('opt-channel'),
   run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'), exportEvents: $('export-events'), example: $('example'),
+  exportCi: $('export-ci'), exportCoeffs: $('export-coeffs'),
   events: $('events'),
   progress: $('progress'), status: $('status'), error: $('error'), memory: $('memory'),
   adev: $('plot-adev'), surface: $('plot-surface'), coeffs: $('plot-coeffs'), fitTable: $('fit-table'),
@@ -24,6 +25,8 @@ function setState(state, text) {
   ui.example.disabled = running;
   ui.cancel.disabled = !running;
   ui.exportCsv.disabled = !(run && shown(run) && shown(run).count > 0 && !running);
+  ui.exportCi.disabled = ui.exportCsv.disabled;
+  ui.exportCoeffs.disabled = ui.exportCsv.disabled;
   ui.exportEvents.disabled = !(run && state === 'done');
 }
 
@@ -359,6 +362,43 @@ function download(name, text) {
   setTimeout(() => URL.revokeObjectURL(url), 60_000);
 }
 
+/** The shown channel's name part for export file names. */
+function exportName(kind) {
+  const base = run.file.name.replace(/\.[^.]*$/, '');
+  return run.channels.length > 1 ? `${base}-${shown(run).name}-${kind}.csv` : `${base}-${kind}.csv`;
+}
+
+function exportCi() {
+  const channel = run && shown(run);
+  if (!channel || channel.count === 0) return;
+  const w = windowsOf(channel);
+  const { m, tau } = run;
+  const ci = wasm_bindgen.davarIntervals(m, w.avar, w.termsValid);
+  const lines = ['window,t_centre_s,m,tau_s,adev,adev_lo,adev_hi,edf'];
+  for (let i = 0; i < w.k.length; i++) {
+    for (let j = 0; j < m.length; j++) {
+      const cell = i * m.length + j;
+      lines.push(`${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${Math.sqrt(w.avar[cell])},${ci.adevLo[cell]},${ci.adevHi[cell]},${ci.edf[cell]}`);
+    }
+  }
+  download(exportName('davar-confidence'), lines.join('\n') + '\n');
+}
+
+/** Coefficients per window in the fit's own units for a rate in u: Q u·s, N u·√s, B u, K u/√s, R u/s. */
+function exportCoefficients() {
+  const channel = run && shown(run);
+  if (!channel || channel.count === 0) return;
+  const w = windowsOf(channel);
+  const terms = ['Q', 'N', 'B', 'K', 'R'];
+  const lines = [`window,t_centre_s,${terms.join(',')},${terms.map((t) => `${t}_err`).join(',')}`];
+  for (let i = 0; i < w.k.length; i++) {
+    const row = Array.from(w.coefficients.subarray(5 * i, 5 * i + 5));
+    const err = Array.from(w.errors.subarray(5 * i, 5 * i + 5));
+    lines.push(`${w.k[i]},${w.tCentre[i]},${row.join(',')},${err.join(',')}`);
+  }
+  download(exportName('coefficients'), lines.join('\n') + '\n');
+}
+
 function exportCsv() {
   const channel = run && shown(run);
   if (!channel || channel.count === 0) return;
@@ -382,6 +422,8 @@ ui.example.addEventListener('click', () => engine.ready.then(runExample));
 ui.cancel.addEventListener('click', cancel);
 ui.exportCsv.addEventListener('click', exportCsv);
 ui.exportEvents.addEventListener('click', exportEvents);
+ui.exportCi.addEventListener('click', exportCi);
+ui.exportCoeffs.addEventListener('click', exportCoefficients);
 ui.channel.addEventListener('change', () => {
   if (run) drawAll(run);
   setState(ui.status.dataset.state, ui.status.textContent);

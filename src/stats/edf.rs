@@ -189,6 +189,34 @@ fn detrend_linear(x: &mut [f64]) {
     }
 }
 
+/// Confidence surfaces of a DAVAR (`avar`, `valid` row-major `[window][tau]` at averaging factors `m`): each
+/// cell's EDF from its own valid-term count (white-rate closed form) and its `confidence` interval of ADEV.
+pub fn davar_intervals(
+    m: &[u32],
+    avar: &[f64],
+    valid: &[u32],
+    confidence: f64,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let cells = avar.len();
+    let (mut edf, mut lo, mut hi) = (
+        Vec::with_capacity(cells),
+        Vec::with_capacity(cells),
+        Vec::with_capacity(cells),
+    );
+    for (cell, (&a, &v)) in avar.iter().zip(valid).enumerate() {
+        let e = if a.is_finite() {
+            edf_white_rate(m[cell % m.len()], v as u64)
+        } else {
+            f64::NAN
+        };
+        let (l, h) = adev_interval(a, e, confidence);
+        edf.push(e);
+        lo.push(l);
+        hi.push(h);
+    }
+    (edf, lo, hi)
+}
+
 /// The `confidence` interval of σ from σ̂² and its EDF: `σ̂²·edf/χ²_{(1±p)/2}(edf)` (NIST SP 1065 eq. 42).
 pub fn adev_interval(avar: f64, edf: f64, confidence: f64) -> (f64, f64) {
     if !(avar.is_finite() && edf.is_finite() && edf > 0.0) {
@@ -304,6 +332,32 @@ mod tests {
         }
         assert_eq!(identify_noise(&angle, 1), Some(2));
         assert_eq!(identify_noise(&white, 1000), None, "20 blocks are too few");
+    }
+
+    #[test]
+    fn davar_surfaces_cover_the_true_adev_of_white_noise() {
+        // 200 records × 16 windows of white noise σ = 1 (true ADEV(m) = 1/√m): the 68.3 % cells cover it in
+        // 65–71.6 % of cells at each τ.
+        use crate::stats::{Davar, DavarConfig, TauGrid};
+        let cfg = DavarConfig {
+            taus: TauGrid::Explicit(vec![1, 8, 64]),
+            ..DavarConfig::new(1.0, 2000, 2000)
+        };
+        let mut covered = [0u32; 3];
+        let mut cells = 0;
+        for seed in 0..200 {
+            let w = Davar::run(&cfg, &simulate::white(32_000, 1.0, 40_000 + seed)).unwrap();
+            let (_, lo, hi) = davar_intervals(&[1, 8, 64], &w.avar, &w.terms_valid, CONFIDENCE);
+            for (cell, (l, h)) in lo.iter().zip(&hi).enumerate() {
+                let truth = (1.0 / [1.0, 8.0, 64.0][cell % 3] as f64).sqrt();
+                covered[cell % 3] += (*l <= truth && truth <= *h) as u32;
+            }
+            cells += w.count() as u32;
+        }
+        for c in covered {
+            let share = c as f64 / cells as f64;
+            assert!((0.65..=0.716).contains(&share), "{covered:?} of {cells}");
+        }
     }
 
     #[test]

@@ -224,6 +224,34 @@ impl GapFinderJs {
     }
 }
 
+/// Confidence surfaces of DAVAR windows (`avar`, `termsValid` row-major `[window][tau]`):
+/// `{ edf, adevLo, adevHi }` of the same shape, at `confidence` (default 68.3 %).
+#[wasm_bindgen(js_name = davarIntervals)]
+pub fn davar_intervals(
+    m: &[u32],
+    avar: &[f64],
+    terms_valid: &[u32],
+    confidence: Option<f64>,
+) -> Result<JsValue, JsError> {
+    if m.is_empty() || avar.len() != terms_valid.len() || avar.len() % m.len() != 0 {
+        return Err(error(
+            "davarIntervals: avar and termsValid must hold whole rows of m.length values",
+        ));
+    }
+    let confidence = confidence.unwrap_or(stats::edf::CONFIDENCE);
+    if !(confidence > 0.0 && confidence < 1.0) {
+        return Err(error(format!(
+            "option `confidence`: must be a probability between 0 and 1 (got {confidence})"
+        )));
+    }
+    let (edf, lo, hi) = stats::edf::davar_intervals(m, avar, terms_valid, confidence);
+    Ok(object(vec![
+        ("edf", f64s(&edf)),
+        ("adevLo", f64s(&lo)),
+        ("adevHi", f64s(&hi)),
+    ]))
+}
+
 /// The datasheet readings off an ADEV curve: `{ arw, biasInstability, biasTau }` (see `noise_fit::line_readings`).
 #[wasm_bindgen(js_name = lineReadings)]
 pub fn line_readings(tau: &[f64], adev: &[f64]) -> Result<JsValue, JsError> {

@@ -47,13 +47,18 @@ export async function analyse(page, file, options) {
   return page.getAttribute('[data-testid=status]', 'data-state');
 }
 
-/** Clicks export and returns the CSV text. */
-export async function exportCsv(page) {
-  const [download] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid=export-csv]')]);
+/** The text of a download. */
+export async function readDownload(download) {
   const stream = await download.createReadStream();
   const parts = [];
   for await (const chunk of stream) parts.push(chunk);
   return Buffer.concat(parts).toString('utf8');
+}
+
+/** Clicks export and returns the DAVAR CSV text. */
+export async function exportCsv(page) {
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid=export-csv]')]);
+  return readDownload(download);
 }
 
 /** Share of a canvas's pixels that are not the white background. */
