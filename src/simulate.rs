@@ -56,20 +56,69 @@ pub fn paper_x1(seed: u64) -> Vec<f64> {
 }
 
 /// IEEE-952 noise terms of a simulated gyro, in the units `fit_noise` reports for a rate unit u and τ in s:
-/// Q (u·s), N (u·√s), K (u/√s), R (u/s). (Bias instability, flicker noise, is not simulated here.)
+/// Q (u·s), N (u·√s), B (u), K (u/√s), R (u/s).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct NoiseTerms {
     pub q: f64,
     pub n: f64,
+    pub b: f64,
     pub k: f64,
     pub r: f64,
 }
 
+/// Flicker (1/f) rate noise of IEEE-952 level B — one-sided spectrum h/f with AVAR 2 ln2·h = (2 ln2/π) B², so
+/// h = B²/π — as a sum of first-order Gauss–Markov processes with corner frequencies two per decade from
+/// 1/(samples·τ0) to 1/(2τ0): log-spaced Lorentzians 4σ²T/(1 + (2πfT)²) of equal variance σ² = h·ln r (r their
+/// spacing) add up to h/f within a few per cent.
+struct Flicker {
+    states: Vec<f64>,
+    decay: Vec<f64>,
+    drive: Vec<f64>,
+}
+
+impl Flicker {
+    fn new(b: f64, samples: usize, tau0: f64, g: &mut Gaussian) -> Self {
+        let ratio: f64 = 10f64.sqrt();
+        let variance = b * b / std::f64::consts::PI * ratio.ln();
+        let (f_low, f_high) = (1.0 / (samples.max(2) as f64 * tau0), 0.5 / tau0);
+        let mut corners = Vec::new();
+        let mut f = f_low / ratio;
+        while f < f_high * ratio {
+            corners.push(f);
+            f *= ratio;
+        }
+        let decay: Vec<f64> = corners
+            .iter()
+            .map(|&f| (-2.0 * std::f64::consts::PI * f * tau0).exp())
+            .collect();
+        let drive = decay
+            .iter()
+            .map(|&a| (variance * (1.0 - a * a)).sqrt())
+            .collect();
+        let states = corners.iter().map(|_| variance.sqrt() * g.next()).collect();
+        Self {
+            states,
+            decay,
+            drive,
+        }
+    }
+
+    fn next(&mut self, g: &mut Gaussian) -> f64 {
+        let mut sum = 0.0;
+        for ((x, &a), &d) in self.states.iter_mut().zip(&self.decay).zip(&self.drive) {
+            *x = a * *x + d * g.next();
+            sum += *x;
+        }
+        sum
+    }
+}
+
 /// A rate record with the given terms (IEEE Std 952-1997, Annex C scaling): white angle noise of σ = Q
-/// differentiated (σ² = 3Q²/τ²), white rate noise of σ = N/√τ0 (N²/τ), a random walk of the rate with steps
-/// of σ = K√τ0 (K²τ/3), and a ramp R·t (R²τ²/2).
+/// differentiated (σ² = 3Q²/τ²), white rate noise of σ = N/√τ0 (N²/τ), flicker rate noise of level B
+/// ((2 ln2/π) B²), a random walk of the rate with steps of σ = K√τ0 (K²τ/3), and a ramp R·t (R²τ²/2).
 pub fn gyro(samples: usize, tau0: f64, terms: NoiseTerms, seed: u64) -> Vec<f64> {
     let mut g = Gaussian::new(seed);
+    let mut flicker = (terms.b > 0.0).then(|| Flicker::new(terms.b, samples, tau0, &mut g));
     let mut angle = terms.q * g.next();
     let mut walk = 0.0;
     (0..samples)
@@ -78,7 +127,12 @@ pub fn gyro(samples: usize, tau0: f64, terms: NoiseTerms, seed: u64) -> Vec<f64>
             let quantization = (next_angle - angle) / tau0;
             angle = next_angle;
             walk += terms.k * tau0.sqrt() * g.next();
-            quantization + terms.n / tau0.sqrt() * g.next() + walk + terms.r * j as f64 * tau0
+            let bias = flicker.as_mut().map_or(0.0, |f| f.next(&mut g));
+            quantization
+                + terms.n / tau0.sqrt() * g.next()
+                + bias
+                + walk
+                + terms.r * j as f64 * tau0
         })
         .collect()
 }

@@ -50,7 +50,7 @@ fn check(name: &str, terms: NoiseTerms, seed: u64) {
     let f = fitted(terms, seed);
     // A discrete random walk of the rate adds K²τ0²/(6τ) to the AVAR, a white-noise term N² = K²τ0²/6.
     let n = (terms.n * terms.n + terms.k * terms.k * TAU0 * TAU0 / 6.0).sqrt();
-    let truth = [terms.q, n, 0.0, terms.k, terms.r];
+    let truth = [terms.q, n, terms.b, terms.k, terms.r];
     for j in 0..5 {
         let (label, c, err) = (["Q", "N", "B", "K", "R"][j], f.coefficients[j], f.errors[j]);
         let negligible = f
@@ -58,8 +58,10 @@ fn check(name: &str, terms: NoiseTerms, seed: u64) {
             .iter()
             .zip(&f.model)
             .all(|(&t, &m)| contribution(j, c, t) <= 0.1 * m);
-        if j == 1 && terms.n == 0.0 && terms.k > 0.0 {
-            continue; // only the random walk's own white part, checked with the walk
+        if j == 1 && terms.n == 0.0 && (terms.k > 0.0 || terms.b > 0.0) {
+            // Only the white part a discrete random walk carries, or that flicker band-limited at 1/(2τ0) shows
+            // at the shortest τ (σ(τ0) 1.5× its floor): a property of the simulated process, not of the fit.
+            continue;
         }
         if truth[j] > 0.0 {
             // Within 10 %, or within 3σ where the record cannot do better (a ramp under a random walk).
@@ -114,16 +116,26 @@ fn each_term_alone_is_recovered() {
         },
         4,
     );
+    check(
+        "B alone",
+        NoiseTerms {
+            b: 0.05,
+            ..Default::default()
+        },
+        6,
+    );
 }
 
 #[test]
 fn all_terms_together_are_recovered() {
-    // Each term dominates at least a decade and a half of τ: Q below 0.75 s, N to 17 s, K to 740 s, then R.
+    // Each term dominates at least a decade and a half of τ: Q below 0.75 s, N to 17 s, K to 740 s, then R; a
+    // flicker floor B under them all.
     check(
-        "Q+N+K+R",
+        "Q+N+B+K+R",
         NoiseTerms {
             q: 0.05,
             n: 0.1,
+            b: 0.03,
             k: 0.01,
             r: 3e-4,
         },
