@@ -67,8 +67,8 @@ pub struct NoiseTerms {
 }
 
 /// Flicker (1/f) rate noise of IEEE-952 level B — one-sided spectrum h/f with AVAR 2 ln2·h = (2 ln2/π) B², so
-/// h = B²/π — as a sum of first-order Gauss–Markov processes with corner frequencies two per decade from
-/// 1/(samples·τ0) to 1/(2τ0): log-spaced Lorentzians 4σ²T/(1 + (2πfT)²) of equal variance σ² = h·ln r (r their
+/// h = B²/π — as a sum of first-order Gauss–Markov processes with corner frequencies two per decade from a
+/// decade below 1/(samples·τ0) (so that the floor holds up to the longest τ) to 1/(2τ0): log-spaced Lorentzians 4σ²T/(1 + (2πfT)²) of equal variance σ² = h·ln r (r their
 /// spacing) add up to h/f within a few per cent.
 struct Flicker {
     states: Vec<f64>,
@@ -80,7 +80,7 @@ impl Flicker {
     fn new(b: f64, samples: usize, tau0: f64, g: &mut Gaussian) -> Self {
         let ratio: f64 = 10f64.sqrt();
         let variance = b * b / std::f64::consts::PI * ratio.ln();
-        let (f_low, f_high) = (1.0 / (samples.max(2) as f64 * tau0), 0.5 / tau0);
+        let (f_low, f_high) = (0.1 / (samples.max(2) as f64 * tau0), 0.5 / tau0);
         let mut corners = Vec::new();
         let mut f = f_low / ratio;
         while f < f_high * ratio {

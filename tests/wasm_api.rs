@@ -423,3 +423,15 @@ fn episodes_through_the_api() {
     );
     assert!(message(find_variance_events(&[1.0], &[1], &[], &[])).contains("findVarianceEvents"));
 }
+
+#[wasm_bindgen_test]
+fn simulate_gyro_through_the_api() {
+    use davar::wasm::simulate_gyro;
+    let rate = simulate_gyro(opts(r#"{"samples": 50000, "tau0": 0.01, "N": 0.1, "seed": 3}"#)).unwrap();
+    assert_eq!(rate.len(), 50000);
+    let a = allan(&rate, opts(r#"{"tau0": 0.01, "taus": [1]}"#)).unwrap();
+    // N = 0.1 at τ0 = 0.01: AVAR(τ0) = N²/τ0 = 1.
+    assert!((f64s(&a, "avar")[0] - 1.0).abs() < 0.05);
+    assert!(message(simulate_gyro(opts(r#"{"samples": 10, "tau0": 0.01, "B": -1}"#))).contains("option `B`"));
+    assert!(message(simulate_gyro(opts(r#"{"samples": 0, "tau0": 0.01}"#))).contains("option `samples`"));
+}

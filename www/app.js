@@ -6,7 +6,7 @@ const ui = {
   file: $('file-input'), tau0: $('opt-tau0'), window: $('opt-window'), step: $('opt-step'), taus: $('opt-taus'),
   gaps: $('opt-gaps'), format: $('opt-format'), channels: $('opt-channels'), column: $('opt-column'), timeColumn: $('opt-time-column'), channel: $('opt-channel'),
   run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'), exportEvents: $('export-events'), example: $('example'),
-  exportCi: $('export-ci'), exportCoeffs: $('export-coeffs'),
+  exportCi: $('export-ci'), exportCoeffs: $('export-coeffs'), simulate: $('simulate'),
   events: $('events'),
   progress: $('progress'), status: $('status'), error: $('error'), memory: $('memory'),
   adev: $('plot-adev'), surface: $('plot-surface'), coeffs: $('plot-coeffs'), fitTable: $('fit-table'),
@@ -23,6 +23,7 @@ function setState(state, text) {
   const running = state === 'running';
   ui.run.disabled = running;
   ui.example.disabled = running;
+  ui.simulate.disabled = running;
   ui.cancel.disabled = !running;
   ui.exportCsv.disabled = !(run && shown(run) && shown(run).count > 0 && !running);
   ui.exportCi.disabled = ui.exportCsv.disabled;
@@ -406,6 +407,22 @@ function exportCsv() {
   download(run.channels.length > 1 ? `${base}-${channel.name}-davar.csv` : `${base}-davar.csv`, davarCsv(run, channel));
 }
 
+/** Two simulated hours of the "Simulate a gyro" button, in the fit's units for °/h: N 0.3 (°/h)·√s = 0.005 °/√h,
+ *  B 0.05 °/h, K 0.002 (°/h)/√s = 0.12 °/h/√h, Q 0.01 (°/h)·s = 0.01 arcsec. */
+const SIMULATED = { samples: 720_000, tau0: 0.01, Q: 0.01, N: 0.3, B: 0.05, K: 0.002, R: 0, seed: 7 };
+
+function runSimulation() {
+  const rate = wasm_bindgen.simulateGyro(SIMULATED);
+  const text = `# simulated gyro, °/h at 100 Hz: ${JSON.stringify(SIMULATED)}\nrate_deg_h\n${Array.from(rate, (v) => v.toFixed(6)).join('\n')}\n`;
+  ui.format.value = 'auto';
+  ui.column.value = 'rate_deg_h';
+  ui.timeColumn.value = '';
+  ui.tau0.value = String(SIMULATED.tau0);
+  ui.window.value = '36000';
+  ui.step.value = '3600';
+  start(new File([text], 'simulated-gyro.csv', { type: 'text/csv' }));
+}
+
 /** The bundled FOG recording, simulated here by the engine (no file to fetch from disk). */
 function runExample() {
   if (!exampleFile) exampleFile = new File([wasm_bindgen.fogExample(1)], 'fog-example-400hz.csv', { type: 'text/csv' });
@@ -419,6 +436,7 @@ function runExample() {
 
 ui.run.addEventListener('click', () => engine.ready.then(() => start(ui.file.files[0])));
 ui.example.addEventListener('click', () => engine.ready.then(runExample));
+ui.simulate.addEventListener('click', () => engine.ready.then(runSimulation));
 ui.cancel.addEventListener('click', cancel);
 ui.exportCsv.addEventListener('click', exportCsv);
 ui.exportEvents.addEventListener('click', exportEvents);
@@ -431,10 +449,12 @@ ui.channel.addEventListener('change', () => {
 setState('idle', ui.status.textContent);
 ui.run.disabled = true;
 ui.example.disabled = true;
+ui.simulate.disabled = true;
 engine.ready = loadEngine().then(
   () => {
     ui.run.disabled = false;
     ui.example.disabled = false;
+    ui.simulate.disabled = false;
     drawAll(newRun(null, null));
   },
   (e) => fail(`The engine could not start: ${e.message}`),

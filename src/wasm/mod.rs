@@ -85,6 +85,13 @@ pub fn debug_panic() {
     panic!("debugPanic() was called");
 }
 
+/// A simulated gyro's rate record with IEEE-952 terms Q, N, B, K, R (in the fit's units for the rate's unit).
+#[wasm_bindgen(js_name = simulateGyro)]
+pub fn simulate_gyro(opts: JsValue) -> Result<Vec<f64>, JsError> {
+    let (samples, tau0, terms, seed) = options::gyro_options(opts).map_err(error)?;
+    Ok(crate::simulate::gyro(samples, tau0, terms, seed))
+}
+
 /// The bundled FOG example recording (CSV bytes, about 18 MB): see `simulate::fog_example_csv`.
 #[wasm_bindgen(js_name = fogExample)]
 pub fn fog_example(seed: u32) -> Vec<u8> {

@@ -325,3 +325,62 @@ pub fn fit_options(value: JsValue) -> Result<FitOptions, String> {
     };
     Ok(FitOptions { edf: o.edf, terms })
 }
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct GyroJs {
+    samples: usize,
+    tau0: f64,
+    #[serde(rename = "Q")]
+    q: Option<f64>,
+    #[serde(rename = "N")]
+    n: Option<f64>,
+    #[serde(rename = "B")]
+    b: Option<f64>,
+    #[serde(rename = "K")]
+    k: Option<f64>,
+    #[serde(rename = "R")]
+    r: Option<f64>,
+    seed: Option<u32>,
+}
+
+/// The largest simulated record (its samples are returned in one array).
+const MAX_SIMULATED_SAMPLES: usize = 50_000_000;
+
+pub fn gyro_options(
+    value: JsValue,
+) -> Result<(usize, f64, crate::simulate::NoiseTerms, u64), String> {
+    let o: GyroJs = parse(
+        value,
+        "simulateGyro options",
+        &["samples", "tau0", "Q", "N", "B", "K", "R", "seed"],
+    )?;
+    if o.samples == 0 || o.samples > MAX_SIMULATED_SAMPLES {
+        return Err(format!(
+            "option `samples`: must be between 1 and {MAX_SIMULATED_SAMPLES} (got {})",
+            o.samples
+        ));
+    }
+    crate::stats::avar::validate_tau0(o.tau0).map_err(option_error)?;
+    let mut terms = [0.0; 5];
+    for (slot, (name, value)) in
+        terms
+            .iter_mut()
+            .zip([("Q", o.q), ("N", o.n), ("B", o.b), ("K", o.k), ("R", o.r)])
+    {
+        let v = value.unwrap_or(0.0);
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(format!(
+                "option `{name}`: must be a non-negative coefficient (got {v})"
+            ));
+        }
+        *slot = v;
+    }
+    let [q, n, b, k, r] = terms;
+    Ok((
+        o.samples,
+        o.tau0,
+        crate::simulate::NoiseTerms { q, n, b, k, r },
+        o.seed.unwrap_or(1) as u64,
+    ))
+}

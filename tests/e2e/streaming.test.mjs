@@ -83,3 +83,14 @@ test('a 200 MB recording streams with bounded memory, a responsive page and a wo
   await page.waitForFunction(() => document.querySelector('[data-testid=status]').dataset.state === 'cancelled', null, { timeout: 2_000 });
   console.log(`200 MB stream: engine memory ${(wasmBytes / 1048576).toFixed(1)} MiB, page heap ${(heap / 1048576).toFixed(1)} MiB, frame ${frame.toFixed(0)} ms`);
 });
+
+test('"Simulate a gyro" gives back its own noise terms in the fit table', async () => {
+  const { page } = await openPage(browser);
+  await page.click('[data-testid=simulate]');
+  await page.waitForFunction(() => ['done', 'error'].includes(document.querySelector('[data-testid=status]').dataset.state), null, { timeout: 120_000 });
+  assert.equal(await state(page), 'done', await page.textContent('[data-testid=error]'));
+  const value = async (term) => Number(await page.$eval(`[data-testid=fit-table] tr[data-term=${term}] td:nth-child(2)`, (td) => td.textContent));
+  // N 0.3 (°/h)·√s = 0.005 °/√h and B = 0.05 °/h (the floor from 80 to 800 s), from two simulated hours.
+  assert.ok(Math.abs((await value('N')) / 0.005 - 1) < 0.1, `N = ${await value('N')}`);
+  assert.ok(Math.abs((await value('B')) / 0.05 - 1) < 0.25, `B = ${await value('B')}`);
+});
