@@ -390,18 +390,19 @@ fn fit_noise_and_gyro_units_through_the_api() {
 
 #[wasm_bindgen_test]
 fn episodes_through_the_api() {
-    use davar::wasm::{find_variance_events, GapFinderJs};
+    use davar::wasm::{find_events, GapFinderJs};
     let mut rate = simulate::white(20_000, 1.0, 4);
     rate[8_000..10_000].iter_mut().for_each(|w| *w *= 5.0);
     rate[15_000..15_010].iter_mut().for_each(|w| *w = f64::NAN);
     let mut d = DavarJs::new(opts(r#"{"tau0": 0.01, "window": 500, "step": 100}"#)).unwrap();
     d.push(&rate).unwrap();
     let w = d.finish();
-    let events = find_variance_events(
+    let events = find_events(
         &f64s(&w, "tCentre"),
         &d.m(),
         &f64s(&w, "avar"),
         &u32s(&w, "termsValid"),
+        500,
     )
     .unwrap();
     let (start, end) = (f64s(&events, "start"), f64s(&events, "end"));
@@ -421,17 +422,26 @@ fn episodes_through_the_api() {
         ),
         (vec![150.0], vec![150.1], vec![10.0])
     );
-    assert!(message(find_variance_events(&[1.0], &[1], &[], &[])).contains("findVarianceEvents"));
+    assert!(message(find_events(&[1.0], &[1], &[], &[], 500)).contains("findEvents"));
 }
 
 #[wasm_bindgen_test]
 fn simulate_gyro_through_the_api() {
     use davar::wasm::simulate_gyro;
-    let rate = simulate_gyro(opts(r#"{"samples": 50000, "tau0": 0.01, "N": 0.1, "seed": 3}"#)).unwrap();
+    let rate = simulate_gyro(opts(
+        r#"{"samples": 50000, "tau0": 0.01, "N": 0.1, "seed": 3}"#,
+    ))
+    .unwrap();
     assert_eq!(rate.len(), 50000);
     let a = allan(&rate, opts(r#"{"tau0": 0.01, "taus": [1]}"#)).unwrap();
     // N = 0.1 at τ0 = 0.01: AVAR(τ0) = N²/τ0 = 1.
     assert!((f64s(&a, "avar")[0] - 1.0).abs() < 0.05);
-    assert!(message(simulate_gyro(opts(r#"{"samples": 10, "tau0": 0.01, "B": -1}"#))).contains("option `B`"));
-    assert!(message(simulate_gyro(opts(r#"{"samples": 0, "tau0": 0.01}"#))).contains("option `samples`"));
+    assert!(message(simulate_gyro(opts(
+        r#"{"samples": 10, "tau0": 0.01, "B": -1}"#
+    )))
+    .contains("option `B`"));
+    assert!(
+        message(simulate_gyro(opts(r#"{"samples": 0, "tau0": 0.01}"#)))
+            .contains("option `samples`")
+    );
 }

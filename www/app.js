@@ -203,8 +203,8 @@ function findEvents(current, lost) {
   const rows = (e) => Array.from(e.start, (start, i) => ({ kind: e.kind[i], start, end: e.end[i], strength: e.strength[i] }));
   current.channels.forEach((c, i) => {
     const w = windowsOf(c);
-    const variance = c.count > 0 ? rows(wasm_bindgen.findVarianceEvents(w.tCentre, current.m, w.avar, w.termsValid)) : [];
-    c.events = [...variance, ...rows(lost[i])].sort((a, b) => a.start - b.start);
+    const found = c.count > 0 ? rows(wasm_bindgen.findEvents(w.tCentre, current.m, w.avar, w.termsValid, current.options.window)) : [];
+    c.events = [...found, ...rows(lost[i])].sort((a, b) => a.start - b.start);
   });
 }
 
@@ -212,6 +212,7 @@ function showEvents(channel) {
   const describe = (e) => {
     const span = `${e.start.toFixed(2)}–${e.end.toFixed(2)} s`;
     if (e.kind === 'lost data') return `lost data ${span} (${e.strength.toLocaleString()} samples)`;
+    if (e.kind === 'drift') return `drift ${span}: long-τ variance ${e.strength.toPrecision(3)}× the typical`;
     const how = e.strength > 1 ? `${e.strength.toPrecision(3)}× the typical variance` : `${(1 / e.strength).toPrecision(3)}× quieter`;
     return `variance ${span}: ${how}`;
   };

@@ -1,14 +1,17 @@
 //! Non-stationary episodes found in the DAVAR itself: variance changes (a vibration period, a noisier or quieter
-//! gyro) and lost data.
+//! gyro), drifts (a rate ramp, which raises the AVAR at long τ only) and lost data.
 //!
 //! Variance: under stationarity a window's AVAR at the shortest τ, times its EDF over the true variance, is
 //! χ²-distributed; the true variance is estimated by the median over all windows (robust to episodes covering
 //! less than half the record). A window is flagged when its ratio to that median lies outside the two-sided
 //! χ² band at a family-wise false-alarm probability (Bonferroni over the windows), so the threshold follows
 //! from the EDF, not from a tuned factor. Consecutive flagged windows form one episode, from the first to the
-//! last flagged window's centre. Lost data: the exact runs of missing samples.
+//! last flagged window's centre. Drift: windows flagged louder at a long τ (m ≈ W/8, where a ramp a adds
+//! a²τ²/2) while the shortest τ is not flagged. Lost data: the exact runs of missing samples.
 
 use statrs::distribution::{ChiSquared, ContinuousCDF};
+
+use std::ops::Sub;
 
 use super::edf::edf_white_rate;
 
@@ -16,6 +19,8 @@ use super::edf::edf_white_rate;
 pub enum EventKind {
     /// The short-τ variance departs from the record's typical value.
     Variance,
+    /// The long-τ variance rises while the short-τ one does not: the rate drifts.
+    Drift,
     /// Samples are missing.
     LostData,
 }
@@ -24,6 +29,7 @@ impl EventKind {
     pub fn name(self) -> &'static str {
         match self {
             Self::Variance => "variance",
+            Self::Drift => "drift",
             Self::LostData => "lost data",
         }
     }
@@ -43,38 +49,50 @@ pub struct Event {
 /// Probability that a stationary record reports any variance episode.
 pub const FALSE_ALARM: f64 = 0.01;
 
-/// Variance episodes from the DAVAR column of the shortest τ (`avar[k]`, `valid[k]` per window `k` at `m`).
-pub fn variance_events(t_centre: &[f64], avar: &[f64], valid: &[u32], m: u32) -> Vec<Event> {
+/// One DAVAR column: per window its AVAR, valid-term count and averaging factor.
+pub struct Column<'a> {
+    pub avar: &'a [f64],
+    pub valid: &'a [u32],
+    pub m: u32,
+}
+
+/// Per window, the ratio of its AVAR to the column's median where that lies outside the χ² band, else None.
+fn flags(column: &Column) -> Vec<Option<f64>> {
+    let (avar, valid) = (column.avar, column.valid);
     let usable = |k: usize| avar[k].is_finite() && avar[k] > 0.0 && valid[k] > 0;
-    let mut sorted: Vec<f64> = (0..t_centre.len())
+    let mut sorted: Vec<f64> = (0..avar.len())
         .filter(|&k| usable(k))
         .map(|k| avar[k])
         .collect();
     if sorted.len() < 3 {
-        return Vec::new();
+        return vec![None; avar.len()];
     }
     sorted.sort_by(f64::total_cmp);
     let median = sorted[sorted.len() / 2];
     let p = FALSE_ALARM / (2.0 * sorted.len() as f64);
-    let flagged: Vec<Option<f64>> = (0..t_centre.len())
+    (0..avar.len())
         .map(|k| {
             if !usable(k) {
                 return None;
             }
-            let edf = edf_white_rate(m, valid[k] as u64);
+            let edf = edf_white_rate(column.m, valid[k] as u64);
             let chi2 = ChiSquared::new(edf).ok()?;
             let (lo, hi) = (chi2.inverse_cdf(p) / edf, chi2.inverse_cdf(1.0 - p) / edf);
             let ratio = avar[k] / median;
             (ratio < lo || ratio > hi).then_some(ratio)
         })
-        .collect();
+        .collect()
+}
+
+/// Consecutive flagged windows (the same side of 1) as episodes of `kind`.
+fn episodes(t_centre: &[f64], flags: &[Option<f64>], kind: EventKind) -> Vec<Event> {
     let mut events: Vec<Event> = Vec::new();
     let mut open: Option<Event> = None;
-    for (k, f) in flagged.iter().enumerate() {
+    for (k, f) in flags.iter().enumerate() {
         match (f, &mut open) {
             (Some(ratio), Some(e)) if (*ratio > 1.0) == (e.strength > 1.0) => {
                 e.end = t_centre[k];
-                if (ratio.ln()).abs() > e.strength.ln().abs() {
+                if ratio.ln().abs() > e.strength.ln().abs() {
                     e.strength = *ratio;
                 }
             }
@@ -83,7 +101,7 @@ pub fn variance_events(t_centre: &[f64], avar: &[f64], valid: &[u32], m: u32) ->
                 open = Some(Event {
                     start: t_centre[k],
                     end: t_centre[k],
-                    kind: EventKind::Variance,
+                    kind,
                     strength: *ratio,
                 });
             }
@@ -92,6 +110,36 @@ pub fn variance_events(t_centre: &[f64], avar: &[f64], valid: &[u32], m: u32) ->
     }
     events.extend(open);
     events
+}
+
+/// Variance episodes from the DAVAR column of the shortest τ.
+pub fn variance_events(t_centre: &[f64], short: &Column) -> Vec<Event> {
+    episodes(t_centre, &flags(short), EventKind::Variance)
+}
+
+/// Drift episodes: louder at the long-τ column while the shortest τ is quiet.
+pub fn drift_events(t_centre: &[f64], short: &Column, long: &Column) -> Vec<Event> {
+    let quiet = flags(short);
+    let drifting: Vec<Option<f64>> = flags(long)
+        .into_iter()
+        .zip(&quiet)
+        .map(|(l, q)| l.filter(|r| *r > 1.0 && q.is_none()))
+        .collect();
+    episodes(t_centre, &drifting, EventKind::Drift)
+}
+
+/// The τ used for drifts: the grid's m closest (in log) to W/8.
+pub fn drift_column(m: &[u32], window: usize) -> usize {
+    let target = (window as f64 / 8.0).ln();
+    (0..m.len())
+        .min_by(|&a, &b| {
+            (m[a] as f64)
+                .ln()
+                .sub(target)
+                .abs()
+                .total_cmp(&(m[b] as f64).ln().sub(target).abs())
+        })
+        .unwrap_or(0)
 }
 
 /// Exact runs of missing samples, found while the record streams.
@@ -169,7 +217,14 @@ mod tests {
         let (window, step) = (40_000, 4_000); // 100 s windows
         let (w, taus) = davar(&rate, tau0, window, step);
         let (avar, valid) = first_column(&w, taus);
-        let events = variance_events(&w.t_centre, &avar, &valid, 1);
+        let events = variance_events(
+            &w.t_centre,
+            &Column {
+                avar: &avar,
+                valid: &valid,
+                m: 1,
+            },
+        );
         let loud: Vec<&Event> = events.iter().filter(|e| e.strength > 1.0).collect();
         assert_eq!(loud.len(), 1, "{events:?}");
         let length = window as f64 * tau0;
@@ -195,7 +250,28 @@ mod tests {
                 let rate = simulate::white(20_000, 1.0, 500 + seed);
                 let (w, taus) = davar(&rate, 0.01, 1000, 100);
                 let (avar, valid) = first_column(&w, taus);
-                !variance_events(&w.t_centre, &avar, &valid, 1).is_empty()
+                let short = Column {
+                    avar: &avar,
+                    valid: &valid,
+                    m: 1,
+                };
+                // The drift column for W = 1000 on the octave grid: m = 128, the 8th τ.
+                let (la, lv): (Vec<f64>, Vec<u32>) = (
+                    w.avar.iter().skip(7).step_by(taus).copied().collect(),
+                    w.terms_valid
+                        .iter()
+                        .skip(7)
+                        .step_by(taus)
+                        .copied()
+                        .collect(),
+                );
+                let long = Column {
+                    avar: &la,
+                    valid: &lv,
+                    m: 128,
+                };
+                !variance_events(&w.t_centre, &short).is_empty()
+                    || !drift_events(&w.t_centre, &short, &long).is_empty()
             })
             .count();
         assert!(
@@ -210,12 +286,104 @@ mod tests {
         rate[10_000..14_000].iter_mut().for_each(|w| *w *= 0.3);
         let (w, taus) = davar(&rate, 0.01, 1000, 200);
         let (avar, valid) = first_column(&w, taus);
-        let events = variance_events(&w.t_centre, &avar, &valid, 1);
+        let events = variance_events(
+            &w.t_centre,
+            &Column {
+                avar: &avar,
+                valid: &valid,
+                m: 1,
+            },
+        );
         assert_eq!(events.len(), 1, "{events:?}");
         assert!(
             events[0].strength < 0.5
                 && (events[0].start - 100.0).abs() <= 10.0
                 && (events[0].end - 140.0).abs() <= 10.0
         );
+    }
+
+    #[test]
+    fn a_rate_ramp_is_a_drift_not_a_variance_change() {
+        // White noise σ = 1 at τ0 = 0.01 s; from 100 s to 200 s the rate ramps by 0.5 per second, then holds.
+        let tau0 = 0.01;
+        let mut rate = simulate::white(40_000, 1.0, 9);
+        for (j, w) in rate.iter_mut().enumerate() {
+            let t = j as f64 * tau0;
+            *w += 0.5 * (t.clamp(100.0, 200.0) - 100.0);
+        }
+        let (window, step) = (1000, 100);
+        let cfg = DavarConfig {
+            taus: TauGrid::Octave,
+            ..DavarConfig::new(tau0, window, step)
+        };
+        let m = Davar::new(&cfg).unwrap().m().to_vec();
+        let w = Davar::run(&cfg, &rate).unwrap();
+        let column = |j: usize| -> (Vec<f64>, Vec<u32>) {
+            (
+                w.avar.iter().skip(j).step_by(m.len()).copied().collect(),
+                w.terms_valid
+                    .iter()
+                    .skip(j)
+                    .step_by(m.len())
+                    .copied()
+                    .collect(),
+            )
+        };
+        let long_j = drift_column(&m, window);
+        assert_eq!(m[long_j], 128);
+        let ((sa, sv), (la, lv)) = (column(0), column(long_j));
+        let short = Column {
+            avar: &sa,
+            valid: &sv,
+            m: m[0],
+        };
+        let long = Column {
+            avar: &la,
+            valid: &lv,
+            m: m[long_j],
+        };
+        assert!(variance_events(&w.t_centre, &short).is_empty());
+        let drifts = drift_events(&w.t_centre, &short, &long);
+        assert_eq!(drifts.len(), 1, "{drifts:?}");
+        let length = window as f64 * tau0;
+        assert!(
+            (drifts[0].start - 100.0).abs() <= length && (drifts[0].end - 200.0).abs() <= length,
+            "{drifts:?}"
+        );
+        // And the stationary records of the test above report no drift either.
+        let quiet = simulate::white(40_000, 1.0, 10);
+        let q = Davar::run(&cfg, &quiet).unwrap();
+        let (qa, qv): (Vec<f64>, Vec<u32>) = (
+            q.avar.iter().step_by(m.len()).copied().collect(),
+            q.terms_valid.iter().step_by(m.len()).copied().collect(),
+        );
+        let (qla, qlv): (Vec<f64>, Vec<u32>) = (
+            q.avar
+                .iter()
+                .skip(long_j)
+                .step_by(m.len())
+                .copied()
+                .collect(),
+            q.terms_valid
+                .iter()
+                .skip(long_j)
+                .step_by(m.len())
+                .copied()
+                .collect(),
+        );
+        let none = drift_events(
+            &q.t_centre,
+            &Column {
+                avar: &qa,
+                valid: &qv,
+                m: 1,
+            },
+            &Column {
+                avar: &qla,
+                valid: &qlv,
+                m: m[long_j],
+            },
+        );
+        assert!(none.is_empty(), "{none:?}");
     }
 }

@@ -185,26 +185,46 @@ fn events_object(events: &[stats::events::Event]) -> JsValue {
     ])
 }
 
-/// Variance episodes in DAVAR windows (`avar`, `termsValid` row-major `[window][tau]`), from the shortest τ:
-/// `{ start, end, kind, strength }` (see `stats::events`).
-#[wasm_bindgen(js_name = findVarianceEvents)]
-pub fn find_variance_events(
+/// Variance and drift episodes in DAVAR windows of length `window` (`avar`, `termsValid` row-major
+/// `[window][tau]`): `{ start, end, kind, strength }`, sorted by start (see `stats::events`).
+#[wasm_bindgen(js_name = findEvents)]
+pub fn find_events(
     t_centre: &[f64],
     m: &[u32],
     avar: &[f64],
     terms_valid: &[u32],
+    window: usize,
 ) -> Result<JsValue, JsError> {
     let taus = m.len();
     if taus == 0 || avar.len() != t_centre.len() * taus || terms_valid.len() != avar.len() {
         return Err(error(
-            "findVarianceEvents: avar and termsValid must hold tCentre.length × m.length values",
+            "findEvents: avar and termsValid must hold tCentre.length × m.length values",
         ));
     }
-    let first: Vec<f64> = avar.iter().step_by(taus).copied().collect();
-    let valid: Vec<u32> = terms_valid.iter().step_by(taus).copied().collect();
-    Ok(events_object(&stats::events::variance_events(
-        t_centre, &first, &valid, m[0],
-    )))
+    let column = |j: usize| -> (Vec<f64>, Vec<u32>) {
+        (
+            avar.iter().skip(j).step_by(taus).copied().collect(),
+            terms_valid.iter().skip(j).step_by(taus).copied().collect(),
+        )
+    };
+    let long_j = stats::events::drift_column(m, window);
+    let ((sa, sv), (la, lv)) = (column(0), column(long_j));
+    let short = stats::events::Column {
+        avar: &sa,
+        valid: &sv,
+        m: m[0],
+    };
+    let long = stats::events::Column {
+        avar: &la,
+        valid: &lv,
+        m: m[long_j],
+    };
+    let mut events = stats::events::variance_events(t_centre, &short);
+    if long_j > 0 {
+        events.extend(stats::events::drift_events(t_centre, &short, &long));
+    }
+    events.sort_by(|a, b| a.start.total_cmp(&b.start));
+    Ok(events_object(&events))
 }
 
 /// Exact runs of missing samples in a stream.
