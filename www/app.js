@@ -6,10 +6,10 @@ const ui = {
   file: $('file-input'), tau0: $('opt-tau0'), window: $('opt-window'), step: $('opt-step'), taus: $('opt-taus'),
   gaps: $('opt-gaps'), format: $('opt-format'), channels: $('opt-channels'), column: $('opt-column'), timeColumn: $('opt-time-column'), channel: $('opt-channel'),
   run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'), exportEvents: $('export-events'), example: $('example'),
-  exportCi: $('export-ci'), exportCoeffs: $('export-coeffs'), simulate: $('simulate'),
+  exportCi: $('export-ci'), exportCoeffs: $('export-coeffs'), simulate: $('simulate'), surface: $('opt-surface'),
   events: $('events'),
   progress: $('progress'), status: $('status'), error: $('error'), memory: $('memory'),
-  adev: $('plot-adev'), surface: $('plot-surface'), coeffs: $('plot-coeffs'), fitTable: $('fit-table'),
+  adev: $('plot-adev'), plotSurface: $('plot-surface'), coeffs: $('plot-coeffs'), fitTable: $('fit-table'),
   readings: $('line-readings'),
 };
 
@@ -325,13 +325,20 @@ function drawAll(current) {
     wasm_bindgen.drawAdev(ui.adev, o ? o.tau : none, o ? o.adev : none, o ? o.adevLo : none, o ? o.adevHi : none, label,
       fit ? Float64Array.of(fit.Q, fit.N, fit.B, fit.K, fit.R) : none);
     const w = windowsOf(c);
-    const adev = w.avar.map(Math.sqrt);
     const tau = current.tau || none;
     showEvents(c);
     const starts = Float64Array.from(c.events, (e) => e.start);
     const ends = Float64Array.from(c.events, (e) => e.end);
-    wasm_bindgen.drawHeatmap(ui.surface, w.tCentre, tau, adev, starts, ends);
-    wasm_bindgen.drawCoefficients(ui.coeffs, w.tCentre, w.coefficients, w.errors);
+    // The ADEV surface, or one of its confidence surfaces.
+    let surface = w.avar.map(Math.sqrt);
+    let quantity = 'ADEV';
+    if (ui.surface.value !== 'adev' && current.m && w.avar.length > 0) {
+      const ci = wasm_bindgen.davarIntervals(current.m, w.avar, w.termsValid);
+      surface = ui.surface.value === 'lo' ? ci.adevLo : ci.adevHi;
+      quantity = `ADEV, ${ui.surface.value === 'lo' ? 'lower' : 'upper'} 68.3 % bound`;
+    }
+    wasm_bindgen.drawHeatmap(ui.plotSurface, w.tCentre, tau, surface, starts, ends, quantity);
+    wasm_bindgen.drawCoefficients(ui.coeffs, w.tCentre, w.coefficients, w.errors, starts, ends);
   } catch (e) {
     fail(`Drawing failed: ${e.message}`);
   }
@@ -443,6 +450,9 @@ ui.exportCsv.addEventListener('click', exportCsv);
 ui.exportEvents.addEventListener('click', exportEvents);
 ui.exportCi.addEventListener('click', exportCi);
 ui.exportCoeffs.addEventListener('click', exportCoefficients);
+ui.surface.addEventListener('change', () => {
+  if (run) drawAll(run);
+});
 ui.channel.addEventListener('change', () => {
   if (run) drawAll(run);
   setState(ui.status.dataset.state, ui.status.textContent);

@@ -13,6 +13,8 @@ pub struct CoefficientTraces<'a> {
     /// Rows of Q, N, B, K, R per window as `fit_noise` gives them, and their one-sigma uncertainties.
     pub coefficients: &'a [f64],
     pub errors: &'a [f64],
+    /// Episodes to mark, as (start, end) in seconds.
+    pub events: &'a [(f64, f64)],
 }
 
 const LABELS: [&str; 5] = [
@@ -23,6 +25,7 @@ const LABELS: [&str; 5] = [
     "R (°/h²)",
 ];
 const LINE: RGBColor = RGBColor(44, 110, 73);
+const EVENT: RGBColor = RGBColor(230, 40, 40);
 
 /// Row `[Q, N, B, K, R]` in datasheet units.
 fn datasheet(row: &[f64]) -> [f64; 5] {
@@ -136,6 +139,16 @@ pub fn draw_coefficients<DB: DrawingBackend>(
                 .draw_series(LineSeries::new(run, LINE.stroke_width(2)))
                 .map_err(plot_error)?;
         }
+        // Episodes as shaded bands across the panel.
+        let bands = traces.events.iter().map(|&(s, e)| {
+            let pad = if e > s {
+                0.0
+            } else {
+                (t1 - t0) / windows as f64 / 4.0
+            };
+            Rectangle::new([(s - pad, y0), (e + pad, y1)], EVENT.mix(0.12).filled())
+        });
+        chart.draw_series(bands).map_err(plot_error)?;
     }
     area.present().map_err(plot_error)
 }

@@ -14,6 +14,8 @@ pub struct Heatmap<'a> {
     pub adev: &'a [f64],
     /// Episodes to mark, as (start, end) in seconds.
     pub events: &'a [(f64, f64)],
+    /// What the colour shows, e.g. "ADEV" or "ADEV, lower 68.3 % bound".
+    pub quantity: &'a str,
 }
 
 /// More columns than this are thinned: a canvas has fewer pixels than a long record has windows.
@@ -62,7 +64,10 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     );
     let mut chart = framed(
         area,
-        &format!("DAVAR: log10 ADEV from {lo:.2} (dark) to {hi:.2} (yellow)"),
+        &format!(
+            "DAVAR: log10 {} from {lo:.2} (dark) to {hi:.2} (yellow)",
+            map.quantity
+        ),
     )
     .build_cartesian_2d(t0..t1, (tau_edges[0]..tau_edges[taus]).log_scale())
     .map_err(plot_error)?;

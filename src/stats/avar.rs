@@ -1,6 +1,8 @@
 //! The overlapping Allan variance of a whole record (DESIGN §1), with gap policies and confidence intervals.
 
-use super::edf::{adev_interval, edf_overlapping_allan, identify_noise, CONFIDENCE};
+use super::edf::{
+    adev_interval, edf_overlapping_allan, identify_noise, identify_noise_b1, CONFIDENCE,
+};
 use super::integrated::Integrated;
 use super::taus::TauGrid;
 use crate::OptionError;
@@ -184,12 +186,16 @@ pub fn allan(rate: &[f64], opts: &AllanOptions) -> Result<AllanResult, OptionErr
     // The noise type at each τ from the data. Power-law noises give way to steeper ones as τ grows (angle noise,
     // then angle random walk, bias instability, rate random walk), so α never rises with τ: an identification
     // from few blocks at long τ cannot turn a random walk back into white angle noise. Where too few blocks
-    // remain, the previous type carries on.
+    // remain for the autocorrelation, the B1 ratio decides; with fewer than four, the previous type carries on.
     let mut last = 2;
     let alpha: Vec<i32> = m
         .iter()
-        .map(|&m| {
-            last = identify_noise(rate, m as usize).map_or(last, |a| a.min(last));
+        .zip(&sums)
+        .map(|(&m, s)| {
+            let avar = coverage.avar(s.sum_sq, m as f64 * tau0, s.valid, s.total);
+            let found = identify_noise(rate, m as usize)
+                .or_else(|| identify_noise_b1(rate, m as usize, avar));
+            last = found.map_or(last, |a| a.min(last));
             last
         })
         .collect();

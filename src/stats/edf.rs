@@ -161,6 +161,42 @@ pub fn identify_noise(rate: &[f64], m: usize) -> Option<i32> {
     }
 }
 
+/// The noise exponent where too few blocks remain for the autocorrelation: the B1 ratio (Barnes), the variance
+/// of the `n` block averages over the AVAR at m, against its value for each power law (NIST SP 1065 §5.6;
+/// white and flicker angle noise share μ = −2 and are told apart by neither, so μ = −2 gives α = 2).
+pub fn identify_noise_b1(rate: &[f64], m: usize, avar: f64) -> Option<i32> {
+    let blocks: Vec<f64> = rate
+        .chunks_exact(m.max(1))
+        .filter(|b| b.iter().all(|v| !v.is_nan()))
+        .map(|b| b.iter().sum::<f64>() / m as f64)
+        .collect();
+    let n = blocks.len() as f64;
+    if blocks.len() < 4 || !(avar > 0.0 && avar.is_finite()) {
+        return None;
+    }
+    let mean = blocks.iter().sum::<f64>() / n;
+    let b1 = blocks.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0) / avar;
+    // B1 for N samples of power-law noise with AVAR ∝ τ^μ.
+    let theory = |mu: i32| -> f64 {
+        match mu {
+            2 => n * (n + 1.0) / 6.0,
+            1 => n / 2.0,
+            0 => n * n.ln() / (2.0 * (n - 1.0) * 2f64.ln()),
+            -1 => 1.0,
+            _ => (n * n - 1.0) / (1.5 * n * (n - 1.0)),
+        }
+    };
+    // (α, μ = −α − 1, with μ = −2 for both angle noises).
+    [(2, -2), (0, -1), (-1, 0), (-2, 1)]
+        .into_iter()
+        .min_by(|a, b| {
+            (b1.ln() - theory(a.1).ln())
+                .abs()
+                .total_cmp(&(b1.ln() - theory(b.1).ln()).abs())
+        })
+        .map(|(alpha, _)| alpha)
+}
+
 fn lag1_autocorrelation(x: &[f64]) -> f64 {
     let mean = x.iter().sum::<f64>() / x.len() as f64;
     let num: f64 = x.windows(2).map(|p| (p[0] - mean) * (p[1] - mean)).sum();
@@ -332,6 +368,20 @@ mod tests {
         }
         assert_eq!(identify_noise(&angle, 1), Some(2));
         assert_eq!(identify_noise(&white, 1000), None, "20 blocks are too few");
+        // B1 for the few-block cases: white rate noise and a rate random walk at m = 1000 (20 blocks).
+        let avar = |x: &[f64], m: usize| {
+            crate::stats::allan(
+                x,
+                &crate::stats::AllanOptions {
+                    taus: crate::stats::TauGrid::Explicit(vec![m as u32]),
+                    ..crate::stats::AllanOptions::new(1.0)
+                },
+            )
+            .unwrap()
+            .avar[0]
+        };
+        assert_eq!(identify_noise_b1(&white, 1000, avar(&white, 1000)), Some(0));
+        assert_eq!(identify_noise_b1(&walk, 1000, avar(&walk, 1000)), Some(-2));
     }
 
     #[test]

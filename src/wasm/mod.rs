@@ -497,7 +497,8 @@ pub fn draw_adev(
     })
 }
 
-/// Draws the DAVAR heatmap (`adev` row-major `[window][tau]`) with event bands `[eventStart, eventEnd]` (s).
+/// Draws a DAVAR surface (`adev` row-major `[window][tau]`, described by `quantity`) with event bands
+/// `[eventStart, eventEnd]` (s).
 #[wasm_bindgen(js_name = drawHeatmap)]
 pub fn draw_heatmap(
     canvas: HtmlCanvasElement,
@@ -506,6 +507,7 @@ pub fn draw_heatmap(
     adev: &[f64],
     event_start: &[f64],
     event_end: &[f64],
+    quantity: &str,
 ) -> Result<(), JsError> {
     if event_start.len() != event_end.len() {
         return Err(error(
@@ -526,24 +528,38 @@ pub fn draw_heatmap(
                 tau,
                 adev,
                 events: &events,
+                quantity,
             },
         )
     })
 }
 
-/// Draws the IEEE-952 coefficients over time (rows of Q, N, B, K, R per window, as `fitWindows` gives them).
+/// Draws the IEEE-952 coefficients over time (rows of Q, N, B, K, R per window, as `fitWindows` gives them),
+/// with event bands `[eventStart, eventEnd]` (s).
 #[wasm_bindgen(js_name = drawCoefficients)]
 pub fn draw_coefficients(
     canvas: HtmlCanvasElement,
     t_centre: &[f64],
     coefficients: &[f64],
     errors: &[f64],
+    event_start: &[f64],
+    event_end: &[f64],
 ) -> Result<(), JsError> {
+    if event_start.len() != event_end.len() {
+        return Err(error(
+            "drawCoefficients: eventStart and eventEnd must have the same length",
+        ));
+    }
     if coefficients.len() != 5 * t_centre.len() || errors.len() != coefficients.len() {
         return Err(error(
             "drawCoefficients: coefficients and errors must hold 5 values per window",
         ));
     }
+    let events: Vec<(f64, f64)> = event_start
+        .iter()
+        .copied()
+        .zip(event_end.iter().copied())
+        .collect();
     on_canvas(canvas, "drawCoefficients", |area| {
         plot::draw_coefficients(
             area,
@@ -551,6 +567,7 @@ pub fn draw_coefficients(
                 t_centre,
                 coefficients,
                 errors,
+                events: &events,
             },
         )
     })

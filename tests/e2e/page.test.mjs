@@ -71,6 +71,14 @@ test('analyse a recording from file://, draw, export the CSV, run again, with no
     assert.ok(inked > share, `${canvas} has drawn (${(100 * inked).toFixed(1)} % inked)`);
   }
   const nan = compareCsv(await exportCsv(page), davarRows(w, { ...first, grid: octave }));
+  // The lower and upper confidence surfaces can be drawn in place of the ADEV surface.
+  const surfaceImage = () => page.$eval('[data-testid=plot-surface]', (c) => c.toDataURL());
+  const adevImage = await surfaceImage();
+  await page.selectOption('[data-testid=opt-surface]', 'lo');
+  const lowImage = await surfaceImage();
+  await page.selectOption('[data-testid=opt-surface]', 'hi');
+  assert.ok(lowImage !== adevImage && (await surfaceImage()) !== lowImage, 'the confidence surfaces are drawn');
+  await page.selectOption('[data-testid=opt-surface]', 'adev');
   // The confidence surfaces bracket every finite ADEV; the coefficients have a row per window.
   const [ciDownload] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid=export-ci]')]);
   const ciRows = (await readDownload(ciDownload)).trim().split('\n');
