@@ -152,16 +152,13 @@ fn impossible_options_name_the_option() {
     );
 }
 
-#[test]
-fn the_68_percent_interval_covers_the_true_adev_of_white_noise_in_68_percent_of_runs() {
-    // White rate noise σ = 1 at τ0 = 1: true AVAR(m) = 1/m. 1000 seeded records of 1000 samples.
-    let ms = [1u32, 4, 16, 64];
-    let mut covered = [0u32; 4];
+/// Over 1000 seeded records, how often the 68.3 % interval at each m contains the true ADEV; asserts 65–71.6 %.
+fn assert_covers(ms: &[u32], record: impl Fn(u64) -> Vec<f64>, true_adev: impl Fn(f64) -> f64) {
+    let mut covered = vec![0u32; ms.len()];
     for seed in 0..1000 {
-        let w = davar::simulate::white(1000, 1.0, seed);
-        let r = allan(&w, &opts(TauGrid::Explicit(ms.to_vec()))).unwrap();
+        let r = allan(&record(seed), &opts(TauGrid::Explicit(ms.to_vec()))).unwrap();
         for (j, &m) in ms.iter().enumerate() {
-            let truth = (1.0 / m as f64).sqrt();
+            let truth = true_adev(m as f64);
             if r.adev_lo[j] <= truth && truth <= r.adev_hi[j] {
                 covered[j] += 1;
             }
@@ -177,35 +174,31 @@ fn the_68_percent_interval_covers_the_true_adev_of_white_noise_in_68_percent_of_
 }
 
 #[test]
+fn the_68_percent_interval_covers_the_true_adev_of_white_noise_in_68_percent_of_runs() {
+    // White rate noise σ = 1 at τ0 = 1: true AVAR(m) = 1/m. 1000 seeded records of 1000 samples.
+    assert_covers(
+        &[1, 4, 16, 64],
+        |seed| davar::simulate::white(1000, 1.0, seed),
+        |m| (1.0 / m).sqrt(),
+    );
+}
+
+#[test]
 fn the_68_percent_interval_covers_the_true_adev_of_a_rate_random_walk_in_68_percent_of_runs() {
     // w[j] = Σ ε, ε ~ N(0, 1), τ0 = 1: the exact overlapping AVAR is (2m² + 1)/(6m). At m = 1 the second
     // differences are the independent steps themselves, which no continuous noise model describes (coverage
     // there is 72 %, the interval slightly wide); from m = 2 on the walk is a walk.
-    let ms = [2u32, 4, 16, 64];
-    let mut covered = [0u32; 4];
-    for seed in 0..1000 {
-        let mut walk = 0.0;
-        let w: Vec<f64> = davar::simulate::white(1000, 1.0, 10_000 + seed)
+    let walk = |seed: u64| {
+        let mut sum = 0.0;
+        davar::simulate::white(1000, 1.0, 10_000 + seed)
             .into_iter()
             .map(|e| {
-                walk += e;
-                walk
+                sum += e;
+                sum
             })
-            .collect();
-        let r = allan(&w, &opts(TauGrid::Explicit(ms.to_vec()))).unwrap();
-        for (j, &m) in ms.iter().enumerate() {
-            let m_f = m as f64;
-            let truth = ((2.0 * m_f * m_f + 1.0) / (6.0 * m_f)).sqrt();
-            if r.adev_lo[j] <= truth && truth <= r.adev_hi[j] {
-                covered[j] += 1;
-            }
-        }
-    }
-    for (j, &c) in covered.iter().enumerate() {
-        assert!(
-            (650..=716).contains(&c),
-            "m = {}: covered in {c} of 1000 runs",
-            ms[j]
-        );
-    }
+            .collect()
+    };
+    assert_covers(&[2, 4, 16, 64], walk, |m| {
+        ((2.0 * m * m + 1.0) / (6.0 * m)).sqrt()
+    });
 }

@@ -41,6 +41,13 @@ fn message<T>(result: Result<T, wasm_bindgen::JsError>) -> String {
         .into()
 }
 
+/// Asserts that `result` is a JS `Error` whose message contains `needle`; `what` names the call in failures.
+fn assert_rejected<T>(result: Result<T, wasm_bindgen::JsError>, what: &str, needle: &str) {
+    assert!(result.is_err(), "{what} accepted");
+    let m = message(result);
+    assert!(m.contains(needle), "{what}: {m}");
+}
+
 fn same(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len()
         && a.iter()
@@ -117,10 +124,7 @@ fn allan_rejects_bad_options_by_name() {
         (r#"[1, 2]"#, "plain object"),
     ];
     for (json, needle) in cases {
-        let result = allan(&w, opts(json));
-        assert!(result.is_err(), "{json} must be rejected");
-        let m = message(result);
-        assert!(m.contains(needle), "{json}: {m}");
+        assert_rejected(allan(&w, opts(json)), json, needle);
     }
     assert!(message(allan(&[1.0, 2.0], opts(r#"{"tau0": 1}"#))).contains("too short"));
 }
@@ -251,14 +255,16 @@ fn every_impossible_option_is_a_clear_error() {
         ("minCoverage", -0.1),
         ("minCoverage", 1.01),
     ] {
-        let r = DavarJs::new(with_number(davar, key, value));
-        assert!(r.is_err(), "Davar {key} = {value} accepted");
-        let m = message(r);
-        assert!(m.contains(key), "{key} = {value}: {m}");
-        let r = allan(&[1.0; 50], with_number(r#"{"tau0": 1}"#, key, value));
-        assert!(r.is_err(), "allan {key} = {value} accepted");
-        let m = message(r);
-        assert!(m.contains(key), "allan {key} = {value}: {m}");
+        assert_rejected(
+            DavarJs::new(with_number(davar, key, value)),
+            &format!("Davar {key} = {value}"),
+            key,
+        );
+        assert_rejected(
+            allan(&[1.0; 50], with_number(r#"{"tau0": 1}"#, key, value)),
+            &format!("allan {key} = {value}"),
+            key,
+        );
     }
     for (json, needle) in [
         (
@@ -319,10 +325,7 @@ fn every_impossible_option_is_a_clear_error() {
         ),
         (r#"null"#, "Davar options: missing field `tau0`"),
     ] {
-        let r = DavarJs::new(opts(json));
-        assert!(r.is_err(), "{json} accepted");
-        let m = message(r);
-        assert!(m.contains(needle), "{json}: {m}");
+        assert_rejected(DavarJs::new(opts(json)), json, needle);
     }
     for (json, needle) in [
         (r#"{"column": -1}"#, "option `column`"),
@@ -337,10 +340,7 @@ fn every_impossible_option_is_a_clear_error() {
         (r#"{"headerBytes": -4}"#, "option `headerBytes`"),
         (r#"{"timeColumn": [0, 1]}"#, "option `timeColumn`"),
     ] {
-        let r = ReaderJs::new(opts(json));
-        assert!(r.is_err(), "{json} accepted");
-        let m = message(r);
-        assert!(m.contains(needle), "{json}: {m}");
+        assert_rejected(ReaderJs::new(opts(json)), json, needle);
     }
     // A window longer than the record is not an option error (the record's length is not known in advance):
     // the stream simply completes no window.

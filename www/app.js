@@ -411,8 +411,7 @@ function exportCoefficients() {
 function exportCsv() {
   const channel = run && shown(run);
   if (!channel || channel.count === 0) return;
-  const base = run.file.name.replace(/\.[^.]*$/, '');
-  download(run.channels.length > 1 ? `${base}-${channel.name}-davar.csv` : `${base}-davar.csv`, davarCsv(run, channel));
+  download(exportName('davar'), davarCsv(run, channel));
 }
 
 /** Two simulated hours of the "Simulate a gyro" button, in the fit's units for °/h: N 0.3 (°/h)·√s = 0.005 °/√h,

@@ -1,8 +1,6 @@
 //! The overlapping Allan variance of a whole record (DESIGN §1), with gap policies and confidence intervals.
 
-use super::edf::{
-    adev_interval, edf_overlapping_allan, identify_noise, identify_noise_b1, CONFIDENCE,
-};
+use super::edf::{adev_interval, edf_overlapping_allan, identify_noise, CONFIDENCE};
 use super::integrated::Integrated;
 use super::taus::TauGrid;
 use crate::OptionError;
@@ -187,20 +185,23 @@ pub fn allan(rate: &[f64], opts: &AllanOptions) -> Result<AllanResult, OptionErr
     // then angle random walk, bias instability, rate random walk), so α never rises with τ: an identification
     // from few blocks at long τ cannot turn a random walk back into white angle noise. Where too few blocks
     // remain for the autocorrelation, the B1 ratio decides; with fewer than four, the previous type carries on.
-    let mut last = 2;
-    let alpha: Vec<i32> = m
-        .iter()
-        .zip(&sums)
-        .map(|(&m, s)| {
-            let avar = coverage.avar(s.sum_sq, m as f64 * tau0, s.valid, s.total);
-            let found = identify_noise(rate, m as usize)
-                .or_else(|| identify_noise_b1(rate, m as usize, avar));
-            last = found.map_or(last, |a| a.min(last));
-            last
-        })
-        .collect();
+    let noise_types = |_tau: &[f64], avar: &[f64]| {
+        let mut last = 2;
+        m.iter()
+            .zip(avar)
+            .map(|(&m, &avar)| {
+                last = identify_noise(rate, m as usize, avar).map_or(last, |a| a.min(last));
+                last
+            })
+            .collect()
+    };
     Ok(allan_from_sums(
-        &m, tau0, &sums, coverage, intervals, &alpha,
+        &m,
+        tau0,
+        &sums,
+        coverage,
+        intervals,
+        noise_types,
     ))
 }
 
@@ -223,34 +224,53 @@ pub(crate) fn alpha_from_slopes(tau: &[f64], avar: &[f64]) -> Vec<i32> {
         .collect()
 }
 
-/// Assembles an [`AllanResult`] from per-m term sums and noise types (shared by [`allan`] and the stream).
+/// Assembles an [`AllanResult`] from per-m term sums (shared by [`allan`] and the stream); `noise_types`
+/// gives α at each τ from τ and the AVAR.
 pub(crate) fn allan_from_sums(
     m: &[u32],
     tau0: f64,
     sums: &[TermSums],
     coverage: Coverage,
     intervals: Intervals,
-    alpha: &[i32],
+    noise_types: impl FnOnce(&[f64], &[f64]) -> Vec<i32>,
 ) -> AllanResult {
-    let mut out = AllanResult::default();
-    for ((&m, s), &alpha) in m.iter().zip(sums).zip(alpha) {
-        let tau = m as f64 * tau0;
-        let avar = coverage.avar(s.sum_sq, tau, s.valid, s.total);
-        let edf = if intervals.enabled && avar.is_finite() {
-            edf_overlapping_allan(alpha, m, s.valid)
-        } else {
-            f64::NAN
-        };
-        let (lo, hi) = adev_interval(avar, edf, intervals.confidence);
-        out.m.push(m);
-        out.tau.push(tau);
-        out.avar.push(avar);
-        out.adev.push(avar.sqrt());
-        out.terms.push(s.valid.min(u32::MAX as u64) as u32);
-        out.edf.push(edf);
-        out.adev_lo.push(lo);
-        out.adev_hi.push(hi);
-        out.alpha.push(alpha);
+    let tau: Vec<f64> = m.iter().map(|&m| m as f64 * tau0).collect();
+    let avar: Vec<f64> = sums
+        .iter()
+        .zip(&tau)
+        .map(|(s, &t)| coverage.avar(s.sum_sq, t, s.valid, s.total))
+        .collect();
+    let alpha = noise_types(&tau, &avar);
+    let edf: Vec<f64> = m
+        .iter()
+        .zip(sums)
+        .zip(&avar)
+        .zip(&alpha)
+        .map(|(((&m, s), a), &alpha)| {
+            if intervals.enabled && a.is_finite() {
+                edf_overlapping_allan(alpha, m, s.valid)
+            } else {
+                f64::NAN
+            }
+        })
+        .collect();
+    let (adev_lo, adev_hi) = avar
+        .iter()
+        .zip(&edf)
+        .map(|(&a, &e)| adev_interval(a, e, intervals.confidence))
+        .unzip();
+    AllanResult {
+        m: m.to_vec(),
+        adev: avar.iter().map(|a| a.sqrt()).collect(),
+        terms: sums
+            .iter()
+            .map(|s| s.valid.min(u32::MAX as u64) as u32)
+            .collect(),
+        tau,
+        avar,
+        edf,
+        adev_lo,
+        adev_hi,
+        alpha,
     }
-    out
 }

@@ -136,18 +136,28 @@ pub fn edf_overlapping_allan(alpha: i32, m: u32, terms: u64) -> f64 {
     (1.0 / inverse).max(1.0)
 }
 
-/// The noise exponent α at averaging factor `m` by the lag-1 autocorrelation of the rate averaged over
-/// blocks of m samples (Riley & Greenhall 2004): detrend, difference d times until ρ = r1/(1+r1) < 0.25
-/// (at most twice), then α = −2ρ − 2d rounded. `None` when fewer than 30 complete blocks remain.
-pub fn identify_noise(rate: &[f64], m: usize) -> Option<i32> {
-    let mut x: Vec<f64> = rate
-        .chunks_exact(m.max(1))
+/// The noise exponent α at averaging factor `m`: by the lag-1 autocorrelation where at least 30 blocks of m
+/// complete samples remain, else by the B1 ratio against `avar`, the AVAR at m.
+pub fn identify_noise(rate: &[f64], m: usize, avar: f64) -> Option<i32> {
+    let blocks = block_means(rate, m);
+    identify_noise_acf(&blocks).or_else(|| identify_noise_b1(&blocks, avar))
+}
+
+/// Means of the consecutive blocks of `m` samples that have no missing sample.
+fn block_means(rate: &[f64], m: usize) -> Vec<f64> {
+    rate.chunks_exact(m.max(1))
         .filter(|b| b.iter().all(|v| !v.is_nan()))
         .map(|b| b.iter().sum::<f64>() / m as f64)
-        .collect();
-    if x.len() < 30 {
+        .collect()
+}
+
+/// α from the block means by their lag-1 autocorrelation (Riley & Greenhall 2004): detrend, difference d times
+/// until ρ = r1/(1+r1) < 0.25 (at most twice), then α = −2ρ − 2d rounded. `None` below 30 blocks.
+fn identify_noise_acf(blocks: &[f64]) -> Option<i32> {
+    if blocks.len() < 30 {
         return None;
     }
+    let mut x = blocks.to_vec();
     detrend_linear(&mut x);
     let mut d = 0;
     loop {
@@ -161,15 +171,10 @@ pub fn identify_noise(rate: &[f64], m: usize) -> Option<i32> {
     }
 }
 
-/// The noise exponent where too few blocks remain for the autocorrelation: the B1 ratio (Barnes), the variance
-/// of the `n` block averages over the AVAR at m, against its value for each power law (NIST SP 1065 §5.6;
-/// white and flicker angle noise share μ = −2 and are told apart by neither, so μ = −2 gives α = 2).
-pub fn identify_noise_b1(rate: &[f64], m: usize, avar: f64) -> Option<i32> {
-    let blocks: Vec<f64> = rate
-        .chunks_exact(m.max(1))
-        .filter(|b| b.iter().all(|v| !v.is_nan()))
-        .map(|b| b.iter().sum::<f64>() / m as f64)
-        .collect();
+/// α where too few blocks remain for the autocorrelation: the B1 ratio (Barnes), the variance of the `n` block
+/// means over the AVAR at m, against its value for each power law (NIST SP 1065 §5.6; white and flicker angle
+/// noise share μ = −2 and are told apart by neither, so μ = −2 gives α = 2). `None` below 4 blocks.
+fn identify_noise_b1(blocks: &[f64], avar: f64) -> Option<i32> {
     let n = blocks.len() as f64;
     if blocks.len() < 4 || !(avar > 0.0 && avar.is_finite()) {
         return None;
@@ -363,11 +368,23 @@ mod tests {
             .collect();
         let angle: Vec<f64> = white.windows(2).map(|p| p[1] - p[0]).collect();
         for m in [1, 4, 16, 64] {
-            assert_eq!(identify_noise(&white, m), Some(0), "white, m = {m}");
-            assert_eq!(identify_noise(&walk, m), Some(-2), "walk, m = {m}");
+            assert_eq!(
+                identify_noise_acf(&block_means(&white, m)),
+                Some(0),
+                "white, m = {m}"
+            );
+            assert_eq!(
+                identify_noise_acf(&block_means(&walk, m)),
+                Some(-2),
+                "walk, m = {m}"
+            );
         }
-        assert_eq!(identify_noise(&angle, 1), Some(2));
-        assert_eq!(identify_noise(&white, 1000), None, "20 blocks are too few");
+        assert_eq!(identify_noise_acf(&block_means(&angle, 1)), Some(2));
+        assert_eq!(
+            identify_noise_acf(&block_means(&white, 1000)),
+            None,
+            "20 blocks are too few"
+        );
         // B1 for the few-block cases: white rate noise and a rate random walk at m = 1000 (20 blocks).
         let avar = |x: &[f64], m: usize| {
             crate::stats::allan(
@@ -380,8 +397,8 @@ mod tests {
             .unwrap()
             .avar[0]
         };
-        assert_eq!(identify_noise_b1(&white, 1000, avar(&white, 1000)), Some(0));
-        assert_eq!(identify_noise_b1(&walk, 1000, avar(&walk, 1000)), Some(-2));
+        assert_eq!(identify_noise(&white, 1000, avar(&white, 1000)), Some(0));
+        assert_eq!(identify_noise(&walk, 1000, avar(&walk, 1000)), Some(-2));
     }
 
     #[test]

@@ -49,16 +49,28 @@ pub struct Event {
 /// Probability that a stationary record reports any variance episode.
 pub const FALSE_ALARM: f64 = 0.01;
 
-/// One DAVAR column: per window its AVAR, valid-term count and averaging factor.
-pub struct Column<'a> {
-    pub avar: &'a [f64],
-    pub valid: &'a [u32],
+/// One DAVAR column: per window its AVAR and valid-term count, at averaging factor `m`.
+pub struct Column {
+    pub avar: Vec<f64>,
+    pub valid: Vec<u32>,
     pub m: u32,
+}
+
+impl Column {
+    /// Column `j` of a DAVAR held row-major `[window][tau]`, `m` being the grid.
+    pub fn of(m: &[u32], avar: &[f64], valid: &[u32], j: usize) -> Self {
+        let taus = m.len();
+        Self {
+            avar: avar.iter().skip(j).step_by(taus).copied().collect(),
+            valid: valid.iter().skip(j).step_by(taus).copied().collect(),
+            m: m[j],
+        }
+    }
 }
 
 /// Per window, the ratio of its AVAR to the column's median where that lies outside the χ² band, else None.
 fn flags(column: &Column) -> Vec<Option<f64>> {
-    let (avar, valid) = (column.avar, column.valid);
+    let (avar, valid) = (&column.avar, &column.valid);
     let usable = |k: usize| avar[k].is_finite() && avar[k] > 0.0 && valid[k] > 0;
     let mut sorted: Vec<f64> = (0..avar.len())
         .filter(|&k| usable(k))
@@ -142,6 +154,29 @@ pub fn drift_column(m: &[u32], window: usize) -> usize {
         .unwrap_or(0)
 }
 
+/// Variance and drift episodes of a whole DAVAR (`avar`, `valid` row-major `[window][tau]` over the grid `m`,
+/// windows of `window` samples), sorted by start.
+pub fn find_events(
+    t_centre: &[f64],
+    m: &[u32],
+    avar: &[f64],
+    valid: &[u32],
+    window: usize,
+) -> Vec<Event> {
+    let short = Column::of(m, avar, valid, 0);
+    let mut events = variance_events(t_centre, &short);
+    let long_j = drift_column(m, window);
+    if long_j > 0 {
+        events.extend(drift_events(
+            t_centre,
+            &short,
+            &Column::of(m, avar, valid, long_j),
+        ));
+    }
+    events.sort_by(|a, b| a.start.total_cmp(&b.start));
+    events
+}
+
 /// Exact runs of missing samples, found while the record streams.
 #[derive(Debug, Default)]
 pub struct GapFinder {
@@ -188,20 +223,14 @@ mod tests {
     use crate::simulate;
     use crate::stats::{Davar, DavarConfig, DavarWindows, TauGrid};
 
-    fn davar(rate: &[f64], tau0: f64, window: usize, step: usize) -> (DavarWindows, usize) {
+    /// The octave-grid DAVAR of `rate` and its grid.
+    fn davar(rate: &[f64], tau0: f64, window: usize, step: usize) -> (DavarWindows, Vec<u32>) {
         let cfg = DavarConfig {
             taus: TauGrid::Octave,
             ..DavarConfig::new(tau0, window, step)
         };
-        let taus = Davar::new(&cfg).unwrap().m().len();
-        (Davar::run(&cfg, rate).unwrap(), taus)
-    }
-
-    fn first_column(w: &DavarWindows, taus: usize) -> (Vec<f64>, Vec<u32>) {
-        (
-            w.avar.iter().step_by(taus).copied().collect(),
-            w.terms_valid.iter().step_by(taus).copied().collect(),
-        )
+        let m = Davar::new(&cfg).unwrap().m().to_vec();
+        (Davar::run(&cfg, rate).unwrap(), m)
     }
 
     #[test]
@@ -215,16 +244,8 @@ mod tests {
         rate.extend(reader.finish().unwrap());
         let tau0 = 0.0025;
         let (window, step) = (40_000, 4_000); // 100 s windows
-        let (w, taus) = davar(&rate, tau0, window, step);
-        let (avar, valid) = first_column(&w, taus);
-        let events = variance_events(
-            &w.t_centre,
-            &Column {
-                avar: &avar,
-                valid: &valid,
-                m: 1,
-            },
-        );
+        let (w, m) = davar(&rate, tau0, window, step);
+        let events = variance_events(&w.t_centre, &Column::of(&m, &w.avar, &w.terms_valid, 0));
         let loud: Vec<&Event> = events.iter().filter(|e| e.strength > 1.0).collect();
         assert_eq!(loud.len(), 1, "{events:?}");
         let length = window as f64 * tau0;
@@ -248,30 +269,9 @@ mod tests {
         let with_events = (0..100u64)
             .filter(|&seed| {
                 let rate = simulate::white(20_000, 1.0, 500 + seed);
-                let (w, taus) = davar(&rate, 0.01, 1000, 100);
-                let (avar, valid) = first_column(&w, taus);
-                let short = Column {
-                    avar: &avar,
-                    valid: &valid,
-                    m: 1,
-                };
-                // The drift column for W = 1000 on the octave grid: m = 128, the 8th τ.
-                let (la, lv): (Vec<f64>, Vec<u32>) = (
-                    w.avar.iter().skip(7).step_by(taus).copied().collect(),
-                    w.terms_valid
-                        .iter()
-                        .skip(7)
-                        .step_by(taus)
-                        .copied()
-                        .collect(),
-                );
-                let long = Column {
-                    avar: &la,
-                    valid: &lv,
-                    m: 128,
-                };
-                !variance_events(&w.t_centre, &short).is_empty()
-                    || !drift_events(&w.t_centre, &short, &long).is_empty()
+                let (w, m) = davar(&rate, 0.01, 1000, 100);
+                // Variance or drift (the drift column for W = 1000 on the octave grid is m = 128).
+                !find_events(&w.t_centre, &m, &w.avar, &w.terms_valid, 1000).is_empty()
             })
             .count();
         assert!(
@@ -284,16 +284,8 @@ mod tests {
     fn a_quieter_stretch_is_an_episode_too() {
         let mut rate = simulate::white(30_000, 1.0, 3);
         rate[10_000..14_000].iter_mut().for_each(|w| *w *= 0.3);
-        let (w, taus) = davar(&rate, 0.01, 1000, 200);
-        let (avar, valid) = first_column(&w, taus);
-        let events = variance_events(
-            &w.t_centre,
-            &Column {
-                avar: &avar,
-                valid: &valid,
-                m: 1,
-            },
-        );
+        let (w, m) = davar(&rate, 0.01, 1000, 200);
+        let events = variance_events(&w.t_centre, &Column::of(&m, &w.avar, &w.terms_valid, 0));
         assert_eq!(events.len(), 1, "{events:?}");
         assert!(
             events[0].strength < 0.5
@@ -312,36 +304,11 @@ mod tests {
             *w += 0.5 * (t.clamp(100.0, 200.0) - 100.0);
         }
         let (window, step) = (1000, 100);
-        let cfg = DavarConfig {
-            taus: TauGrid::Octave,
-            ..DavarConfig::new(tau0, window, step)
-        };
-        let m = Davar::new(&cfg).unwrap().m().to_vec();
-        let w = Davar::run(&cfg, &rate).unwrap();
-        let column = |j: usize| -> (Vec<f64>, Vec<u32>) {
-            (
-                w.avar.iter().skip(j).step_by(m.len()).copied().collect(),
-                w.terms_valid
-                    .iter()
-                    .skip(j)
-                    .step_by(m.len())
-                    .copied()
-                    .collect(),
-            )
-        };
+        let (w, m) = davar(&rate, tau0, window, step);
         let long_j = drift_column(&m, window);
         assert_eq!(m[long_j], 128);
-        let ((sa, sv), (la, lv)) = (column(0), column(long_j));
-        let short = Column {
-            avar: &sa,
-            valid: &sv,
-            m: m[0],
-        };
-        let long = Column {
-            avar: &la,
-            valid: &lv,
-            m: m[long_j],
-        };
+        let short = Column::of(&m, &w.avar, &w.terms_valid, 0);
+        let long = Column::of(&m, &w.avar, &w.terms_valid, long_j);
         assert!(variance_events(&w.t_centre, &short).is_empty());
         let drifts = drift_events(&w.t_centre, &short, &long);
         assert_eq!(drifts.len(), 1, "{drifts:?}");
@@ -351,38 +318,11 @@ mod tests {
             "{drifts:?}"
         );
         // And the stationary records of the test above report no drift either.
-        let quiet = simulate::white(40_000, 1.0, 10);
-        let q = Davar::run(&cfg, &quiet).unwrap();
-        let (qa, qv): (Vec<f64>, Vec<u32>) = (
-            q.avar.iter().step_by(m.len()).copied().collect(),
-            q.terms_valid.iter().step_by(m.len()).copied().collect(),
-        );
-        let (qla, qlv): (Vec<f64>, Vec<u32>) = (
-            q.avar
-                .iter()
-                .skip(long_j)
-                .step_by(m.len())
-                .copied()
-                .collect(),
-            q.terms_valid
-                .iter()
-                .skip(long_j)
-                .step_by(m.len())
-                .copied()
-                .collect(),
-        );
+        let (q, _) = davar(&simulate::white(40_000, 1.0, 10), tau0, window, step);
         let none = drift_events(
             &q.t_centre,
-            &Column {
-                avar: &qa,
-                valid: &qv,
-                m: 1,
-            },
-            &Column {
-                avar: &qla,
-                valid: &qlv,
-                m: m[long_j],
-            },
+            &Column::of(&m, &q.avar, &q.terms_valid, 0),
+            &Column::of(&m, &q.avar, &q.terms_valid, long_j),
         );
         assert!(none.is_empty(), "{none:?}");
     }

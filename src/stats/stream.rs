@@ -122,19 +122,13 @@ impl AllanStream {
             confidence: CONFIDENCE,
         };
         // Without the data at hand, the noise type comes from the curve's slopes.
-        let tau: Vec<f64> = m.iter().map(|&m| m as f64 * self.tau0).collect();
-        let avar: Vec<f64> = sums
-            .iter()
-            .zip(&tau)
-            .map(|(s, &t)| self.coverage.avar(s.sum_sq, t, s.valid, s.total))
-            .collect();
         allan_from_sums(
             &m,
             self.tau0,
             &sums,
             self.coverage,
             intervals,
-            &alpha_from_slopes(&tau, &avar),
+            alpha_from_slopes,
         )
     }
 }

@@ -201,29 +201,7 @@ pub fn find_events(
             "findEvents: avar and termsValid must hold tCentre.length × m.length values",
         ));
     }
-    let column = |j: usize| -> (Vec<f64>, Vec<u32>) {
-        (
-            avar.iter().skip(j).step_by(taus).copied().collect(),
-            terms_valid.iter().skip(j).step_by(taus).copied().collect(),
-        )
-    };
-    let long_j = stats::events::drift_column(m, window);
-    let ((sa, sv), (la, lv)) = (column(0), column(long_j));
-    let short = stats::events::Column {
-        avar: &sa,
-        valid: &sv,
-        m: m[0],
-    };
-    let long = stats::events::Column {
-        avar: &la,
-        valid: &lv,
-        m: m[long_j],
-    };
-    let mut events = stats::events::variance_events(t_centre, &short);
-    if long_j > 0 {
-        events.extend(stats::events::drift_events(t_centre, &short, &long));
-    }
-    events.sort_by(|a, b| a.start.total_cmp(&b.start));
+    let events = stats::events::find_events(t_centre, m, avar, terms_valid, window);
     Ok(events_object(&events))
 }
 
@@ -446,6 +424,16 @@ fn on_canvas(
     draw(&backend.into_drawing_area()).map_err(|e| error(format!("{what}: {e}")))
 }
 
+/// Episode bands `(start, end)` from the two arrays the drawing functions take.
+fn spans(what: &str, start: &[f64], end: &[f64]) -> Result<Vec<(f64, f64)>, JsError> {
+    if start.len() != end.len() {
+        return Err(error(format!(
+            "{what}: eventStart and eventEnd must have the same length"
+        )));
+    }
+    Ok(start.iter().copied().zip(end.iter().copied()).collect())
+}
+
 fn check_grid(what: &str, t_centre: &[f64], tau: &[f64], adev: &[f64]) -> Result<(), JsError> {
     if adev.len() == t_centre.len() * tau.len() {
         Ok(())
@@ -509,18 +497,9 @@ pub fn draw_heatmap(
     event_end: &[f64],
     quantity: &str,
 ) -> Result<(), JsError> {
-    if event_start.len() != event_end.len() {
-        return Err(error(
-            "drawHeatmap: eventStart and eventEnd must have the same length",
-        ));
-    }
+    let events = spans("drawHeatmap", event_start, event_end)?;
     check_grid("drawHeatmap", t_centre, tau, adev)?;
     on_canvas(canvas, "drawHeatmap", |area| {
-        let events: Vec<(f64, f64)> = event_start
-            .iter()
-            .copied()
-            .zip(event_end.iter().copied())
-            .collect();
         plot::draw_heatmap(
             area,
             &Heatmap {
@@ -545,21 +524,12 @@ pub fn draw_coefficients(
     event_start: &[f64],
     event_end: &[f64],
 ) -> Result<(), JsError> {
-    if event_start.len() != event_end.len() {
-        return Err(error(
-            "drawCoefficients: eventStart and eventEnd must have the same length",
-        ));
-    }
+    let events = spans("drawCoefficients", event_start, event_end)?;
     if coefficients.len() != 5 * t_centre.len() || errors.len() != coefficients.len() {
         return Err(error(
             "drawCoefficients: coefficients and errors must hold 5 values per window",
         ));
     }
-    let events: Vec<(f64, f64)> = event_start
-        .iter()
-        .copied()
-        .zip(event_end.iter().copied())
-        .collect();
     on_canvas(canvas, "drawCoefficients", |area| {
         plot::draw_coefficients(
             area,
