@@ -37,7 +37,6 @@ test-wasm:
 test-e2e:
 	node --test --test-reporter=spec tests/e2e/
 
-bench: setup
+bench: dist
 	wasm-pack build --release --target nodejs --out-dir pkg/node
-	node benches/reader-wasm.mjs
-	cargo bench --bench speed
+	node benches/run.mjs

@@ -1,6 +1,6 @@
 // Decoding speed of the streaming reader compiled to wasm, under Node, fed 1 MiB at a time as the page's worker
 // feeds it (the same code runs there).
-// Build first: wasm-pack build --release --target nodejs --out-dir pkg/node (make bench does).
+// Prints one JSON line. Build first: wasm-pack build --release --target nodejs --out-dir pkg/node (make bench does).
 import { createRequire } from 'node:module';
 const require = createRequire(import.meta.url);
 const davar = require('../pkg/node/davar.js');
@@ -22,6 +22,7 @@ const cases = [
   ['text, 2 columns + time', text, { column: [1, 2], timeColumn: 0 }],
   ['binary f32le', binary, { format: 'f32le' }],
 ];
+const results = [];
 for (const [name, bytes, options] of cases) {
   let best = Infinity;
   for (let round = 0; round < 3; round++) {
@@ -34,5 +35,6 @@ for (const [name, bytes, options] of cases) {
     if (n === 0) throw new Error('no samples decoded');
     best = Math.min(best, (performance.now() - t) / 1000);
   }
-  console.log(`reader (wasm, Node) ${name.padEnd(24)} ${(bytes.length / 1e6 / best).toFixed(0).padStart(8)} MB/s`);
+  results.push({ name, mbPerSecond: bytes.length / 1e6 / best });
 }
+console.log(JSON.stringify({ reader: results }));

@@ -1,8 +1,13 @@
-//! Fast against classical DAVAR, measured side by side in one run, and the long-run drift check.
+//! Fast against classical DAVAR, measured side by side in one run, the native reader, and the long-run drift
+//! check. Part of `make bench` (benches/run.mjs), which compares these with wasm and AllanTools.
 //!
-//! `cargo bench --bench speed` (or `make bench`). Each case times both algorithms alternately, three rounds,
+//! `cargo bench --bench speed [drift samples]`. Each case times both algorithms alternately, three rounds,
 //! and reports the best of each; ratios are what to read, since absolute times vary with the machine's load.
+//! benches/run.mjs adds the term-evaluation counts each algorithm needs.
+//! Writes each case's record (raw f64 LE) and the measurements to target/bench/ for the other programs.
 
+use std::fmt::Write as _;
+use std::path::Path;
 use std::time::Instant;
 
 use davar::ingest::{BinaryFormat, ColumnSelector, Format, Reader, ReaderOptions};
@@ -29,68 +34,40 @@ fn time(cfg: &DavarConfig, rate: &[f64]) -> (f64, usize) {
     (t.elapsed().as_secs_f64(), cells)
 }
 
-/// Term evaluations each algorithm needs (DESIGN §1 layout; the fast one's re-anchoring included).
-fn evaluations(m: &[u32], samples: usize, window: usize, step: usize) -> (f64, f64) {
-    let windows = ((samples - window) / step + 1) as f64;
-    let terms = |m: u32| (window - 2 * m as usize + 1) as f64;
-    let classical: f64 = m.iter().map(|&m| windows * terms(m)).sum();
-    let reanchors = windows / (8 * window).div_ceil(step) as f64;
-    let fast: f64 = m
-        .iter()
-        .map(|&m| {
-            (samples - 2 * m as usize + 1) as f64
-                + windows * (step as f64).min(terms(m))
-                + reanchors * terms(m)
-        })
-        .sum();
-    (classical, fast)
+const OUT: &str = "target/bench";
+
+fn list<T: std::fmt::Display>(v: &[T]) -> String {
+    v.iter()
+        .map(|x| format!("{x}"))
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
-fn speed_cases() {
+/// Times each case and returns its JSON (with the record's file and window 0's ADEV, for the wasm and
+/// AllanTools runs to repeat and check).
+fn speed_cases() -> String {
     let x1 = simulate::paper_x1(1);
     let x2 = simulate::white_growing(600_000, 1.0, 10.0, 2);
+    let dense = simulate::white(60_000, 1.0, 3);
+    let case = |name, rate: &Vec<f64>, window, step, taus| Case {
+        name,
+        rate: rate.clone(),
+        window,
+        step,
+        taus,
+    };
     let cases = [
-        Case {
-            name: "x1 octave",
-            rate: x1.clone(),
-            window: 1000,
-            step: 30,
-            taus: TauGrid::Octave,
-        },
-        Case {
-            name: "x1 all m",
-            rate: x1,
-            window: 1000,
-            step: 30,
-            taus: TauGrid::All,
-        },
-        Case {
-            name: "x2 octave",
-            rate: x2.clone(),
-            window: 2000,
-            step: 300,
-            taus: TauGrid::Octave,
-        },
-        Case {
-            name: "x2 all m",
-            rate: x2,
-            window: 2000,
-            step: 300,
-            taus: TauGrid::All,
-        },
+        case("x1 octave", &x1, 1000, 30, TauGrid::Octave),
+        case("x1 all m", &x1, 1000, 30, TauGrid::All),
+        case("x2 octave", &x2, 2000, 300, TauGrid::Octave),
+        case("x2 all m", &x2, 2000, 300, TauGrid::All),
+        case("dense octave", &dense, 2000, 1, TauGrid::Octave),
     ];
     println!(
-        "{:<10} {:>7} {:>6} {:>5} {:>12} {:>12} {:>9} {:>11} {:>14}",
-        "case",
-        "W",
-        "step",
-        "|τ|",
-        "classical s",
-        "fast s",
-        "speed-up",
-        "eval ratio",
-        "fast evals/s"
+        "{:<12} {:>8} {:>7} {:>6} {:>5} {:>12} {:>12} {:>9}",
+        "case", "samples", "W", "step", "|τ|", "classical s", "fast s", "speed-up"
     );
+    let mut json = Vec::new();
     for c in &cases {
         let cfg = DavarConfig {
             taus: c.taus.clone(),
@@ -109,25 +86,53 @@ fn speed_cases() {
             best_classical = best_classical.min(tc);
             best_fast = best_fast.min(tf);
         }
-        let (ec, ef) = evaluations(&m, c.rate.len(), c.window, c.step);
         println!(
-            "{:<10} {:>7} {:>6} {:>5} {:>12.4} {:>12.4} {:>8.1}× {:>10.1}× {:>14.3e}",
+            "{:<12} {:>8} {:>7} {:>6} {:>5} {:>12.4} {:>12.4} {:>8.1}×",
             c.name,
+            c.rate.len(),
             c.window,
             c.step,
             m.len(),
             best_classical,
             best_fast,
             best_classical / best_fast,
-            ec / ef,
-            ef / best_fast
         );
+        let file = format!("{}.f64", c.name.replace(' ', "-"));
+        let bytes: Vec<u8> = c.rate.iter().flat_map(|x| x.to_le_bytes()).collect();
+        std::fs::write(Path::new(OUT).join(&file), bytes).unwrap();
+        let first = allan(
+            &c.rate[..c.window],
+            &AllanOptions {
+                taus: TauGrid::Explicit(m.clone()),
+                ..AllanOptions::new(0.01)
+            },
+        )
+        .unwrap();
+        let mut j = String::new();
+        write!(
+            j,
+            r#"{{"name":"{}","file":"{file}","samples":{},"tau0":0.01,"window":{},"step":{},"m":[{}],"#,
+            c.name,
+            c.rate.len(),
+            c.window,
+            c.step,
+            list(&m)
+        )
+        .unwrap();
+        write!(
+            j,
+            r#""classicalSeconds":{best_classical},"fastSeconds":{best_fast},"firstWindowAdev":[{}]}}"#,
+            list(&first.adev)
+        )
+        .unwrap();
+        json.push(j);
     }
+    format!("[{}]", json.join(","))
 }
 
 /// 1e8 samples (a gyro at rest: bias 1e4 °/h, noise whose σ changes 100× back and forth) streamed through the
 /// fast engine; its last window is recomputed classically from the retained samples.
-fn drift_check(samples: usize) {
+fn drift_check(samples: usize) -> String {
     let (window, step, tau0) = (1000, 7, 0.01);
     let taus = TauGrid::Explicit(vec![1, 4, 16, 64, 256, 499]);
     let cfg = DavarConfig {
@@ -186,10 +191,13 @@ fn drift_check(samples: usize) {
         elapsed,
         if worst <= 1e-9 { "≤ 1e-9, ok" } else { "EXCEEDS 1e-9" }
     );
+    format!(
+        r#"{{"samples":{samples},"window":{window},"step":{step},"seconds":{elapsed},"worstRelative":{worst}}}"#
+    )
 }
 
 /// Decoding speed of the streaming reader fed 1 MiB at a time, as the page's worker feeds it.
-fn reader_speed() {
+fn reader_speed() -> String {
     let mut g = Gaussian::new(9);
     let mut text = Vec::with_capacity(110 << 20);
     text.extend_from_slice(b"t_s,gx,gy\n");
@@ -227,6 +235,7 @@ fn reader_speed() {
         ("text, 2 columns + time", &text, text_two),
         ("binary f32le", &binary, f32s),
     ];
+    let mut json = Vec::new();
     for (name, bytes, options) in cases {
         let mut best = f64::INFINITY;
         for _ in 0..3 {
@@ -240,11 +249,11 @@ fn reader_speed() {
             assert!(n > 0);
             best = best.min(t.elapsed().as_secs_f64());
         }
-        println!(
-            "reader (native) {name:<24} {:>8.0} MB/s",
-            bytes.len() as f64 / 1e6 / best
-        );
+        let mb_per_s = bytes.len() as f64 / 1e6 / best;
+        println!("reader (native) {name:<24} {mb_per_s:>8.0} MB/s");
+        json.push(format!(r#"{{"name":"{name}","mbPerSecond":{mb_per_s}}}"#));
     }
+    format!("[{}]", json.join(","))
 }
 
 fn main() {
@@ -252,7 +261,13 @@ fn main() {
         .skip(1)
         .find_map(|a| a.parse::<f64>().ok())
         .map_or(100_000_000, |v| v as usize);
-    speed_cases();
-    reader_speed();
-    drift_check(samples);
+    std::fs::create_dir_all(OUT).unwrap();
+    let cases = speed_cases();
+    let reader = reader_speed();
+    let drift = drift_check(samples);
+    std::fs::write(
+        Path::new(OUT).join("native.json"),
+        format!(r#"{{"cases":{cases},"reader":{reader},"drift":{drift}}}"#),
+    )
+    .unwrap();
 }

@@ -3,7 +3,7 @@
 
 const $ = (id) => document.getElementById(id);
 const ui = {
-  file: $('file-input'), tau0: $('opt-tau0'), window: $('opt-window'), step: $('opt-step'), taus: $('opt-taus'),
+  file: $('file-input'), tau0: $('opt-tau0'), window: $('opt-window'), step: $('opt-step'), taus: $('opt-taus'), mList: $('opt-m-list'),
   gaps: $('opt-gaps'), format: $('opt-format'), channels: $('opt-channels'), column: $('opt-column'), timeColumn: $('opt-time-column'), channel: $('opt-channel'),
   run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'), exportEvents: $('export-events'), example: $('example'),
   exportCi: $('export-ci'), exportCoeffs: $('export-coeffs'), simulate: $('simulate'), surface: $('opt-surface'),
@@ -55,6 +55,17 @@ function columnRef(text) {
   return /^\d+$/.test(t) ? Number(t) : t;
 }
 
+/** The explicit τ grid: whole numbers ≥ 1 separated by commas or spaces. */
+function mList(text) {
+  const parts = text.split(/[\s,;]+/).filter((p) => p !== '');
+  if (parts.length === 0) throw new Error('option m list: give at least one averaging factor m, e.g. "1, 10, 100"');
+  return parts.map((p) => {
+    const m = Number(p);
+    if (!Number.isInteger(m) || m < 1) throw new Error(`option m list: "${p}" is not a whole number ≥ 1`);
+    return m;
+  });
+}
+
 function readOptions() {
   const number = (input, name, integer) => {
     const v = Number(input.value);
@@ -69,7 +80,7 @@ function readOptions() {
     tau0: number(ui.tau0, 'τ0', false),
     window: number(ui.window, 'window', true),
     step: number(ui.step, 'step', true),
-    taus: ui.taus.value,
+    taus: ui.taus.value === 'list' ? mList(ui.mList.value) : ui.taus.value,
     gaps: ui.gaps.value,
     columns,
     timeColumn: ui.timeColumn.value.trim() === '' ? null : columnRef(ui.timeColumn.value),
@@ -80,7 +91,7 @@ function readOptions() {
 
 /** Results of one run, grown as windows arrive: one entry per analysed column. */
 function newRun(file, options) {
-  return { file, options, worker: null, m: null, tau: null, tau0: null, channels: [], drawPending: false };
+  return { file, options, started: performance.now(), worker: null, m: null, tau: null, tau0: null, channels: [], drawPending: false };
 }
 
 function newChannel(name) {
@@ -127,6 +138,18 @@ function finishWorker(current) {
   current.worker = null;
 }
 
+function formatRate(perSecond) {
+  if (perSecond >= 1e6) return `${(perSecond / 1e6).toFixed(1)} M`;
+  if (perSecond >= 1e3) return `${(perSecond / 1e3).toFixed(1)} k`;
+  return perSecond.toFixed(0);
+}
+
+function formatDuration(seconds) {
+  if (seconds < 60) return `${seconds.toFixed(1)} s`;
+  const minutes = Math.floor(seconds / 60);
+  return `${minutes} min ${Math.round(seconds - 60 * minutes)} s`;
+}
+
 function setChannels(names) {
   ui.channel.replaceChildren(...(names.length ? names : ['—']).map((name, i) => new Option(name, String(i))));
   ui.channel.disabled = names.length < 2;
@@ -167,7 +190,10 @@ function onWorkerMessage(current, msg) {
       ui.progress.value = msg.total > 0 ? msg.bytes / msg.total : 1;
       showMemory(msg.wasmBytes);
       const windows = current.channels.length ? current.channels[0].count : 0;
-      ui.status.textContent = `Reading ${current.file.name}: ${(100 * ui.progress.value).toFixed(0)} %, ${msg.samples.toLocaleString()} samples, ${windows.toLocaleString()} windows`;
+      const seconds = (performance.now() - current.started) / 1000;
+      const rate = msg.samples / Math.max(seconds, 1e-3);
+      const left = msg.bytes > 0 ? seconds * (msg.total - msg.bytes) / msg.bytes : NaN;
+      ui.status.textContent = `Reading ${current.file.name}: ${(100 * ui.progress.value).toFixed(0)} %, ${msg.samples.toLocaleString()} samples, ${windows.toLocaleString()} windows, ${formatRate(rate)} samples/s${Number.isFinite(left) ? `, about ${formatDuration(left)} left` : ''}`;
       break;
     }
     case MSG.DONE: {
@@ -177,7 +203,8 @@ function onWorkerMessage(current, msg) {
       showMemory(msg.wasmBytes);
       drawAll(current);
       const r = msg.report;
-      const notes = [`${msg.samples.toLocaleString()} samples`, `${(current.channels[0] || { count: 0 }).count.toLocaleString()} windows`];
+      const seconds = (performance.now() - current.started) / 1000;
+      const notes = [`${msg.samples.toLocaleString()} samples in ${formatDuration(seconds)} (${formatRate(msg.samples / Math.max(seconds, 1e-3))} samples/s)`, `${(current.channels[0] || { count: 0 }).count.toLocaleString()} windows`];
       if (current.channels.length > 1) notes.push(`${current.channels.length} channels`);
       if (r.tau0 !== undefined) notes.push(`τ0 = ${r.tau0} s from the time column`);
       if (r.unreadable > 0) notes.push(`${r.unreadable.toLocaleString()} unreadable values (treated as missing)`);
@@ -469,3 +496,7 @@ engine.ready = loadEngine().then(
   },
   (e) => fail(`The engine could not start: ${e.message}`),
 );
+ui.taus.addEventListener('change', () => {
+  ui.mList.disabled = ui.taus.value !== 'list';
+  if (!ui.mList.disabled) ui.mList.focus();
+});

@@ -85,16 +85,12 @@ impl PrefixBuffer {
             g0: &self.missing[lo..lo + n],
             g2: &self.missing[lo + 2 * m..lo + 2 * m + n],
         };
-        // Terms up to a multiple of 4 one by one, then four at a time (lanes i mod 4), then the rest.
-        let head = (((4 - from % 4) % 4) as usize).min(n);
-        let body = head + (n - head) / 4 * 4;
-        let (mut valid, mut magnitude) = terms.scalar(0..head, from, sign, acc);
-        let (v, g) = terms.blocks(head..body, sign, acc);
-        let (v2, g2) = terms.scalar(body..n, from, sign, acc);
-        valid += v + v2;
-        magnitude += g + g2;
-        acc.note(magnitude, valid);
-        valid
+        // The missing count never decreases, so when it is the same at both ends of the span no term has a gap.
+        if terms.g0[0] == terms.g2[n - 1] {
+            terms.accumulate::<false>(from, sign, acc)
+        } else {
+            terms.accumulate::<true>(from, sign, acc)
+        }
     }
 }
 
@@ -108,105 +104,154 @@ struct Terms<'a> {
 }
 
 impl Terms<'_> {
+    /// All terms (the first is term number `first`); `GAPS` = whether any may be invalid.
     #[inline(always)]
-    fn square(&self, k: usize) -> f64 {
-        let d = self.s2[k] - 2.0 * self.s1[k] + self.s0[k];
-        d * d
+    fn accumulate<const GAPS: bool>(&self, first: u64, sign: f64, acc: &mut LaneSum) -> u64 {
+        let n = self.s0.len();
+        let before = acc.value();
+        // Terms up to a multiple of 4 one by one, then four at a time (lanes i mod 4), then the rest.
+        let head = (((4 - first % 4) % 4) as usize).min(n);
+        let body = head + (n - head) / 4 * 4;
+        let valid = self.scalar::<GAPS>(0..head, first, sign, acc)
+            + self.blocks::<GAPS>(head..body, sign, acc)
+            + self.scalar::<GAPS>(body..n, first, sign, acc);
+        // The terms are squares of one sign, so the sum's change is their magnitude Σ|x| (to far better than
+        // the error bound needs), without a per-term accumulation.
+        acc.note((acc.value() - before).abs(), valid);
+        valid
     }
 
-    /// Terms `k` in `range` (term number `first + k`) one at a time; returns (valid, Σ squares).
     #[inline(always)]
-    fn scalar(
+    fn is_valid<const GAPS: bool>(&self, k: usize) -> bool {
+        // A term is invalid when any of the 2m samples it spans is missing.
+        !GAPS || self.g0[k] == self.g2[k]
+    }
+
+    /// Terms `k` in `range` (term number `first + k`) one at a time; returns how many were valid.
+    #[inline(always)]
+    fn scalar<const GAPS: bool>(
         &self,
         range: std::ops::Range<usize>,
         first: u64,
         sign: f64,
         acc: &mut LaneSum,
-    ) -> (u64, f64) {
-        let (mut valid, mut magnitude) = (0, 0.0);
+    ) -> u64 {
+        let mut valid = 0;
         for k in range {
-            // A term is invalid when any of the 2m samples it spans is missing.
-            if self.g0[k] == self.g2[k] {
-                let x = self.square(k);
-                acc.add(first + k as u64, sign * x);
-                magnitude += x;
+            if self.is_valid::<GAPS>(k) {
+                let d = self.s2[k] - 2.0 * self.s1[k] + self.s0[k];
+                acc.add(first + k as u64, sign * (d * d));
                 valid += 1;
             }
         }
-        (valid, magnitude)
+        valid
     }
 
     /// Terms in `range`, whose length is a multiple of 4 and whose first term number is a multiple of 4.
     #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
     #[inline(always)]
-    fn blocks(&self, range: std::ops::Range<usize>, sign: f64, acc: &mut LaneSum) -> (u64, f64) {
+    fn blocks<const GAPS: bool>(
+        &self,
+        range: std::ops::Range<usize>,
+        sign: f64,
+        acc: &mut LaneSum,
+    ) -> u64 {
         // Same operations as `scalar`, lane by lane; lane = k − range.start mod 4.
-        let (mut valid, mut magnitude) = (0, 0.0);
+        let mut valid = 0;
         let r = range;
         let blocks = self.s0[r.clone()]
             .chunks_exact(4)
             .zip(self.s1[r.clone()].chunks_exact(4))
             .zip(self.s2[r.clone()].chunks_exact(4))
-            .zip(
-                self.g0[r.clone()]
-                    .chunks_exact(4)
-                    .zip(self.g2[r].chunks_exact(4)),
-            );
-        for (((s0, s1), s2), (g0, g2)) in blocks {
+            .enumerate();
+        for (b, ((s0, s1), s2)) in blocks {
             for lane in 0..4 {
-                if g0[lane] == g2[lane] {
+                if self.is_valid::<GAPS>(r.start + 4 * b + lane) {
                     let d = s2[lane] - 2.0 * s1[lane] + s0[lane];
-                    let x = d * d;
-                    acc.add(lane as u64, sign * x);
-                    magnitude += x;
+                    acc.add(lane as u64, sign * (d * d));
                     valid += 1;
                 }
             }
         }
-        (valid, magnitude)
+        valid
     }
 
-    /// simd128: lanes 0–1 and 2–3 as two f64x2 vectors; an invalid term adds an exact 0 (Neumaier's step with
-    /// x = 0 changes nothing), so results are bit-identical to the scalar path.
     #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
     #[inline(always)]
-    fn blocks(&self, range: std::ops::Range<usize>, sign: f64, acc: &mut LaneSum) -> (u64, f64) {
+    fn blocks<const GAPS: bool>(
+        &self,
+        range: std::ops::Range<usize>,
+        sign: f64,
+        acc: &mut LaneSum,
+    ) -> u64 {
+        if sign < 0.0 {
+            self.simd_blocks::<GAPS, true>(range, acc)
+        } else {
+            self.simd_blocks::<GAPS, false>(range, acc)
+        }
+    }
+
+    /// simd128: lanes 0–1 and 2–3 as two f64x2 vectors; an invalid term adds an exact 0 (a compensated step
+    /// with x = 0 changes nothing), and subtracting x is TwoSum of −x, so results are bit-identical to the
+    /// scalar path.
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    #[inline(always)]
+    fn simd_blocks<const GAPS: bool, const SUBTRACT: bool>(
+        &self,
+        range: std::ops::Range<usize>,
+        acc: &mut LaneSum,
+    ) -> u64 {
         use core::arch::wasm32::*;
-        let load = |s: &[f64], k: usize| f64x2(s[k], s[k + 1]);
-        let mask = |k: usize| {
-            let valid = |j: usize| if self.g0[j] == self.g2[j] { -1i64 } else { 0 };
-            i64x2(valid(k), valid(k + 1))
+        let (s0, s1, s2) = (
+            &self.s0[range.clone()],
+            &self.s1[range.clone()],
+            &self.s2[range.clone()],
+        );
+        let (g0, g2) = (&self.g0[range.clone()], &self.g2[range]);
+        let n = s0.len();
+        // SAFETY: every load reads s·[j..j + 2] with j + 2 ≤ n, and the three slices have length n.
+        let load = |s: &[f64], j: usize| unsafe { v128_load(s.as_ptr().add(j) as *const v128) };
+        let mask = |j: usize| {
+            let valid = |j: usize| if g0[j] == g2[j] { -1i64 } else { 0 };
+            i64x2(valid(j), valid(j + 1))
         };
-        let (two, sign_v) = (f64x2_splat(2.0), f64x2_splat(sign));
+        let two = f64x2_splat(2.0);
         let mut sum = [f64x2(acc.sum[0], acc.sum[1]), f64x2(acc.sum[2], acc.sum[3])];
         let mut comp = [
             f64x2(acc.compensation[0], acc.compensation[1]),
             f64x2(acc.compensation[2], acc.compensation[3]),
         ];
-        let (mut valid, mut magnitude) = (i64x2_splat(0), f64x2_splat(0.0));
-        for k in range.step_by(4) {
+        let mut valid = i64x2_splat(0);
+        let mut k = 0;
+        while k + 4 <= n {
             for half in 0..2 {
                 let j = k + 2 * half;
                 let d = f64x2_add(
-                    f64x2_sub(load(self.s2, j), f64x2_mul(two, load(self.s1, j))),
-                    load(self.s0, j),
+                    f64x2_sub(load(s2, j), f64x2_mul(two, load(s1, j))),
+                    load(s0, j),
                 );
-                let ok = mask(j);
-                let x = v128_and(f64x2_mul(d, d), ok);
-                let signed = f64x2_mul(sign_v, x);
+                let mut x = f64x2_mul(d, d);
+                if GAPS {
+                    let ok = mask(j);
+                    x = v128_and(x, ok);
+                    valid = i64x2_sub(valid, ok);
+                }
+                // TwoSum (see `summation::neumaier`) of s + x, or of s + (−x) with the negation folded in.
                 let s = sum[half];
-                let t = f64x2_add(s, signed);
-                let bigger = f64x2_ge(f64x2_abs(s), f64x2_abs(signed));
-                let low = v128_bitselect(
-                    f64x2_add(f64x2_sub(s, t), signed),
-                    f64x2_add(f64x2_sub(signed, t), s),
-                    bigger,
-                );
+                let (t, z, low);
+                if SUBTRACT {
+                    t = f64x2_sub(s, x);
+                    z = f64x2_sub(t, s);
+                    low = f64x2_sub(f64x2_sub(s, f64x2_sub(t, z)), f64x2_add(x, z));
+                } else {
+                    t = f64x2_add(s, x);
+                    z = f64x2_sub(t, s);
+                    low = f64x2_add(f64x2_sub(s, f64x2_sub(t, z)), f64x2_sub(x, z));
+                }
                 comp[half] = f64x2_add(comp[half], low);
                 sum[half] = t;
-                magnitude = f64x2_add(magnitude, x);
-                valid = i64x2_sub(valid, ok);
             }
+            k += 4;
         }
         for half in 0..2 {
             acc.sum[2 * half] = f64x2_extract_lane::<0>(sum[half]);
@@ -214,11 +259,11 @@ impl Terms<'_> {
             acc.compensation[2 * half] = f64x2_extract_lane::<0>(comp[half]);
             acc.compensation[2 * half + 1] = f64x2_extract_lane::<1>(comp[half]);
         }
-        let valid = (i64x2_extract_lane::<0>(valid) + i64x2_extract_lane::<1>(valid)) as u64;
-        (
-            valid,
-            f64x2_extract_lane::<0>(magnitude) + f64x2_extract_lane::<1>(magnitude),
-        )
+        if GAPS {
+            (i64x2_extract_lane::<0>(valid) + i64x2_extract_lane::<1>(valid)) as u64
+        } else {
+            n as u64
+        }
     }
 }
 

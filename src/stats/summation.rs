@@ -7,16 +7,14 @@
 /// Unit roundoff of f64.
 const U: f64 = f64::EPSILON / 2.0;
 
-/// One step of Neumaier (1974): add `x` to `sum`, keeping in `compensation` the low-order bits of whichever
-/// operand was smaller.
+/// One step of Neumaier (1974): add `x` to `sum` and the exact rounding error of that addition to
+/// `compensation`. The error comes from Knuth's branch-free TwoSum (TAOCP vol. 2, §4.2.2, Theorem B), which
+/// gives the same bits as Neumaier's magnitude test and vectorises without a select.
 #[inline(always)]
 fn neumaier(sum: &mut f64, compensation: &mut f64, x: f64) {
     let t = *sum + x;
-    *compensation += if sum.abs() >= x.abs() {
-        (*sum - t) + x
-    } else {
-        (x - t) + *sum
-    };
+    let z = t - *sum;
+    *compensation += (*sum - (t - z)) + (x - z);
     *sum = t;
 }
 

@@ -12,6 +12,9 @@ use crate::ingest;
 use crate::plot::{self, AdevCurve, CoefficientTraces, Heatmap};
 use crate::stats::{self, AllanResult, DavarWindows};
 
+#[wasm_bindgen(typescript_custom_section)]
+const API_TYPES: &str = include_str!("api.d.ts");
+
 fn error(message: impl std::fmt::Display) -> JsError {
     JsError::new(&message.to_string())
 }
@@ -87,7 +90,9 @@ pub fn debug_panic() {
 
 /// A simulated gyro's rate record with IEEE-952 terms Q, N, B, K, R (in the fit's units for the rate's unit).
 #[wasm_bindgen(js_name = simulateGyro)]
-pub fn simulate_gyro(opts: JsValue) -> Result<Vec<f64>, JsError> {
+pub fn simulate_gyro(
+    #[wasm_bindgen(unchecked_param_type = "GyroOptions")] opts: JsValue,
+) -> Result<Vec<f64>, JsError> {
     let (samples, tau0, terms, seed) = options::gyro_options(opts).map_err(error)?;
     Ok(crate::simulate::gyro(samples, tau0, terms, seed))
 }
@@ -105,8 +110,11 @@ pub fn wasm_memory_bytes() -> f64 {
 }
 
 /// Overlapping Allan variance of a whole record.
-#[wasm_bindgen]
-pub fn allan(rate: &[f64], opts: JsValue) -> Result<JsValue, JsError> {
+#[wasm_bindgen(unchecked_return_type = "AllanResult")]
+pub fn allan(
+    rate: &[f64],
+    #[wasm_bindgen(unchecked_param_type = "AllanOptions")] opts: JsValue,
+) -> Result<JsValue, JsError> {
     let opts = options::allan_options(opts).map_err(error)?;
     stats::allan(rate, &opts)
         .map(|r| allan_result(&r))
@@ -114,8 +122,12 @@ pub fn allan(rate: &[f64], opts: JsValue) -> Result<JsValue, JsError> {
 }
 
 /// IEEE-952 noise terms fitted to an AVAR curve (shared/DESIGN.md §2).
-#[wasm_bindgen(js_name = fitNoise)]
-pub fn fit_noise(tau: &[f64], avar: &[f64], opts: JsValue) -> Result<JsValue, JsError> {
+#[wasm_bindgen(js_name = fitNoise, unchecked_return_type = "NoiseFit")]
+pub fn fit_noise(
+    tau: &[f64],
+    avar: &[f64],
+    #[wasm_bindgen(unchecked_optional_param_type = "FitOptions")] opts: JsValue,
+) -> Result<JsValue, JsError> {
     let o = options::fit_options(opts).map_err(error)?;
     let fit = stats::noise_fit::fit_noise(tau, avar, o.edf.as_deref(), o.terms).map_err(error)?;
     let per_term = |values: [f64; 5]| {
@@ -139,13 +151,13 @@ pub fn fit_noise(tau: &[f64], avar: &[f64], opts: JsValue) -> Result<JsValue, Js
 
 /// The noise fit of every DAVAR window (`avar`, `termsValid` row-major `[window][tau]` as `Davar.take()` gives
 /// them): `{ coefficients, errors }`, rows of Q, N, B, K, R per window (NaN where a window determines none).
-#[wasm_bindgen(js_name = fitWindows)]
+#[wasm_bindgen(js_name = fitWindows, unchecked_return_type = "WindowFits")]
 pub fn fit_windows(
     tau: &[f64],
     m: &[u32],
     avar: &[f64],
-    terms_valid: &[u32],
-    opts: JsValue,
+    #[wasm_bindgen(js_name = termsValid)] terms_valid: &[u32],
+    #[wasm_bindgen(unchecked_optional_param_type = "FitOptions")] opts: JsValue,
 ) -> Result<JsValue, JsError> {
     if m.len() != tau.len()
         || avar.len() != terms_valid.len()
@@ -187,12 +199,12 @@ fn events_object(events: &[stats::events::Event]) -> JsValue {
 
 /// Variance and drift episodes in DAVAR windows of length `window` (`avar`, `termsValid` row-major
 /// `[window][tau]`): `{ start, end, kind, strength }`, sorted by start (see `stats::events`).
-#[wasm_bindgen(js_name = findEvents)]
+#[wasm_bindgen(js_name = findEvents, unchecked_return_type = "Events")]
 pub fn find_events(
-    t_centre: &[f64],
+    #[wasm_bindgen(js_name = tCentre)] t_centre: &[f64],
     m: &[u32],
     avar: &[f64],
-    terms_valid: &[u32],
+    #[wasm_bindgen(js_name = termsValid)] terms_valid: &[u32],
     window: usize,
 ) -> Result<JsValue, JsError> {
     let taus = m.len();
@@ -224,6 +236,7 @@ impl GapFinderJs {
     }
 
     /// Lost-data events so far, in seconds at `tau0`: `{ start, end, kind, strength }` (strength = samples).
+    #[wasm_bindgen(unchecked_return_type = "Events")]
     pub fn events(&self, tau0: f64) -> JsValue {
         events_object(&self.inner.events(tau0))
     }
@@ -231,11 +244,11 @@ impl GapFinderJs {
 
 /// Confidence surfaces of DAVAR windows (`avar`, `termsValid` row-major `[window][tau]`):
 /// `{ edf, adevLo, adevHi }` of the same shape, at `confidence` (default 68.3 %).
-#[wasm_bindgen(js_name = davarIntervals)]
+#[wasm_bindgen(js_name = davarIntervals, unchecked_return_type = "DavarIntervals")]
 pub fn davar_intervals(
     m: &[u32],
     avar: &[f64],
-    terms_valid: &[u32],
+    #[wasm_bindgen(js_name = termsValid)] terms_valid: &[u32],
     confidence: Option<f64>,
 ) -> Result<JsValue, JsError> {
     if m.is_empty() || avar.len() != terms_valid.len() || avar.len() % m.len() != 0 {
@@ -258,7 +271,7 @@ pub fn davar_intervals(
 }
 
 /// The datasheet readings off an ADEV curve: `{ arw, biasInstability, biasTau }` (see `noise_fit::line_readings`).
-#[wasm_bindgen(js_name = lineReadings)]
+#[wasm_bindgen(js_name = lineReadings, unchecked_return_type = "LineReadings")]
 pub fn line_readings(tau: &[f64], adev: &[f64]) -> Result<JsValue, JsError> {
     if tau.len() != adev.len() {
         return Err(error(
@@ -275,7 +288,7 @@ pub fn line_readings(tau: &[f64], adev: &[f64]) -> Result<JsValue, JsError> {
 
 /// Q…R fitted to a rate in °/h (τ in s) in datasheet units: Q in arcsec and µrad, N in °/√h, B in °/h,
 /// K in °/h/√h, R in °/h².
-#[wasm_bindgen(js_name = gyroUnits)]
+#[wasm_bindgen(js_name = gyroUnits, unchecked_return_type = "GyroUnits")]
 pub fn gyro_units(q: f64, n: f64, b: f64, k: f64, r: f64) -> JsValue {
     let u = stats::units::gyro_units([q, n, b, k, r]);
     object(vec![
@@ -297,7 +310,9 @@ pub struct DavarJs {
 #[wasm_bindgen(js_class = Davar)]
 impl DavarJs {
     #[wasm_bindgen(constructor)]
-    pub fn new(opts: JsValue) -> Result<DavarJs, JsError> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "DavarOptions")] opts: JsValue,
+    ) -> Result<DavarJs, JsError> {
         let cfg = options::davar_config(opts).map_err(error)?;
         Ok(Self {
             inner: stats::Davar::new(&cfg).map_err(error)?,
@@ -319,10 +334,14 @@ impl DavarJs {
         self.inner.push(rate).map(|n| n as f64).map_err(error)
     }
 
+    /// Windows completed since the last `take` (progressive drawing).
+    #[wasm_bindgen(unchecked_return_type = "DavarWindows")]
     pub fn take(&mut self) -> JsValue {
         davar_windows(&self.inner.take())
     }
 
+    /// The remaining windows; the object may then be freed.
+    #[wasm_bindgen(unchecked_return_type = "DavarWindows")]
     pub fn finish(&mut self) -> JsValue {
         davar_windows(&self.inner.finish())
     }
@@ -337,7 +356,9 @@ pub struct AllanStreamJs {
 #[wasm_bindgen(js_class = AllanStream)]
 impl AllanStreamJs {
     #[wasm_bindgen(constructor)]
-    pub fn new(opts: JsValue) -> Result<AllanStreamJs, JsError> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "AllanStreamOptions")] opts: JsValue,
+    ) -> Result<AllanStreamJs, JsError> {
         let o = options::allan_stream_options(opts).map_err(error)?;
         let inner = stats::AllanStream::new(o.tau0, &o.taus, o.gaps, o.min_coverage, o.max_m)
             .map_err(error)?;
@@ -350,6 +371,7 @@ impl AllanStreamJs {
     }
 
     /// Same shape as `allan()`'s result.
+    #[wasm_bindgen(unchecked_return_type = "AllanResult")]
     pub fn result(&self) -> JsValue {
         allan_result(&self.inner.result(true))
     }
@@ -364,7 +386,9 @@ pub struct ReaderJs {
 #[wasm_bindgen(js_class = Reader)]
 impl ReaderJs {
     #[wasm_bindgen(constructor)]
-    pub fn new(opts: JsValue) -> Result<ReaderJs, JsError> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_optional_param_type = "ReaderOptions")] opts: JsValue,
+    ) -> Result<ReaderJs, JsError> {
         let o = options::reader_options(opts).map_err(error)?;
         Ok(Self {
             inner: ingest::Reader::new(o).map_err(error)?,
@@ -379,6 +403,8 @@ impl ReaderJs {
         self.inner.finish().map_err(error)
     }
 
+    /// What was read so far: counts, τ0 from timestamps, header names, and findings with their places.
+    #[wasm_bindgen(unchecked_return_type = "ReadReport")]
     pub fn report(&self) -> JsValue {
         let r = self.inner.report();
         let warnings: js_sys::Array = r.warnings.iter().map(|w| JsValue::from_str(w)).collect();
@@ -451,9 +477,9 @@ pub fn draw_adev(
     canvas: HtmlCanvasElement,
     tau: &[f64],
     adev: &[f64],
-    adev_lo: &[f64],
-    adev_hi: &[f64],
-    y_label: &str,
+    #[wasm_bindgen(js_name = adevLo)] adev_lo: &[f64],
+    #[wasm_bindgen(js_name = adevHi)] adev_hi: &[f64],
+    #[wasm_bindgen(js_name = yLabel)] y_label: &str,
     fit: &[f64],
 ) -> Result<(), JsError> {
     if adev.len() != tau.len() || adev_lo.len() != tau.len() || adev_hi.len() != tau.len() {
@@ -490,11 +516,11 @@ pub fn draw_adev(
 #[wasm_bindgen(js_name = drawHeatmap)]
 pub fn draw_heatmap(
     canvas: HtmlCanvasElement,
-    t_centre: &[f64],
+    #[wasm_bindgen(js_name = tCentre)] t_centre: &[f64],
     tau: &[f64],
     adev: &[f64],
-    event_start: &[f64],
-    event_end: &[f64],
+    #[wasm_bindgen(js_name = eventStart)] event_start: &[f64],
+    #[wasm_bindgen(js_name = eventEnd)] event_end: &[f64],
     quantity: &str,
 ) -> Result<(), JsError> {
     let events = spans("drawHeatmap", event_start, event_end)?;
@@ -518,11 +544,11 @@ pub fn draw_heatmap(
 #[wasm_bindgen(js_name = drawCoefficients)]
 pub fn draw_coefficients(
     canvas: HtmlCanvasElement,
-    t_centre: &[f64],
+    #[wasm_bindgen(js_name = tCentre)] t_centre: &[f64],
     coefficients: &[f64],
     errors: &[f64],
-    event_start: &[f64],
-    event_end: &[f64],
+    #[wasm_bindgen(js_name = eventStart)] event_start: &[f64],
+    #[wasm_bindgen(js_name = eventEnd)] event_end: &[f64],
 ) -> Result<(), JsError> {
     let events = spans("drawCoefficients", event_start, event_end)?;
     if coefficients.len() != 5 * t_centre.len() || errors.len() != coefficients.len() {

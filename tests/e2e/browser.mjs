@@ -32,7 +32,7 @@ export async function openPage(browser) {
 }
 
 /** Fills the options, picks `file` and runs; resolves with the final state. */
-export async function analyse(page, file, options) {
+export async function analyse(page, file, options, timeout = 120_000) {
   await page.setInputFiles('[data-testid=file-input]', file);
   for (const [key, value] of Object.entries(options)) {
     const sel = `[data-testid=opt-${key}]`;
@@ -42,7 +42,7 @@ export async function analyse(page, file, options) {
   await page.click('[data-testid=run]');
   await page.waitForFunction(
     () => ['done', 'error', 'cancelled'].includes(document.querySelector('[data-testid=status]').dataset.state),
-    null, { timeout: 120_000 },
+    null, { timeout },
   );
   return page.getAttribute('[data-testid=status]', 'data-state');
 }

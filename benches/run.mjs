@@ -1,0 +1,164 @@
+// `make bench`: every benchmark in one run on this machine, each line a ratio against its baseline, printed and
+// written into BENCHMARKS.md (between its "measured" markers) with the machine's description.
+// Steps: native Rust (benches/speed.rs) → the same cases in wasm under Node → AllanTools' per-window loop →
+// the wasm reader → 288 M samples streamed from disk in Node → the same through the page in Chromium.
+import { execFileSync, spawnSync } from 'node:child_process';
+import { existsSync, readFileSync, writeFileSync, mkdirSync } from 'node:fs';
+import { cpus, totalmem } from 'node:os';
+import { join } from 'node:path';
+import { RECORD, streamSettings } from './settings.mjs';
+
+const DIR = 'target/bench';
+const RECORD_FILE = join(DIR, 'gyro-200h-400hz.f32');
+mkdirSync(DIR, { recursive: true });
+
+function step(title) {
+  console.error(`\n== bench: ${title}`);
+}
+
+/** Runs a program whose last stdout line is JSON; its other output goes to the terminal. */
+function json(command, args) {
+  const r = spawnSync(command, args, { stdio: ['ignore', 'pipe', 'inherit'], encoding: 'utf8', maxBuffer: 1 << 26 });
+  if (r.status !== 0) throw new Error(`${command} ${args.join(' ')} failed (exit ${r.status})`);
+  const lines = r.stdout.trim().split('\n');
+  return JSON.parse(lines[lines.length - 1]);
+}
+
+function version(command, args) {
+  try {
+    return execFileSync(command, args, { encoding: 'utf8', stdio: ['ignore', 'pipe', 'ignore'] }).trim().split('\n')[0];
+  } catch {
+    return 'unavailable';
+  }
+}
+
+/** A Python with AllanTools: the system one if it has it, else a virtual environment of the benchmark's own. */
+function allantoolsPython() {
+  if (spawnSync('python3', ['-c', 'import allantools, numpy']).status === 0) return 'python3';
+  const venv = join(DIR, 'venv');
+  const python = join(venv, 'bin', 'python3');
+  if (!existsSync(python)) execFileSync('python3', ['-m', 'venv', venv], { stdio: 'inherit' });
+  if (spawnSync(python, ['-c', 'import allantools']).status !== 0) {
+    execFileSync(python, ['-m', 'pip', 'install', '--quiet', 'allantools'], { stdio: 'inherit' });
+  }
+  return python;
+}
+
+/** Term evaluations each algorithm needs (DESIGN §1): classical W − 2m + 1 per window and τ; fast each term once
+ * entering, once leaving (at most `step` per window), and once more per re-anchoring (every ⌈8W/step⌉ windows). */
+function evaluations(m, samples, window, stepSize) {
+  const windows = Math.floor((samples - window) / stepSize) + 1;
+  const reanchors = windows / Math.ceil((8 * window) / stepSize);
+  let classical = 0;
+  let fast = 0;
+  for (const mi of m) {
+    const terms = window - 2 * mi + 1;
+    classical += windows * terms;
+    fast += samples - 2 * mi + 1 + windows * Math.min(stepSize, terms) + reanchors * terms;
+  }
+  return { classical, fast };
+}
+
+step('native Rust: fast vs classical, reader, drift check (cargo bench --bench speed)');
+const cargo = spawnSync('cargo', ['bench', '--bench', 'speed'], { stdio: 'inherit' });
+if (cargo.status !== 0) throw new Error('cargo bench failed');
+const native = JSON.parse(readFileSync(join(DIR, 'native.json'), 'utf8'));
+step('wasm under Node: the same cases');
+const wasm = json('node', ['benches/speed-wasm.mjs', DIR]);
+step('AllanTools: oadev on each window in a Python loop');
+const python = allantoolsPython();
+const allantools = json(python, ['benches/allantools_loop.py', DIR]);
+step('wasm reader under Node');
+const readerWasm = json('node', ['benches/reader-wasm.mjs']);
+step(`writing the ${RECORD.samples.toLocaleString()}-sample record (once)`);
+execFileSync('node', ['benches/make-record.mjs', RECORD_FILE], { stdio: 'inherit' });
+step('288 M samples streamed from disk in Node');
+const streamNode = json('node', ['benches/stream-node.mjs', RECORD_FILE]);
+step('288 M samples through the page in headless Chromium');
+const streamChromium = json('node', ['benches/stream-chromium.mjs', RECORD_FILE]);
+
+const MB = 1e6;
+const MiB = 1 << 20;
+const mark = (ok) => (ok ? 'met' : '**not met**');
+const fmt = (x, digits = 2) => (x >= 100 ? x.toFixed(0) : x.toPrecision(Math.max(digits, 1)));
+const rows = [];
+const row = (...cells) => rows.push(`| ${cells.join(' | ')} |`);
+const table = (header) => {
+  rows.push('', `| ${header.join(' | ')} |`, `|${header.map(() => '---').join('|')}|`);
+};
+
+table(['case', 'samples', 'W', 'step', '|τ|', 'classical s', 'fast s', 'speed-up', 'eval ratio', 'speed-up / eval ratio', 'target ≥ 0.8']);
+const wasmByName = Object.fromEntries(wasm.cases.map((c) => [c.name, c]));
+const atByName = Object.fromEntries(allantools.cases.map((c) => [c.name, c]));
+const rates = [];
+for (const c of native.cases) {
+  const e = evaluations(c.m, c.samples, c.window, c.step);
+  for (const [where, t] of [['native', c], ['wasm', wasmByName[c.name]]]) {
+    const speedup = t.classicalSeconds / t.fastSeconds;
+    const ratio = e.classical / e.fast;
+    const dense = c.step === 1;
+    row(`${c.name} (${where})`, c.samples, c.window, c.step, c.m.length, fmt(t.classicalSeconds, 3), fmt(t.fastSeconds, 3),
+      `${fmt(speedup, 3)}×`, `${fmt(ratio, 3)}×`, fmt(speedup / ratio, 2), dense ? 'shows the gain' : mark(speedup >= 0.8 * ratio));
+    if (where === 'wasm') rates.push([c.name, e.fast / t.fastSeconds]);
+  }
+}
+
+table(['case', 'fast term evaluations / s in wasm', 'target ≥ 1e9']);
+const streamEvaluations = evaluations(streamSettings.taus, streamNode.samples, streamSettings.window, streamSettings.step).fast;
+rates.push(['288 M-sample stream (engine only)', streamEvaluations / streamNode.engineSeconds]);
+for (const [name, r] of rates) {
+  // x1 (6000 samples) and the dense case (a window per sample) are bound by the per-window cost, not the terms.
+  const perWindowBound = name.startsWith('x1') || name.startsWith('dense');
+  row(name, r.toExponential(2), perWindowBound ? `${mark(r >= 1e9)} (per-window cost dominates)` : mark(r >= 1e9));
+}
+
+table(['case', 'AllanTools loop s', 'windows timed', 'wasm fast s', 'wasm / AllanTools', 'target ≥ 50×', 'window 0 ADEV vs ours']);
+for (const c of native.cases) {
+  const a = atByName[c.name];
+  const w = wasmByName[c.name];
+  const gain = a.seconds / w.fastSeconds;
+  const judged = ['x1 all m', 'x2 octave', 'x2 all m'].includes(c.name);
+  row(c.name, fmt(a.seconds, 3), `${a.windowsTimed} of ${a.windows}`, fmt(w.fastSeconds, 3), `${fmt(gain, 3)}×`,
+    judged ? mark(gain >= 50) : '—', a.firstWindowMaxRelativeDifference.toExponential(1));
+}
+
+table(['case', 'native fast s', 'wasm fast s', 'wasm / native', 'target ≤ 1.5']);
+for (const c of native.cases) {
+  const r = wasmByName[c.name].fastSeconds / c.fastSeconds;
+  row(c.name, fmt(c.fastSeconds, 3), fmt(wasmByName[c.name].fastSeconds, 3), fmt(r, 3), mark(r <= 1.5));
+}
+
+table(['288 M samples, f32 from disk, W = 400,000, step 4,000, 32 τ', 'wall s', 'samples / s', 'peak wasm memory', 'peak RSS', 'target']);
+row('Node (Reader + Davar)', fmt(streamNode.seconds, 3), streamNode.samples / streamNode.seconds > 0 ? (streamNode.samples / streamNode.seconds).toExponential(2) : '—',
+  `${(streamNode.peakWasmBytes / MiB).toFixed(0)} MiB`, `${(streamNode.peakRssBytes / MiB).toFixed(0)} MiB`,
+  `< 30 s: ${mark(streamNode.seconds < 30)}; < 256 MB: ${mark(streamNode.peakWasmBytes < 256 * MB)}`);
+row('Chromium, the page\'s worker (file input → done)', fmt(streamChromium.seconds, 3), (streamChromium.samples / streamChromium.seconds).toExponential(2),
+  `${(streamChromium.peakWasmBytes / MiB).toFixed(0)} MiB`, '—',
+  `< 40 s: ${mark(streamChromium.seconds < 40)}; < 256 MB: ${mark(streamChromium.peakWasmBytes < 256 * MB)}; network requests: ${streamChromium.networkRequests}`);
+row('Node: of which the engine (Davar.push + take)', fmt(streamNode.engineSeconds, 3), '', '', '', '');
+
+table(['reader, fed 1 MiB at a time', 'native MB/s', 'wasm MB/s', 'target (wasm)']);
+for (const r of readerWasm.reader) {
+  const n = native.reader.find((x) => x.name === r.name);
+  const target = r.name.startsWith('text') ? 100 : 1000;
+  row(r.name, fmt(n.mbPerSecond), fmt(r.mbPerSecond), `≥ ${target} MB/s: ${mark(r.mbPerSecond >= target)}`);
+}
+
+const d = native.drift;
+table(['drift check', 'samples', 'W', 'step', 's', 'last window fast vs classical', 'target ≤ 1e-9']);
+row('bias 1e4, σ switching 100× ↔ 1× every 1e7 samples', d.samples.toExponential(0), d.window, d.step, fmt(d.seconds, 3),
+  d.worstRelative.toExponential(2), mark(d.worstRelative <= 1e-9));
+
+const machine = [
+  `- CPU: ${cpus()[0].model}, ${cpus().length} cores; memory ${(totalmem() / 2 ** 30).toFixed(0)} GiB`,
+  `- ${version('rustc', ['--version'])}; Node ${process.version}; ${version('chromium', ['--version'])}`,
+  `- AllanTools ${allantools.allantools} with NumPy ${allantools.numpy} (${version(python, ['--version'])})`,
+  `- measured ${new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC by \`make bench\``,
+];
+const measured = ['<!-- measured:start (written by benches/run.mjs) -->', '## Machine', ...machine, ...rows, '', '<!-- measured:end -->'].join('\n');
+console.log(`\n${measured}`);
+const doc = existsSync('BENCHMARKS.md') ? readFileSync('BENCHMARKS.md', 'utf8') : '# Benchmarks\n\n<!-- measured:start -->\n<!-- measured:end -->\n';
+const before = doc.slice(0, doc.indexOf('<!-- measured:start'));
+const after = doc.slice(doc.indexOf('<!-- measured:end -->') + '<!-- measured:end -->'.length);
+writeFileSync('BENCHMARKS.md', before + measured + after);
+console.error('\nBENCHMARKS.md updated.');

@@ -1,0 +1,175 @@
+// Types of the options and results the bindings take and return (shared/DESIGN.md §2), emitted into davar.d.ts.
+// Row-major arrays are `[window][tau]`; times are seconds; rates are in the input's unit.
+
+/** A τ grid by name (DESIGN §1) or an explicit list of averaging factors m (clipped to the allowed m). */
+export type TauGrid = "octave" | "decade" | "all" | number[] | Uint32Array;
+/** `"omit"`: invalid terms excluded (NaN below `minCoverage`); `"zero"`: they add 0 (Wang et al.'s improved DAVAR). */
+export type GapPolicy = "omit" | "zero";
+export type NoiseTerm = "Q" | "N" | "B" | "K" | "R";
+
+export interface AllanOptions {
+  /** Sample interval (s), finite and > 0. */
+  tau0: number;
+  taus?: TauGrid;
+  gaps?: GapPolicy;
+  /** Share of a τ's terms that must be valid, in [0, 1] (default 0.5). */
+  minCoverage?: number;
+  /** Confidence intervals (default true). */
+  ci?: boolean;
+  /** Probability of the interval (default 0.683). */
+  confidence?: number;
+}
+
+export interface AllanResult {
+  m: Uint32Array;
+  tau: Float64Array;
+  avar: Float64Array;
+  adev: Float64Array;
+  /** Valid terms per τ. */
+  terms: Uint32Array;
+  /** Equivalent degrees of freedom (Greenhall–Riley). */
+  edf: Float64Array;
+  adevLo: Float64Array;
+  adevHi: Float64Array;
+  /** Power-law noise exponent α identified per τ (2 white phase … −2 random walk frequency). */
+  alpha: Int32Array;
+}
+
+export interface DavarOptions {
+  tau0: number;
+  /** Samples per window W (≥ 4). */
+  window: number;
+  /** Samples between window starts (≥ 1). */
+  step: number;
+  taus?: TauGrid;
+  algorithm?: "fast" | "classical";
+  gaps?: GapPolicy;
+  minCoverage?: number;
+}
+
+export interface DavarWindows {
+  count: number;
+  /** Window numbers. */
+  k: Uint32Array;
+  tCentre: Float64Array;
+  /** count × m.length, NaN where a window has too few valid terms. */
+  avar: Float64Array;
+  termsValid: Uint32Array;
+}
+
+export interface AllanStreamOptions {
+  tau0: number;
+  /** Largest m of the grid (the stream holds 2·maxM samples), 1 … 2²⁴. */
+  maxM: number;
+  taus?: TauGrid;
+  gaps?: GapPolicy;
+  minCoverage?: number;
+}
+
+export type ColumnRef = number | string;
+export type ReaderFormat = "auto" | "text" | "f32le" | "f64le" | "i16le" | "i32le";
+
+export interface ReaderOptions {
+  format?: ReaderFormat;
+  /** Text: 0-based index or header name; several give interleaved records (one value per column). */
+  column?: ColumnRef | ColumnRef[];
+  /** Text: a time column, from which τ0 and dropouts are found. */
+  timeColumn?: ColumnRef;
+  /** Binary: interleaved channels per frame. */
+  channels?: number;
+  /** Binary: factor applied to every value. */
+  scale?: number;
+  /** Binary: bytes skipped before the first frame. */
+  headerBytes?: number;
+}
+
+export interface ReadReport {
+  /** The format read ("text", "f32le", …), what `"auto"` chose. */
+  format: string;
+  samples: number;
+  /** Values that could not be read (NaN in the output). */
+  unreadable: number;
+  /** Timestamp dropouts filled with missing samples, and how many were inserted. */
+  dropouts: number;
+  inserted: number;
+  /** Repeated or backward timestamps dropped. */
+  timeErrors: number;
+  /** The first findings, each with its line or byte. */
+  warnings: string[];
+  moreWarnings: number;
+  /** τ0 from the time column (s). */
+  tau0?: number;
+  /** Timestamp jitter (s, standard deviation of the intervals). */
+  jitter?: number;
+  /** Header names, when the text has a header. */
+  columns?: string[];
+}
+
+export interface FitOptions {
+  /** Degrees of freedom per τ, to weight the fit (default: from the terms). */
+  edf?: Float64Array | number[];
+  /** Terms to fit (default all five). */
+  terms?: NoiseTerm[];
+}
+
+/** IEEE-952 coefficients: Q unit·s, N unit·√s, B unit, K unit/√s, R unit/s. */
+export interface NoiseCoefficients {
+  Q: number;
+  N: number;
+  B: number;
+  K: number;
+  R: number;
+}
+
+export interface NoiseFit extends NoiseCoefficients {
+  /** One-sigma uncertainty of each coefficient. */
+  err: NoiseCoefficients;
+  /** The model's AVAR at each τ. */
+  fitted: Float64Array;
+}
+
+export interface WindowFits {
+  /** Rows of Q, N, B, K, R per window (NaN where a window determines none). */
+  coefficients: Float64Array;
+  errors: Float64Array;
+}
+
+export interface DavarIntervals {
+  edf: Float64Array;
+  adevLo: Float64Array;
+  adevHi: Float64Array;
+}
+
+export type EventKind = "variance" | "drift" | "lost data";
+
+/** Episodes, sorted by start; strength is the ADEV ratio (variance, drift) or the samples lost. */
+export interface Events {
+  start: Float64Array;
+  end: Float64Array;
+  kind: EventKind[];
+  strength: Float64Array;
+}
+
+export interface LineReadings {
+  /** Angle random walk σ(τ = 1 s)·√(1 s), log-log interpolated (NaN when the curve does not span 1 s). */
+  arw: number;
+  /** The ADEV's flat minimum divided by √(2 ln 2 / π), and the τ where it lies. */
+  biasInstability: number;
+  biasTau: number;
+}
+
+export interface GyroUnits {
+  Q_arcsec: number;
+  Q_urad: number;
+  N_deg_per_sqrt_h: number;
+  B_deg_per_h: number;
+  K_deg_per_h_per_sqrt_h: number;
+  R_deg_per_h2: number;
+}
+
+export interface GyroOptions extends Partial<NoiseCoefficients> {
+  /** 1 … 50,000,000. */
+  samples: number;
+  tau0: number;
+  seed?: number;
+}
