@@ -1,7 +1,8 @@
 // `make bench`: every benchmark in one run on this machine, each line a ratio against its baseline, printed and
 // written into BENCHMARKS.md (between its "measured" markers) with the machine's description.
 // Steps: native Rust (benches/speed.rs) → the same cases in wasm under Node → AllanTools' per-window loop →
-// the wasm reader → 288 M samples streamed from disk in Node → the same through the page in Chromium.
+// the wasm reader → 288 M samples streamed from disk in Node → the same through the page in Chromium → a profile of
+// the page's worker.
 import { execFileSync, spawnSync } from 'node:child_process';
 import { existsSync, readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import { cpus, totalmem } from 'node:os';
@@ -76,6 +77,8 @@ step('288 M samples streamed from disk in Node');
 const streamNode = json('node', ['benches/stream-node.mjs', RECORD_FILE]);
 step('288 M samples through the page in headless Chromium');
 const streamChromium = json('node', ['benches/stream-chromium.mjs', RECORD_FILE]);
+step("profile of the page's worker (first 20 M samples, scaled)");
+const profile = json('node', ['benches/worker-profile.mjs', RECORD_FILE]);
 
 const MB = 1e6;
 const MiB = 1 << 20;
@@ -136,6 +139,15 @@ row('Chromium, the page\'s worker (file input → done)', fmt(streamChromium.sec
   `${(streamChromium.peakWasmBytes / MiB).toFixed(0)} MiB`, '—',
   `< 40 s: ${mark(streamChromium.seconds < 40)}; < 256 MB: ${mark(streamChromium.peakWasmBytes < 256 * MB)}; network requests: ${streamChromium.networkRequests}`);
 row('Node: of which the engine (Davar.push + take)', fmt(streamNode.engineSeconds, 3), '', '', '', '');
+
+table(["the page's worker, per part (wasm under Node, 20 M samples scaled to 288 M)", 's', 'share']);
+const profileTotal = Object.values(profile).reduce((a, b) => a + b, 0);
+const parts = {
+  read: 'Reader (f32 decode)', davar: 'Davar (fast DAVAR, 32 τ)', overall: 'AllanStream (whole-record curve, octave to m = 2²⁰)',
+  gaps: 'GapFinder', fits: 'fitWindows (IEEE-952 fit of every window)',
+};
+for (const [key, name] of Object.entries(parts)) row(name, fmt(profile[key], 3), `${((100 * profile[key]) / profileTotal).toFixed(0)} %`);
+row('total', fmt(profileTotal, 3), '100 %');
 
 table(['reader, fed 1 MiB at a time', 'native MB/s', 'wasm MB/s', 'target (wasm)']);
 for (const r of readerWasm.reader) {

@@ -91,7 +91,7 @@ function readOptions() {
 
 /** Results of one run, grown as windows arrive: one entry per analysed column. */
 function newRun(file, options) {
-  return { file, options, started: performance.now(), worker: null, m: null, tau: null, tau0: null, channels: [], drawPending: false };
+  return { file, options, started: performance.now(), lastDraw: 0, worker: null, m: null, tau: null, tau0: null, channels: [], drawPending: false };
 }
 
 function newChannel(name) {
@@ -282,13 +282,18 @@ function windowsOf(channel) {
   return Object.fromEntries(keys.map(([key]) => [key, channel[key][0]]));
 }
 
+// Redraws while results stream in: a few a second is enough to watch them grow, and leaves the CPU to the worker.
+const REDRAW_EVERY_MS = 200;
+
 function scheduleDraw(current) {
   if (current.drawPending) return;
   current.drawPending = true;
-  requestAnimationFrame(() => {
+  const wait = Math.max(0, current.lastDraw + REDRAW_EVERY_MS - performance.now());
+  setTimeout(() => requestAnimationFrame(() => {
     current.drawPending = false;
+    current.lastDraw = performance.now();
     if (run === current) drawAll(current);
-  });
+  }), wait);
 }
 
 /** The IEEE-952 fit of a channel's whole-record curve, or null while there are too few points. */
