@@ -1,0 +1,151 @@
+// <davar-surface>: the analysis view (ADEV with its IEEE-952 fit, DAVAR surface, coefficients over time) as a
+// custom element. Options are attributes; `analyse(file)` runs one recording (in a worker, see stream.js);
+// results arrive as events davar-meta, davar-windows, davar-overall, davar-progress, davar-done, davar-error.
+import init, * as api from './web/davar.js';
+import { analyse } from './stream.js';
+
+const ready = init();
+const REDRAW_EVERY_MS = 200;
+const TEMPLATE = `
+<style>
+  :host { display: block; font: 13px system-ui, sans-serif; }
+  canvas { width: 100%; height: auto; display: block; margin-top: 6px; }
+  [part=status][data-state=error] { color: #b00020; }
+</style>
+<div part="status" data-state="idle" role="status" aria-live="polite">Waiting for a recording.</div>
+<progress part="progress" max="1" value="0" aria-label="Progress"></progress>
+<canvas part="adev" width="900" height="420" aria-label="Allan deviation"></canvas>
+<canvas part="surface" width="900" height="420" aria-label="DAVAR surface"></canvas>
+<canvas part="coefficients" width="900" height="420" aria-label="Noise coefficients over time"></canvas>`;
+
+function concat(parts, Type) {
+  const out = new Type(parts.reduce((n, p) => n + p.length, 0));
+  let offset = 0;
+  for (const p of parts) {
+    out.set(p, offset);
+    offset += p.length;
+  }
+  return out;
+}
+
+export class DavarSurface extends HTMLElement {
+  static observedAttributes = ['tau0', 'window', 'step', 'taus', 'gaps', 'column', 'time-column', 'format', 'channels'];
+
+  constructor() {
+    super();
+    this.attachShadow({ mode: 'open' }).innerHTML = TEMPLATE;
+    const part = (name) => this.shadowRoot.querySelector(`[part=${name}]`);
+    this.ui = { status: part('status'), progress: part('progress'), adev: part('adev'), surface: part('surface'), coefficients: part('coefficients') };
+    this.controller = null;
+    this.results = null;
+  }
+
+  /** The options of `analyse` (stream.js) from the attributes; τ0 is required. */
+  get options() {
+    const number = (name, fallback) => {
+      const text = this.getAttribute(name);
+      if (text === null) {
+        if (fallback === undefined) throw new Error(`<davar-surface>: attribute ${name} is required`);
+        return fallback;
+      }
+      const v = Number(text);
+      if (text.trim() === '' || !Number.isFinite(v)) throw new Error(`<davar-surface>: attribute ${name}="${text}" is not a number`);
+      return v;
+    };
+    const ref = (text) => (/^\d+$/.test(text.trim()) ? Number(text) : text.trim());
+    const taus = this.getAttribute('taus') ?? 'octave';
+    const options = {
+      tau0: number('tau0'),
+      window: number('window', 1000),
+      step: number('step', 100),
+      taus: /^[\d\s,]+$/.test(taus) ? taus.split(/[\s,]+/).filter(Boolean).map(Number) : taus,
+      gaps: this.getAttribute('gaps') ?? 'omit',
+      column: (this.getAttribute('column') ?? '0').split(',').map(ref),
+      format: this.getAttribute('format') ?? 'auto',
+      channels: number('channels', 1),
+    };
+    const time = this.getAttribute('time-column');
+    if (time !== null) options.timeColumn = ref(time);
+    return options;
+  }
+
+  /** Stops the analysis in progress; what was computed stays drawn. */
+  cancel() {
+    this.controller?.abort();
+  }
+
+  /** Analyses a File or Blob; resolves with the results of the first channel when done. */
+  async analyse(file) {
+    this.cancel();
+    const controller = new AbortController();
+    this.controller = controller;
+    const r = { m: null, tau: null, tau0: null, channels: [], k: [], tCentre: [], avar: [], termsValid: [], coefficients: [], errors: [], overall: null, report: null };
+    this.results = r;
+    let lastDraw = 0;
+    this.setStatus('running', `Reading ${file.name || 'the recording'}…`);
+    try {
+      await ready;
+      for await (const event of analyse(file, this.options, { signal: controller.signal })) {
+        if (event.type === 'meta') Object.assign(r, { m: event.m, tau: event.tau, tau0: event.tau0, channels: event.channels });
+        if (event.type === 'windows' && event.channel === 0) {
+          for (const key of ['k', 'tCentre', 'avar', 'termsValid', 'coefficients', 'errors']) r[key].push(event[key]);
+        }
+        if (event.type === 'overall' && event.channel === 0) r.overall = event.result;
+        if (event.type === 'progress') {
+          this.ui.progress.value = event.total > 0 ? event.bytes / event.total : 1;
+          this.setStatus('running', `${event.samples.toLocaleString()} samples read`);
+        }
+        if (event.type === 'done') r.report = event.report;
+        this.dispatchEvent(new CustomEvent(`davar-${event.type}`, { detail: event }));
+        if (event.type === 'done' || performance.now() - lastDraw > REDRAW_EVERY_MS) {
+          this.draw();
+          lastDraw = performance.now();
+        }
+      }
+      this.ui.progress.value = 1;
+      this.setStatus('done', `Done: ${r.report.samples.toLocaleString()} samples, ${this.windows().tCentre.length.toLocaleString()} windows.`);
+      return this.windows();
+    } catch (e) {
+      const cancelled = e.name === 'AbortError';
+      this.setStatus(cancelled ? 'cancelled' : 'error', cancelled ? 'Cancelled.' : e.message);
+      if (!cancelled) this.dispatchEvent(new CustomEvent('davar-error', { detail: { message: e.message } }));
+      this.draw();
+      throw e;
+    }
+  }
+
+  /** The windows of the first channel so far, concatenated. */
+  windows() {
+    const r = this.results;
+    return {
+      m: r.m, tau: r.tau, overall: r.overall,
+      k: concat(r.k, Uint32Array), tCentre: concat(r.tCentre, Float64Array), avar: concat(r.avar, Float64Array),
+      termsValid: concat(r.termsValid, Uint32Array), coefficients: concat(r.coefficients, Float64Array), errors: concat(r.errors, Float64Array),
+    };
+  }
+
+  setStatus(state, text) {
+    this.ui.status.dataset.state = state;
+    this.ui.status.textContent = text;
+  }
+
+  draw() {
+    const w = this.windows();
+    const none = new Float64Array(0);
+    const o = w.overall;
+    let fit = none;
+    if (o && o.tau.length > 0) {
+      try {
+        const f = api.fitNoise(o.tau, o.avar, { edf: o.edf });
+        fit = Float64Array.of(f.Q, f.N, f.B, f.K, f.R);
+      } catch {
+        // Too few points for a fit yet: the curve is drawn alone.
+      }
+    }
+    api.drawAdev(this.ui.adev, o ? o.tau : none, o ? o.adev : none, o ? o.adevLo : none, o ? o.adevHi : none, 'σ(τ)', fit);
+    api.drawHeatmap(this.ui.surface, w.tCentre, w.tau || none, w.avar.map(Math.sqrt), none, none, 'ADEV');
+    api.drawCoefficients(this.ui.coefficients, w.tCentre, w.coefficients, w.errors, none, none);
+  }
+}
+
+customElements.define('davar-surface', DavarSurface);

@@ -1,0 +1,66 @@
+// The streaming helpers' shared parts: option normalisation and the async iterator of analysis events.
+
+/** The analysis core's options from the helper's (a single `column` or a list; defaults as on the page). */
+export function normalise(options) {
+  if (!options || typeof options !== 'object') throw new TypeError('analyse: options must be an object');
+  const { column = 0, timeColumn = null, format = 'auto', channels = 1, taus = 'octave', gaps = 'omit', ...rest } = options;
+  const known = ['tau0', 'window', 'step'];
+  const unknown = Object.keys(rest).filter((k) => !known.includes(k));
+  if (unknown.length) throw new TypeError(`analyse: unknown option \`${unknown[0]}\``);
+  return { ...rest, taus, gaps, format, channels, timeColumn, columns: Array.isArray(column) ? column : [column] };
+}
+
+export function abortError() {
+  return new DOMException('the analysis was aborted', 'AbortError');
+}
+
+/**
+ * A queue of events read as an async iterator: `push` events, then `end()` or `fail(error)`. Events queued before
+ * a failure are still delivered; `onReturn` runs when the reader stops early (break out of for-await).
+ */
+export function eventQueue(onReturn) {
+  const events = [];
+  const waiting = [];
+  let finished = false;
+  let failure = null;
+  const settle = () => {
+    while (waiting.length && (events.length || finished || failure)) {
+      const { resolve, reject } = waiting.shift();
+      if (events.length) resolve({ value: events.shift(), done: false });
+      else if (failure) reject(failure);
+      else resolve({ value: undefined, done: true });
+    }
+  };
+  const iterator = {
+    [Symbol.asyncIterator]() {
+      return iterator;
+    },
+    next: () => new Promise((resolve, reject) => {
+      waiting.push({ resolve, reject });
+      settle();
+    }),
+    return: async () => {
+      if (!finished && !failure) onReturn();
+      finished = true;
+      failure = null;
+      events.length = 0;
+      settle();
+      return { value: undefined, done: true };
+    },
+  };
+  return {
+    iterator,
+    push(event) {
+      if (!finished && !failure) events.push(event);
+      settle();
+    },
+    end() {
+      finished = true;
+      settle();
+    },
+    fail(error) {
+      if (!finished && !failure) failure = error;
+      settle();
+    },
+  };
+}

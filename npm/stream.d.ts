@@ -1,0 +1,78 @@
+// Types of the streaming helper (`davar/stream`): the browser build (stream.js) and the Node build (stream-node.js).
+import type { AllanResult, ColumnRef, Events, GapPolicy, ReaderFormat, ReadReport, TauGrid } from './bundler/davar.js';
+
+export interface AnalysisOptions {
+  /** Sample interval (s); replaced by the time column's when `timeColumn` is given. */
+  tau0: number;
+  /** Samples per DAVAR window. */
+  window: number;
+  /** Samples between window starts. */
+  step: number;
+  taus?: TauGrid;
+  gaps?: GapPolicy;
+  /** Column(s) of a text file, or channel(s) of a binary one, analysed side by side (default 0). */
+  column?: ColumnRef | ColumnRef[];
+  timeColumn?: ColumnRef | null;
+  format?: ReaderFormat;
+  /** Interleaved channels of a binary file (default 1). */
+  channels?: number;
+}
+
+export interface MetaEvent {
+  type: "meta";
+  channels: string[];
+  m: Uint32Array;
+  tau: Float64Array;
+  tau0: number;
+  tau0Source: "option" | "time column";
+}
+
+/** New DAVAR windows of one channel, with the IEEE-952 fit of each (rows of Q, N, B, K, R). */
+export interface WindowsEvent {
+  type: "windows";
+  channel: number;
+  count: number;
+  k: Uint32Array;
+  tCentre: Float64Array;
+  avar: Float64Array;
+  termsValid: Uint32Array;
+  coefficients: Float64Array;
+  errors: Float64Array;
+}
+
+/** The whole-record Allan deviation of one channel so far. */
+export interface OverallEvent {
+  type: "overall";
+  channel: number;
+  result: AllanResult;
+}
+
+export interface ProgressEvent {
+  type: "progress";
+  bytes: number;
+  total: number;
+  samples: number;
+  wasmBytes: number;
+}
+
+export interface DoneEvent {
+  type: "done";
+  report: ReadReport;
+  samples: number;
+  /** Runs of missing data, per channel. */
+  lost: Events[];
+  wasmBytes: number;
+}
+
+export type AnalysisEvent = MetaEvent | WindowsEvent | OverallEvent | ProgressEvent | DoneEvent;
+
+/**
+ * Streams a recording (a File or Blob; in Node also a file path) through the engine and yields its results as
+ * they complete. An abort (or leaving the loop early) stops the analysis; an abort rejects with an AbortError,
+ * a bad file or option with an Error saying what and where.
+ */
+export function analyse(
+  source: Blob | string,
+  options: AnalysisOptions,
+  init?: { signal?: AbortSignal },
+): AsyncIterableIterator<AnalysisEvent>;

@@ -1,0 +1,156 @@
+// The analysis of one recording: Reader → one Davar (+ AllanStream for the whole record, GapFinder) per chosen
+// column, results reported as they complete. Runs in the page's worker (classic script after messages.js) and in
+// the npm package's streaming helper (the same file, as an ES module), so both take the same code path.
+'use strict';
+
+// Files are read 4 MiB at a time and decoded 1 MiB at a time, which keeps the decoder's input and output in cache.
+const CHUNK_BYTES = 4 << 20;
+const DECODE_BYTES = 1 << 20;
+const SLICE_RECORDS = 1 << 16;
+const OVERALL_EVERY_MS = 300;
+// Largest m of the whole-record curve: it holds 2·m samples (about 16 MiB a channel here).
+const OVERALL_MAX_M = 1 << 20;
+
+/** Channel c of interleaved records. */
+function channelOf(records, width, c) {
+  if (width === 1) return records;
+  const out = new Float64Array(records.length / width);
+  for (let i = 0; i < out.length; i++) out[i] = records[i * width + c];
+  return out;
+}
+
+// Long analyses hand the event loop back every YIELD_EVERY_MS (`pause`), so that messages (a cancel, a debug
+// panic) are handled promptly.
+const YIELD_EVERY_MS = 50;
+
+/**
+ * Streams `source` ({ name, size, read(start, end) → Promise<Uint8Array> }) through the engines of `api` (the
+ * wasm module) and reports with `emit(type, payload)` in the MSG schema; `pause()` → a Promise that yields to
+ * the event loop. Shared by the page's worker and the npm package's streaming helper.
+ */
+async function analyseRecording(api, source, options, emit, pause) {
+  let lastYield = performance.now();
+  const breathe = () => {
+    if (performance.now() - lastYield < YIELD_EVERY_MS) return null;
+    lastYield = performance.now();
+    return pause();
+  };
+  const width = options.columns.length;
+  const readerOptions = { format: options.format, channels: options.channels, column: options.columns };
+  if (options.timeColumn != null) readerOptions.timeColumn = options.timeColumn;
+  const reader = new api.Reader(readerOptions);
+  let engines = null;
+  let samples = 0;
+  let lastOverall = 0;
+
+  // Engines start with the first samples: with a time column, τ0 is only known once the reader has seen it.
+  const startEngines = () => {
+    const inferred = options.timeColumn == null ? undefined : reader.report().tau0;
+    const tau0 = inferred === undefined ? options.tau0 : inferred;
+    const settings = { tau0, window: options.window, step: options.step, taus: options.taus, gaps: options.gaps };
+    const maxM = Math.max(1, Math.min(OVERALL_MAX_M, Math.floor(source.size / 4 / width)));
+    engines = options.columns.map(() => ({
+      tau0,
+      davar: new api.Davar(settings),
+      overall: new api.AllanStream({ tau0, maxM, gaps: options.gaps }),
+      gaps: new api.GapFinder(),
+    }));
+    const names = reader.report().columns;
+    const channels = options.columns.map((c) => (typeof c === 'number' && names ? names[c] : String(c)));
+    emit(MSG.META, {
+      channels, m: engines[0].davar.m, tau: engines[0].davar.tau, tau0,
+      tau0Source: inferred === undefined ? 'option' : 'time column',
+    });
+  };
+
+  // New windows go out with their IEEE-952 fit, computed here rather than on the page's thread.
+  const sendWindows = (channel, windows) => {
+    if (windows.count === 0) return;
+    const { m, tau } = engines[channel].davar;
+    const fit = api.fitWindows(tau, m, windows.avar, windows.termsValid);
+    emit(MSG.WINDOWS, { channel, ...windows, coefficients: fit.coefficients, errors: fit.errors });
+  };
+
+  const sendOverall = () => {
+    engines.forEach((e, channel) => emit(MSG.OVERALL, { channel, result: e.overall.result() }));
+    lastOverall = Date.now();
+  };
+
+  // Engine work is fed in slices so that progress (and windows) flow even when a chunk is expensive.
+  const feed = async (records, bytesBefore, bytesAfter) => {
+    if (records.length === 0 && !engines) return;
+    if (!engines) startEngines();
+    let at = 0;
+    do {
+      const slice = records.subarray(at, at + SLICE_RECORDS * width);
+      at += slice.length;
+      samples += slice.length / width;
+      engines.forEach((e, channel) => {
+        const rate = channelOf(slice, width, channel);
+        e.davar.push(rate);
+        e.overall.push(rate);
+        e.gaps.push(rate);
+        sendWindows(channel, e.davar.take());
+      });
+      const done = records.length ? at / records.length : 1;
+      emit(MSG.PROGRESS, {
+        bytes: bytesBefore + done * (bytesAfter - bytesBefore), total: source.size, samples,
+        wasmBytes: api.wasmMemoryBytes(),
+      });
+      if (Date.now() - lastOverall > OVERALL_EVERY_MS) sendOverall();
+      await breathe();
+    } while (at < records.length);
+  };
+
+  for (let offset = 0; offset < source.size; offset += CHUNK_BYTES) {
+    const end = Math.min(offset + CHUNK_BYTES, source.size);
+    const bytes = await source.read(offset, end);
+    for (let at = 0; at < bytes.length; at += DECODE_BYTES) {
+      const part = bytes.subarray(at, at + DECODE_BYTES);
+      await feed(reader.push(part), offset + at, offset + at + part.length);
+    }
+  }
+  await feed(reader.finish(), source.size, source.size);
+  if (!engines) throw new Error(`${source.name} holds no samples`);
+  engines.forEach((e, channel) => sendWindows(channel, e.davar.finish()));
+  sendOverall();
+  const report = reader.report();
+  if (samples < options.window) {
+    report.warnings.unshift(`the recording has ${samples} samples, fewer than one window of ${options.window}: no DAVAR window`);
+  }
+  const lost = engines.map((e) => e.gaps.events(e.tau0));
+  const wasmBytes = api.wasmMemoryBytes();
+  // After an error the objects are left to the FinalizationRegistry (or to the worker's end).
+  reader.free();
+  engines.forEach((e) => [e.davar, e.overall, e.gaps].forEach((o) => o.free()));
+  emit(MSG.DONE, { report, samples, lost, wasmBytes });
+}
+
+function transferables(obj) {
+  return Object.values(obj).filter((v) => ArrayBuffer.isView(v)).map((v) => v.buffer);
+}
+
+/** Posts a result to whoever started the worker, moving its typed arrays rather than copying them. */
+function post(type, payload = {}) {
+  self.postMessage({ type, ...payload }, transferables(payload));
+}
+
+// Worker helpers. `pause`: a MessageChannel round trip, which is not clamped like setTimeout (made on first use,
+// since an open port would keep a Node process alive).
+let yieldChannel = null;
+const yieldQueue = [];
+function pause() {
+  if (!yieldChannel) {
+    yieldChannel = new MessageChannel();
+    yieldChannel.port1.onmessage = () => yieldQueue.shift()();
+  }
+  return new Promise((resolve) => {
+    yieldQueue.push(resolve);
+    yieldChannel.port2.postMessage(null);
+  });
+}
+
+/** A File or Blob as analyseRecording reads it. */
+function blobSource(file) {
+  return { name: file.name || 'the recording', size: file.size, read: async (start, end) => new Uint8Array(await file.slice(start, end).arrayBuffer()) };
+}
