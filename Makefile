@@ -5,7 +5,7 @@ export PATH := $(CURDIR)/node_modules/.bin:$(HOME)/.cargo/bin:$(PATH)
 
 WASM_PACK_FLAGS := --release --target no-modules --out-dir pkg/no-modules
 
-.PHONY: setup dist examples demo test test-native test-wasm test-e2e bench
+.PHONY: setup dist npm examples demo test test-native test-wasm test-e2e bench
 
 setup:
 	bash scripts/setup.sh
@@ -14,6 +14,10 @@ dist: setup
 	wasm-pack build $(WASM_PACK_FLAGS)
 	node scripts/build-dist.mjs
 	$(MAKE) --no-print-directory examples
+
+# The npm package (web, bundler and Node builds, streaming helper, custom element) in pkg/npm.
+npm: setup
+	node scripts/build-npm.mjs
 
 examples:
 	cargo build --quiet --bin davar-simulate
@@ -25,7 +29,7 @@ examples:
 demo: dist
 	node scripts/demo.mjs
 
-test: dist
+test: dist npm
 	$(MAKE) --no-print-directory test-native test-wasm test-e2e
 
 test-native:
@@ -37,6 +41,5 @@ test-wasm:
 test-e2e:
 	node --test --test-reporter=spec tests/e2e/
 
-bench: dist
-	wasm-pack build --release --target nodejs --out-dir pkg/node
+bench: dist npm
 	node benches/run.mjs

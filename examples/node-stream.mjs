@@ -29,7 +29,7 @@ for (let i = 0; i < overall.tau.length; i++) {
 }
 const fit = fitNoise(overall.tau, overall.avar, { edf: overall.edf });
 const units = gyroUnits(fit.Q, fit.N, fit.B, fit.K, fit.R);
-console.log(`Q = ${fit.Q.toExponential(3)} ± ${fit.err.Q.toExponential(1)} (${units.Q_arcsec.toFixed(3)} arcsec)`);
+console.log(`Q = ${fit.Q.toExponential(3)} ± ${fit.err.Q.toExponential(1)} (${units.Q_arcsec.toPrecision(3)} arcsec)`);
 console.log(`N = ${fit.N.toExponential(3)} ± ${fit.err.N.toExponential(1)} (${units.N_deg_per_sqrt_h.toFixed(4)} °/√h)`);
 console.log(`B = ${fit.B.toExponential(3)} ± ${fit.err.B.toExponential(1)} (${units.B_deg_per_h.toFixed(4)} °/h)`);
 console.log(`K = ${fit.K.toExponential(3)} ± ${fit.err.K.toExponential(1)} (${units.K_deg_per_h_per_sqrt_h.toFixed(4)} °/h/√h)`);

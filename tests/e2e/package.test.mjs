@@ -1,0 +1,67 @@
+// The npm package as a user gets it: `npm pack` of pkg/npm (make npm), installed into an empty project, the Node
+// example run on a generated recording, the examples type-checked with strict TypeScript, and the memory rule
+// (FinalizationRegistry) observed.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, writeFileSync, cpSync, mkdirSync, symlinkSync, readdirSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { root } from './browser.mjs';
+
+const PACKAGE_FILES = [
+  'LICENSE-APACHE', 'LICENSE-MIT', 'README.md', 'analysis.js', 'bundler/davar.d.ts', 'bundler/davar.js',
+  'bundler/davar_bg.js', 'bundler/davar_bg.wasm', 'element.d.ts', 'element.js', 'node/davar.d.ts', 'node/davar.js',
+  'node/davar_bg.wasm', 'node/package.json', 'package.json', 'queue.js', 'stream-node.js', 'stream-worker.js',
+  'stream.d.ts', 'stream.js', 'web/davar.d.ts', 'web/davar.js', 'web/davar_bg.wasm',
+];
+
+const project = mkdtempSync(join(tmpdir(), 'davar-user-'));
+const packed = JSON.parse(execFileSync('npm', ['pack', join(root, 'pkg', 'npm'), '--pack-destination', project, '--json'], { encoding: 'utf8' }))[0];
+writeFileSync(join(project, 'package.json'), '{ "type": "module", "private": true }\n');
+execFileSync('npm', ['install', `./${packed.filename}`, '--offline', '--no-audit', '--no-fund'], { cwd: project, stdio: 'ignore' });
+cpSync(join(root, 'examples'), project, { recursive: true });
+const davar = createRequire(join(project, 'index.js'))('davar');
+
+test('npm pack holds exactly what a user needs', () => {
+  assert.deepEqual(packed.files.map((f) => f.path).sort(), PACKAGE_FILES);
+  console.log(`packed ${packed.filename}: ${(packed.size / 1024).toFixed(0)} KiB, unpacked ${(packed.unpackedSize / 1024).toFixed(0)} KiB`);
+});
+
+test('the Node example streams a binary recording and prints the ADEV table and the noise terms', () => {
+  const rate = davar.simulateGyro({ samples: 2_000_000, tau0: 0.01, N: 0.3, B: 0.05, seed: 4 });
+  writeFileSync(join(project, 'rec.f32'), new Uint8Array(Float32Array.from(rate).buffer));
+  const out = execFileSync('node', ['node-stream.mjs', 'rec.f32', '0.01', '4000', '1000'], { cwd: project, encoding: 'utf8' });
+  assert.match(out, /^2000000 samples, 1997 DAVAR windows, 0 unreadable$/m);
+  const rows = out.split('\n').filter((l) => /^\d\.\d{4}e[-+]\d+ /.test(l));
+  assert.equal(rows.length, 20, 'octave τ from 0.01 s to 2²⁰ samples capped by the record');
+  const n = Number(out.match(/^N = (\S+)/m)[1]);
+  assert.ok(Math.abs(n / 0.3 - 1) < 0.02, `N = ${n}, simulated 0.3`);
+  const [tau, adev] = rows[0].trim().split(/\s+/).map(Number);
+  assert.equal(tau, 0.01);
+  assert.ok(Math.abs(adev / (0.3 / Math.sqrt(0.01)) - 1) < 0.02, `ADEV(0.01 s) = ${adev}`);
+});
+
+test('the examples and the types type-check with strict TypeScript', () => {
+  mkdirSync(join(project, 'node_modules', '@types'), { recursive: true });
+  symlinkSync(join(root, 'node_modules', '@types', 'node'), join(project, 'node_modules', '@types', 'node'));
+  assert.ok(readdirSync(project).includes('types-check.ts'));
+  execFileSync(join(root, 'node_modules', '.bin', 'tsc'), ['-p', join(project, 'tsconfig.json')], { encoding: 'utf8' });
+});
+
+test('objects that are not freed are released by the FinalizationRegistry', () => {
+  const script = `
+    const davar = require('davar');
+    (async () => {
+      for (let i = 0; i < 200; i++) {
+        const d = new davar.Davar({ tau0: 1, window: 200000, step: 1000 });
+        d.push(new Float64Array(300000));
+        if (i % 10 === 9) { globalThis.gc(); await new Promise((r) => setTimeout(r, 0)); }
+      }
+      console.log(davar.wasmMemoryBytes());
+    })();`;
+  const bytes = Number(execFileSync('node', ['--expose-gc', '-e', script], { cwd: project, encoding: 'utf8' }));
+  // Each engine holds about 3.6 MB after its push: kept alive, 200 of them would need 720 MB.
+  assert.ok(bytes < 200 * 1024 * 1024, `wasm memory ${(bytes / 1048576).toFixed(0)} MiB`);
+});
