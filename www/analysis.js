@@ -42,6 +42,11 @@ async function analyseRecording(api, source, options, emit, pause) {
   let engines = null;
   let samples = 0;
   let lastOverall = 0;
+  // A run computes the DAVAR windows, the whole-record curve (with the lost-data runs), or both: the page runs the
+  // two parts in two workers, one core each.
+  const parts = options.parts || ['windows', 'overall'];
+  const windowsPart = parts.includes('windows');
+  const overallPart = parts.includes('overall');
 
   // Engines start with the first samples: with a time column, τ0 is only known once the reader has seen it.
   const startEngines = () => {
@@ -51,10 +56,11 @@ async function analyseRecording(api, source, options, emit, pause) {
     const maxM = Math.max(1, Math.min(OVERALL_MAX_M, Math.floor(source.size / 4 / width)));
     engines = options.columns.map(() => ({
       tau0,
-      davar: new api.Davar(settings),
-      overall: new api.AllanStream({ tau0, maxM, gaps: options.gaps }),
-      gaps: new api.GapFinder(),
+      davar: windowsPart ? new api.Davar(settings) : null,
+      overall: overallPart ? new api.AllanStream({ tau0, maxM, gaps: options.gaps }) : null,
+      gaps: overallPart ? new api.GapFinder() : null,
     }));
+    if (!windowsPart) return;
     const names = reader.report().columns;
     const channels = options.columns.map((c) => (typeof c === 'number' && names ? names[c] : String(c)));
     emit(MSG.META, {
@@ -72,6 +78,7 @@ async function analyseRecording(api, source, options, emit, pause) {
   };
 
   const sendOverall = () => {
+    if (!overallPart) return;
     engines.forEach((e, channel) => emit(MSG.OVERALL, { channel, result: e.overall.result() }));
     lastOverall = Date.now();
   };
@@ -87,10 +94,14 @@ async function analyseRecording(api, source, options, emit, pause) {
       samples += slice.length / width;
       engines.forEach((e, channel) => {
         const rate = channelOf(slice, width, channel);
-        e.davar.push(rate);
-        e.overall.push(rate);
-        e.gaps.push(rate);
-        sendWindows(channel, e.davar.take());
+        if (windowsPart) {
+          e.davar.push(rate);
+          sendWindows(channel, e.davar.take());
+        }
+        if (overallPart) {
+          e.overall.push(rate);
+          e.gaps.push(rate);
+        }
       });
       const done = records.length ? at / records.length : 1;
       emit(MSG.PROGRESS, {
@@ -112,18 +123,18 @@ async function analyseRecording(api, source, options, emit, pause) {
   }
   await feed(reader.finish(), source.size, source.size);
   if (!engines) throw new Error(`${source.name} holds no samples`);
-  engines.forEach((e, channel) => sendWindows(channel, e.davar.finish()));
+  if (windowsPart) engines.forEach((e, channel) => sendWindows(channel, e.davar.finish()));
   sendOverall();
   const report = reader.report();
-  if (samples < options.window) {
+  if (windowsPart && samples < options.window) {
     report.warnings.unshift(`the recording has ${samples} samples, fewer than one window of ${options.window}: no DAVAR window`);
   }
-  const lost = engines.map((e) => e.gaps.events(e.tau0));
+  const lost = overallPart ? engines.map((e) => e.gaps.events(e.tau0)) : [];
   const wasmBytes = api.wasmMemoryBytes();
   // After an error the objects are left to the FinalizationRegistry (or to the worker's end).
   reader.free();
-  engines.forEach((e) => [e.davar, e.overall, e.gaps].forEach((o) => o.free()));
-  emit(MSG.DONE, { report, samples, lost, wasmBytes });
+  engines.forEach((e) => [e.davar, e.overall, e.gaps].forEach((o) => o?.free()));
+  emit(MSG.DONE, { parts, report, samples, lost, wasmBytes });
 }
 
 function transferables(obj) {

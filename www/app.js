@@ -91,7 +91,7 @@ function readOptions() {
 
 /** Results of one run, grown as windows arrive: one entry per analysed column. */
 function newRun(file, options) {
-  return { file, options, started: performance.now(), lastDraw: 0, worker: null, m: null, tau: null, tau0: null, channels: [], drawPending: false };
+  return { file, options, started: performance.now(), lastDraw: 0, worker: null, workers: [], finished: [], earlyOverall: [], wasmBytes: new Map(), m: null, tau: null, tau0: null, channels: [], drawPending: false };
 }
 
 function newChannel(name) {
@@ -112,29 +112,34 @@ function start(file) {
   } catch (e) {
     return fail(e.message);
   }
-  if (run && run.worker) run.worker.terminate();
+  if (run) finishWorker(run);
   run = newRun(file, options);
   const current = run;
   setChannels([]);
   setState('running', `Reading ${file.name}…`);
   ui.progress.value = 0;
   drawAll(current);
-  const worker = new Worker(engine.workerUrl);
-  current.worker = worker;
-  worker.onmessage = (event) => {
-    if (run === current) onWorkerMessage(current, event.data);
-  };
-  worker.onerror = (event) => {
-    if (run !== current) return;
-    event.preventDefault();
-    finishWorker(current);
-    fail(`The engine stopped unexpectedly: ${event.message || 'unknown error'}`);
-  };
-  worker.postMessage({ type: MSG.START, wasm: engine.wasmBytes.slice().buffer, file, options });
+  current.workers = WORKER_PARTS.map((parts) => {
+    const worker = new Worker(engine.workerUrl);
+    worker.onmessage = (event) => {
+      if (run === current) onWorkerMessage(current, event.data, worker);
+    };
+    worker.onerror = (event) => {
+      if (run !== current) return;
+      event.preventDefault();
+      finishWorker(current);
+      fail(`The engine stopped unexpectedly: ${event.message || 'unknown error'}`);
+    };
+    worker.postMessage({ type: MSG.START, wasm: engine.wasmBytes.slice().buffer, file, options: { ...options, parts } });
+    return worker;
+  });
+  // The windows worker leads: progress, cancel and the debug panic go by it.
+  current.worker = current.workers[0];
 }
 
 function finishWorker(current) {
-  if (current.worker) current.worker.terminate();
+  current.workers.forEach((w) => w.terminate());
+  current.workers = [];
   current.worker = null;
 }
 
@@ -150,6 +155,15 @@ function formatDuration(seconds) {
   return `${minutes} min ${Math.round(seconds - 60 * minutes)} s`;
 }
 
+// An analysis runs in two workers, one core each: the DAVAR windows with their fits, and the whole-record curve
+// with the lost-data runs.
+const WORKER_PARTS = [['windows'], ['overall']];
+
+/** Engine memory of all the run's workers. */
+function memoryOf(current) {
+  return [...current.wasmBytes.values()].reduce((a, b) => a + b, 0);
+}
+
 function setChannels(names) {
   ui.channel.replaceChildren(...(names.length ? names : ['—']).map((name, i) => new Option(name, String(i))));
   ui.channel.disabled = names.length < 2;
@@ -160,13 +174,16 @@ function showMemory(bytes) {
   ui.memory.dataset.bytes = String(bytes || 0);
 }
 
-function onWorkerMessage(current, msg) {
+function onWorkerMessage(current, msg, worker) {
   switch (msg.type) {
     case MSG.META:
       current.m = msg.m;
       current.tau = msg.tau;
       current.tau0 = msg.tau0;
       current.channels = msg.channels.map(newChannel);
+      current.earlyOverall.forEach((result, i) => {
+        if (current.channels[i]) current.channels[i].overall = result;
+      });
       setChannels(msg.channels);
       if (msg.tau0Source === 'time column') ui.tau0.value = String(msg.tau0);
       break;
@@ -183,12 +200,16 @@ function onWorkerMessage(current, msg) {
       break;
     }
     case MSG.OVERALL:
-      current.channels[msg.channel].overall = msg.result;
+      // The overall worker may be ahead of the windows worker's META.
+      if (current.channels[msg.channel]) current.channels[msg.channel].overall = msg.result;
+      else current.earlyOverall[msg.channel] = msg.result;
       scheduleDraw(current);
       break;
     case MSG.PROGRESS: {
+      current.wasmBytes.set(worker, msg.wasmBytes);
+      if (worker !== current.worker) break;
       ui.progress.value = msg.total > 0 ? msg.bytes / msg.total : 1;
-      showMemory(msg.wasmBytes);
+      showMemory(memoryOf(current));
       const windows = current.channels.length ? current.channels[0].count : 0;
       const seconds = (performance.now() - current.started) / 1000;
       const rate = msg.samples / Math.max(seconds, 1e-3);
@@ -197,6 +218,12 @@ function onWorkerMessage(current, msg) {
       break;
     }
     case MSG.DONE: {
+      current.wasmBytes.set(worker, msg.wasmBytes);
+      current.finished.push(msg);
+      worker.terminate();
+      if (current.finished.length < current.workers.length) break;
+      const part = (name) => current.finished.find((d) => d.parts.includes(name));
+      msg = { ...part('windows'), lost: part('overall').lost, wasmBytes: memoryOf(current) };
       finishWorker(current);
       findEvents(current, msg.lost);
       ui.progress.value = 1;

@@ -2,13 +2,13 @@
 'use strict';
 const MSG = Object.freeze({
   // page → worker
-  START: 'start', // { wasm: ArrayBuffer, file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn } }
+  START: 'start', // { wasm: ArrayBuffer, file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn, parts?: ('windows' | 'overall')[] } }
   DEBUG_PANIC: 'debug-panic', // {}: makes the engine panic, to exercise the panic path
   // worker → page
-  META: 'meta', // { channels: string[], m: Uint32Array, tau: Float64Array, tau0, tau0Source: 'option' | 'time column' }
-  WINDOWS: 'windows', // { channel, k, tCentre, avar, termsValid, coefficients, errors: Float64Array (count × 5: Q…R) }
-  OVERALL: 'overall', // { channel, result: allan()-shaped result of everything read so far }
+  META: 'meta', // (windows part) { channels: string[], m: Uint32Array, tau: Float64Array, tau0, tau0Source: 'option' | 'time column' }
+  WINDOWS: 'windows', // (windows part) { channel, k, tCentre, avar, termsValid, coefficients, errors: Float64Array (count × 5: Q…R) }
+  OVERALL: 'overall', // (overall part) { channel, result: allan()-shaped result of everything read so far }
   PROGRESS: 'progress', // { bytes, total, samples, wasmBytes }
-  DONE: 'done', // { report, samples, lost: per channel { start, end, kind, strength } of missing data, wasmBytes }
+  DONE: 'done', // { parts, report, samples, lost: per channel { start, end, kind, strength } of missing data ([] without the overall part), wasmBytes }
   ERROR: 'error', // { message }
 });

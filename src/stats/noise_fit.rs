@@ -38,9 +38,13 @@ pub struct NoiseFit {
 struct Problem {
     tau: Vec<f64>,
     avar: Vec<f64>,
-    weight: Vec<f64>,
     /// Whether the weights are absolute inverse variances (from the EDF).
     absolute: bool,
+    /// Per term j, `√w_i · basis(j, τ_i)`, and its norm; `√w_i · avar_i`. Set by `weigh`, shared by every
+    /// active set's solve.
+    columns: [Vec<f64>; 5],
+    norms: [f64; 5],
+    rhs: Vec<f64>,
 }
 
 /// Solution of the problem restricted to `set` (bit j = term j): coefficients p, their covariance, and the
@@ -52,6 +56,31 @@ struct Solution {
 }
 
 impl Problem {
+    fn new(tau: Vec<f64>, avar: Vec<f64>, absolute: bool) -> Self {
+        Self {
+            tau,
+            avar,
+            absolute,
+            columns: Default::default(),
+            norms: [0.0; 5],
+            rhs: Vec::new(),
+        }
+    }
+
+    /// Sets the weights `w_i` (inverse variances of the points).
+    fn weigh(&mut self, weight: &[f64]) {
+        let sw: Vec<f64> = weight.iter().map(|w| w.sqrt()).collect();
+        for (j, column) in self.columns.iter_mut().enumerate() {
+            *column = sw
+                .iter()
+                .zip(&self.tau)
+                .map(|(s, &t)| s * basis(j, t))
+                .collect();
+            self.norms[j] = column.iter().map(|v| v * v).sum::<f64>().sqrt();
+        }
+        self.rhs = sw.iter().zip(&self.avar).map(|(s, a)| s * a).collect();
+    }
+
     /// Unconstrained weighted least squares on the terms of `set`, by Householder QR of the weighted,
     /// column-equilibrated design matrix (the basis spans many decades of τ, so normal equations would not do).
     fn solve(&self, set: &[usize]) -> Option<Solution> {
@@ -59,30 +88,35 @@ impl Problem {
         if k == 0 || n < k {
             return None;
         }
-        let sw: Vec<f64> = self.weight.iter().map(|w| w.sqrt()).collect();
-        let mut a: Vec<Vec<f64>> = set
-            .iter()
-            .map(|&j| (0..n).map(|i| sw[i] * basis(j, self.tau[i])).collect())
-            .collect();
-        let scale: Vec<f64> = a
-            .iter()
-            .map(|col| col.iter().map(|v| v * v).sum::<f64>().sqrt())
-            .collect();
-        if scale.iter().any(|&s| !(s > 0.0 && s.is_finite())) {
-            return None;
+        let mut scale = [0.0; 5];
+        for (s, &j) in scale.iter_mut().zip(set) {
+            *s = self.norms[j];
+            if !(*s > 0.0 && s.is_finite()) {
+                return None;
+            }
         }
-        for (col, s) in a.iter_mut().zip(&scale) {
-            col.iter_mut().for_each(|v| *v /= s);
+        // One buffer: the k scaled columns (column c at c·n), the right-hand side, the Householder vector.
+        let mut buffer = vec![0.0; (k + 2) * n];
+        let (a, rest) = buffer.split_at_mut(k * n);
+        let (b, v) = rest.split_at_mut(n);
+        for ((col, &j), s) in a.chunks_exact_mut(n).zip(set).zip(scale) {
+            col.iter_mut()
+                .zip(&self.columns[j])
+                .for_each(|(x, c)| *x = c / s);
         }
-        let mut b: Vec<f64> = (0..n).map(|i| sw[i] * self.avar[i]).collect();
+        b.copy_from_slice(&self.rhs);
         // Householder QR, column by column; R is kept in the upper part of `a`.
         for c in 0..k {
-            let norm = (c..n).map(|i| a[c][i] * a[c][i]).sum::<f64>().sqrt();
+            let norm = (c..n)
+                .map(|i| a[c * n + i] * a[c * n + i])
+                .sum::<f64>()
+                .sqrt();
             if norm < 1e-12 {
                 return None; // the terms are not independent on these points
             }
-            let alpha = if a[c][c] > 0.0 { -norm } else { norm };
-            let mut v: Vec<f64> = (c..n).map(|i| a[c][i]).collect();
+            let alpha = if a[c * n + c] > 0.0 { -norm } else { norm };
+            let v = &mut v[..n - c];
+            v.copy_from_slice(&a[c * n + c..(c + 1) * n]);
             v[0] -= alpha;
             let vv: f64 = v.iter().map(|x| x * x).sum();
             let reflect = |col: &mut [f64]| {
@@ -90,18 +124,18 @@ impl Problem {
                 let f = 2.0 * dot / vv;
                 (c..n).for_each(|i| col[i] -= f * v[i - c]);
             };
-            for col in a.iter_mut().skip(c) {
+            for col in a.chunks_exact_mut(n).skip(c) {
                 reflect(col);
             }
-            reflect(&mut b);
+            reflect(b);
         }
         // Back substitution R y = Qᵀb, then R⁻¹ for the covariance (R⁻¹R⁻ᵀ in scaled units).
-        let r = |row: usize, col: usize| a[col][row];
-        let mut y = vec![0.0; k];
+        let r = |row: usize, col: usize| a[col * n + row];
+        let mut y = [0.0; 5];
         for row in (0..k).rev() {
             y[row] = (b[row] - (row + 1..k).map(|c| r(row, c) * y[c]).sum::<f64>()) / r(row, row);
         }
-        let mut r_inv = vec![vec![0.0; k]; k];
+        let mut r_inv = [[0.0; 5]; 5];
         for col in 0..k {
             r_inv[col][col] = 1.0 / r(col, col);
             for row in (0..col).rev() {
@@ -183,20 +217,20 @@ pub fn fit_noise(
             "no point with a finite, positive AVAR to fit",
         ));
     }
-    let mut problem = Problem {
-        tau: points.iter().map(|&i| tau[i]).collect(),
-        avar: points.iter().map(|&i| avar[i]).collect(),
-        weight: vec![0.0; points.len()],
-        absolute: edf.is_some(),
-    };
+    let mut problem = Problem::new(
+        points.iter().map(|&i| tau[i]).collect(),
+        points.iter().map(|&i| avar[i]).collect(),
+        edf.is_some(),
+    );
     let dof = |i: usize| edf.map_or(1.0, |e| e[points[i]] / 2.0);
     let allowed: Vec<usize> = (0..5).filter(|&j| enabled[j]).collect();
     let mut variance: Vec<f64> = problem.avar.clone();
     let mut best = None;
     for _ in 0..REWEIGHTINGS {
-        problem.weight = (0..points.len())
+        let weight: Vec<f64> = (0..points.len())
             .map(|i| dof(i) / (variance[i] * variance[i]))
             .collect();
+        problem.weigh(&weight);
         let Some((set, solution)) = best_feasible(&problem, &allowed) else {
             break;
         };

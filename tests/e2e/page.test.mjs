@@ -168,3 +168,19 @@ test('the fit table reads the angle random walk of white noise off the whole-rec
   const read = Number(readings.match(/angle random walk at τ = 1 s ([0-9.e-]+) °\/√h/)[1]);
   assert.ok(Math.abs(read / (0.1 / 60) - 1) < 0.05, readings);
 });
+
+test('an explicit m list is the τ grid, clipped to the window; a bad list is refused', async () => {
+  const { page } = await openPage(browser);
+  const next = gaussian(17);
+  const file = join(dir, 'm-list.txt');
+  writeFileSync(file, Array.from({ length: 5000 }, () => next().toFixed(6)).join('\n'));
+  const options = { tau0: 0.01, window: 1000, step: 250, taus: 'list', 'm-list': '3, 1 10;700', column: '0' };
+  assert.equal(await analyse(page, file, options), 'done');
+  const rows = (await exportCsv(page)).trim().split('\n').slice(1).map((l) => l.split(','));
+  // Window 0 holds the allowed m (≤ W/2 − 1 = 499) in increasing order.
+  assert.deepEqual(rows.filter((r) => r[0] === '0').map((r) => Number(r[2])), [1, 3, 10]);
+  assert.equal(rows.length, 17 * 3);
+  assert.equal(await analyse(page, file, { ...options, 'm-list': '1, 0.5' }), 'error');
+  assert.match(await page.textContent('[data-testid=error]'), /option m list: "0\.5" is not a whole number ≥ 1/);
+  assert.equal(await analyse(page, file, { ...options, 'm-list': '2' }), 'done');
+});
