@@ -25,6 +25,8 @@ const LABELS: [&str; 5] = [
     "R (°/h²)",
 ];
 const LINE: RGBColor = RGBColor(44, 110, 73);
+/// Windows drawn at most (thinned evenly beyond).
+const MAX_POINTS: usize = 1500;
 const EVENT: RGBColor = RGBColor(230, 40, 40);
 
 /// Row `[Q, N, B, K, R]` in datasheet units.
@@ -44,6 +46,31 @@ pub fn draw_coefficients<DB: DrawingBackend>(
     traces: &CoefficientTraces,
 ) -> PlotResult {
     area.fill(&WHITE).map_err(plot_error)?;
+    // A canvas has fewer pixels than a long record has windows: beyond MAX_POINTS, every stride-th is drawn.
+    let stride = traces.t_centre.len().div_ceil(MAX_POINTS);
+    if stride > 1
+        && traces.coefficients.len() == 5 * traces.t_centre.len()
+        && traces.errors.len() == traces.coefficients.len()
+    {
+        let rows = |v: &[f64]| -> Vec<f64> {
+            v.chunks_exact(5)
+                .step_by(stride)
+                .flatten()
+                .copied()
+                .collect()
+        };
+        let t_centre: Vec<f64> = traces.t_centre.iter().step_by(stride).copied().collect();
+        let (coefficients, errors) = (rows(traces.coefficients), rows(traces.errors));
+        return draw_coefficients(
+            area,
+            &CoefficientTraces {
+                t_centre: &t_centre,
+                coefficients: &coefficients,
+                errors: &errors,
+                events: traces.events,
+            },
+        );
+    }
     let windows = traces.t_centre.len();
     if windows == 0
         || traces.coefficients.len() != 5 * windows

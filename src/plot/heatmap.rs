@@ -32,17 +32,21 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     if windows == 0 || taus == 0 || map.adev.len() != windows * taus {
         return placeholder(area, "DAVAR surface: no windows yet");
     }
-    let logs: Vec<f64> = map
+    // The colour scale spans every window (drawn or thinned out); logarithms only for the cells drawn.
+    let log = |a: f64| if a > 0.0 { a.log10() } else { f64::NAN };
+    let (lo, hi) = map
         .adev
         .iter()
-        .map(|a| if *a > 0.0 { a.log10() } else { f64::NAN })
-        .collect();
-    let (lo, hi) = logs
-        .iter()
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
-            (l.min(v), h.max(v))
+        .filter(|a| **a > 0.0 && a.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &a| {
+            (l.min(a), h.max(a))
         });
+    let (lo, hi) = (log(lo), log(hi));
+    let (lo, hi) = if lo.is_nan() {
+        (f64::INFINITY, f64::NEG_INFINITY)
+    } else {
+        (lo, hi)
+    };
     let (lo, hi) = if lo > hi {
         (0.0, 1.0)
     } else if hi - lo < 1e-12 {
@@ -85,7 +89,7 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     let cells = columns
         .flat_map(|w| (0..taus).map(move |j| (w, j)))
         .map(|(w, j)| {
-            let value = logs[w * taus + j];
+            let value = log(map.adev[w * taus + j]);
             let colour = if value.is_finite() {
                 ViridisRGB.get_color_normalized(value, lo, hi)
             } else {

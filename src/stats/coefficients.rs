@@ -1,7 +1,7 @@
 //! IEEE-952 coefficients over time: the noise fit of every DAVAR window (Wang et al. 2016 show Q(t)…R(t)).
 
 use super::edf::edf_white_rate;
-use super::noise_fit::fit_noise;
+use super::noise_fit::fit_noise_from;
 
 /// Per window: the five coefficients and their one-sigma uncertainties (NaN where the window's curve
 /// determines no term), rows of 5 in the order Q, N, B, K, R.
@@ -25,14 +25,17 @@ pub fn fit_windows(
     if taus == 0 {
         return out;
     }
+    // Consecutive windows mostly keep the same terms: each fit tries the previous one's first.
+    let mut previous: Option<Vec<usize>> = None;
     for (row, valid) in avar.chunks_exact(taus).zip(terms_valid.chunks_exact(taus)) {
         let edf: Vec<f64> = m
             .iter()
             .zip(valid)
             .map(|(&m, &v)| edf_white_rate(m, v as u64))
             .collect();
-        match fit_noise(tau, row, Some(&edf), enabled) {
-            Ok(fit) => {
+        match fit_noise_from(tau, row, Some(&edf), enabled, previous.as_deref()) {
+            Ok((fit, set)) => {
+                previous = Some(set);
                 out.coefficients.extend(fit.coefficients);
                 out.errors.extend(fit.errors);
             }
@@ -50,6 +53,46 @@ mod tests {
     use super::*;
     use crate::simulate;
     use crate::stats::{Davar, DavarConfig, TauGrid};
+
+    #[test]
+    fn fits_started_from_the_previous_window_equal_fits_from_every_subset() {
+        let tau0 = 0.01;
+        let terms = simulate::NoiseTerms {
+            q: 0.02,
+            n: 0.3,
+            b: 0.05,
+            k: 0.01,
+            r: 0.0,
+        };
+        let rate = simulate::gyro(300_000, tau0, terms, 5);
+        let cfg = DavarConfig {
+            taus: TauGrid::Octave,
+            ..DavarConfig::new(tau0, 20_000, 2_500)
+        };
+        let d = Davar::new(&cfg).unwrap();
+        let (m, tau) = (d.m().to_vec(), d.tau());
+        let w = Davar::run(&cfg, &rate).unwrap();
+        let hinted = fit_windows(&tau, &m, &w.avar, &w.terms_valid, [true; 5]);
+        let taus = tau.len();
+        for k in 0..w.count() {
+            let row = &w.avar[k * taus..(k + 1) * taus];
+            let valid = &w.terms_valid[k * taus..(k + 1) * taus];
+            let edf: Vec<f64> = m
+                .iter()
+                .zip(valid)
+                .map(|(&m, &v)| edf_white_rate(m, v as u64))
+                .collect();
+            let full =
+                crate::stats::noise_fit::fit_noise(&tau, row, Some(&edf), [true; 5]).unwrap();
+            for j in 0..5 {
+                let (a, b) = (hinted.coefficients[k * 5 + j], full.coefficients[j]);
+                assert!(
+                    (a - b).abs() <= 1e-9 * b.abs().max(1e-6),
+                    "window {k}, term {j}: {a} vs {b}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn angle_random_walk_that_doubles_half_way_steps_at_the_right_time() {

@@ -244,13 +244,27 @@ pub fn davar_intervals(
         Vec::with_capacity(cells),
         Vec::with_capacity(cells),
     );
+    // The EDF and the χ² quantiles depend on (m, valid terms) only, which rarely change from one window to the
+    // next: each τ keeps the last ones it computed.
+    let mut last: Vec<Option<(u32, f64, Option<(f64, f64)>)>> = vec![None; m.len()];
     for (cell, (&a, &v)) in avar.iter().zip(valid).enumerate() {
-        let e = if a.is_finite() {
-            edf_white_rate(m[cell % m.len()], v as u64)
-        } else {
-            f64::NAN
+        let j = cell % m.len();
+        if !a.is_finite() {
+            edf.push(f64::NAN);
+            lo.push(f64::NAN);
+            hi.push(f64::NAN);
+            continue;
+        }
+        let (e, tails) = match last[j] {
+            Some((seen, e, tails)) if seen == v => (e, tails),
+            _ => {
+                let e = edf_white_rate(m[j], v as u64);
+                let tails = chi2_tails(e, confidence);
+                last[j] = Some((v, e, tails));
+                (e, tails)
+            }
         };
-        let (l, h) = adev_interval(a, e, confidence);
+        let (l, h) = interval_from_tails(a, e, tails);
         edf.push(e);
         lo.push(l);
         hi.push(h);
@@ -258,20 +272,31 @@ pub fn davar_intervals(
     (edf, lo, hi)
 }
 
+/// The χ² quantiles `(χ²_{(1+p)/2}, χ²_{(1−p)/2})` of `edf` degrees of freedom, if `edf` is usable.
+fn chi2_tails(edf: f64, confidence: f64) -> Option<(f64, f64)> {
+    if !(edf.is_finite() && edf > 0.0) {
+        return None;
+    }
+    let chi2 = ChiSquared::new(edf).ok()?;
+    Some((
+        chi2.inverse_cdf((1.0 + confidence) / 2.0),
+        chi2.inverse_cdf((1.0 - confidence) / 2.0),
+    ))
+}
+
+fn interval_from_tails(avar: f64, edf: f64, tails: Option<(f64, f64)>) -> (f64, f64) {
+    match tails {
+        Some((upper_tail, lower_tail)) if avar.is_finite() => (
+            (avar * edf / upper_tail).sqrt(),
+            (avar * edf / lower_tail).sqrt(),
+        ),
+        _ => (f64::NAN, f64::NAN),
+    }
+}
+
 /// The `confidence` interval of σ from σ̂² and its EDF: `σ̂²·edf/χ²_{(1±p)/2}(edf)` (NIST SP 1065 eq. 42).
 pub fn adev_interval(avar: f64, edf: f64, confidence: f64) -> (f64, f64) {
-    if !(avar.is_finite() && edf.is_finite() && edf > 0.0) {
-        return (f64::NAN, f64::NAN);
-    }
-    let Ok(chi2) = ChiSquared::new(edf) else {
-        return (f64::NAN, f64::NAN);
-    };
-    let upper_tail = chi2.inverse_cdf((1.0 + confidence) / 2.0);
-    let lower_tail = chi2.inverse_cdf((1.0 - confidence) / 2.0);
-    (
-        (avar * edf / upper_tail).sqrt(),
-        (avar * edf / lower_tail).sqrt(),
-    )
+    interval_from_tails(avar, edf, chi2_tails(edf, confidence))
 }
 
 #[cfg(test)]

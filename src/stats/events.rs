@@ -82,14 +82,26 @@ fn flags(column: &Column) -> Vec<Option<f64>> {
     sorted.sort_by(f64::total_cmp);
     let median = sorted[sorted.len() / 2];
     let p = FALSE_ALARM / (2.0 * sorted.len() as f64);
+    // The band depends on the valid-term count only, which rarely changes between windows: keep the last one.
+    let band = |count: u32| {
+        let edf = edf_white_rate(column.m, count as u64);
+        let chi2 = ChiSquared::new(edf).ok()?;
+        Some((chi2.inverse_cdf(p) / edf, chi2.inverse_cdf(1.0 - p) / edf))
+    };
+    let mut last: Option<(u32, Option<(f64, f64)>)> = None;
     (0..avar.len())
         .map(|k| {
             if !usable(k) {
                 return None;
             }
-            let edf = edf_white_rate(column.m, valid[k] as u64);
-            let chi2 = ChiSquared::new(edf).ok()?;
-            let (lo, hi) = (chi2.inverse_cdf(p) / edf, chi2.inverse_cdf(1.0 - p) / edf);
+            let (lo, hi) = match last {
+                Some((count, b)) if count == valid[k] => b,
+                _ => {
+                    let b = band(valid[k]);
+                    last = Some((valid[k], b));
+                    b
+                }
+            }?;
             let ratio = avar[k] / median;
             (ratio < lo || ratio > hi).then_some(ratio)
         })

@@ -165,8 +165,48 @@ impl Problem {
 /// Rounds of reweighting by the model (the first uses the measured AVAR).
 const REWEIGHTINGS: usize = 4;
 
-/// The non-negative least-squares optimum over every subset of `allowed`: the best feasible solution.
-fn best_feasible(problem: &Problem, allowed: &[usize]) -> Option<(Vec<usize>, Solution)> {
+impl Problem {
+    /// Whether the solution on `set` is the non-negative least-squares optimum over `allowed`: feasible, and no
+    /// term left out could lower the residual by entering (its gradient `a_jᵀ(Ap − b)` is not negative; the
+    /// Kuhn–Tucker conditions, Lawson & Hanson, Solving Least Squares Problems, 1974, Theorem 23.4).
+    fn is_optimal(&self, set: &[usize], solution: &Solution, allowed: &[usize]) -> bool {
+        if set.iter().any(|&j| solution.p[j] < 0.0) {
+            return false;
+        }
+        let residual: Vec<f64> = (0..self.tau.len())
+            .map(|i| {
+                set.iter()
+                    .map(|&j| self.columns[j][i] * solution.p[j])
+                    .sum::<f64>()
+                    - self.rhs[i]
+            })
+            .collect();
+        let norm = residual.iter().map(|r| r * r).sum::<f64>().sqrt();
+        allowed.iter().filter(|j| !set.contains(j)).all(|&j| {
+            let gradient: f64 = self.columns[j]
+                .iter()
+                .zip(&residual)
+                .map(|(a, r)| a * r)
+                .sum();
+            gradient >= -1e-9 * self.norms[j] * norm
+        })
+    }
+}
+
+/// The non-negative least-squares optimum over the subsets of `allowed`: the `hint` (the active set of a
+/// neighbouring problem) when it passes the optimality test, else the best feasible solution of every subset.
+fn best_feasible(
+    problem: &Problem,
+    allowed: &[usize],
+    hint: Option<&[usize]>,
+) -> Option<(Vec<usize>, Solution)> {
+    if let Some(set) = hint {
+        if let Some(solution) = problem.solve(set) {
+            if problem.is_optimal(set, &solution, allowed) {
+                return Some((set.to_vec(), solution));
+            }
+        }
+    }
     (1u32..1 << allowed.len())
         .filter_map(|mask| {
             let set: Vec<usize> = allowed
@@ -191,6 +231,18 @@ pub fn fit_noise(
     edf: Option<&[f64]>,
     enabled: [bool; 5],
 ) -> Result<NoiseFit, OptionError> {
+    fit_noise_from(tau, avar, edf, enabled, None).map(|(fit, _)| fit)
+}
+
+/// `fit_noise`, trying first the terms of `hint` (a neighbouring curve's fit, as for consecutive DAVAR
+/// windows); also returns the terms the fit kept.
+pub(crate) fn fit_noise_from(
+    tau: &[f64],
+    avar: &[f64],
+    edf: Option<&[f64]>,
+    enabled: [bool; 5],
+    hint: Option<&[usize]>,
+) -> Result<(NoiseFit, Vec<usize>), OptionError> {
     if tau.len() != avar.len() || edf.is_some_and(|e| e.len() != tau.len()) {
         return Err(OptionError::new(
             "tau",
@@ -231,7 +283,11 @@ pub fn fit_noise(
             .map(|i| dof(i) / (variance[i] * variance[i]))
             .collect();
         problem.weigh(&weight);
-        let Some((set, solution)) = best_feasible(&problem, &allowed) else {
+        let round_hint = best
+            .as_ref()
+            .map(|(set, _): &(Vec<usize>, Solution)| &set[..])
+            .or(hint);
+        let Some((set, solution)) = best_feasible(&problem, &allowed, round_hint) else {
             break;
         };
         let model: Vec<f64> = problem
@@ -289,7 +345,7 @@ pub fn fit_noise(
         .iter()
         .map(|&t| (0..5).map(|j| solution.p[j] * basis(j, t)).sum())
         .collect();
-    Ok(fit)
+    Ok((fit, set))
 }
 
 #[cfg(test)]
