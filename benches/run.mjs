@@ -148,6 +148,8 @@ const parts = {
 };
 for (const [key, name] of Object.entries(parts)) row(name, fmt(profile[key], 3), `${((100 * profile[key]) / profileTotal).toFixed(0)} %`);
 row('total', fmt(profileTotal, 3), '100 %');
+row('the windows worker (Reader + Davar + fits)', fmt(profile.read + profile.davar + profile.fits, 3), '');
+row('the overall worker (Reader + AllanStream + GapFinder)', fmt(profile.read + profile.overall + profile.gaps, 3), '');
 
 table(['reader, fed 1 MiB at a time', 'native MB/s', 'wasm MB/s', 'target (wasm)']);
 for (const r of readerWasm.reader) {

@@ -55,6 +55,30 @@ pub fn paper_x1(seed: u64) -> Vec<f64> {
     white(6000, 1.0, seed)
 }
 
+/// The three signals of Wang et al. (2016), in °/h at τ0 = 0.01 s, by name ("x1", "x2", "x3"), with a
+/// one-line description; `None` for another name.
+pub fn paper_signal(name: &str, seed: u64) -> Option<(&'static str, Vec<f64>)> {
+    Some(match name {
+        "x1" => (
+            "x1: white noise, sigma 1 deg/h, 6000 samples",
+            paper_x1(seed),
+        ),
+        "x2" => (
+            "x2: white noise, sigma growing linearly from 1 to 10 deg/h, 600000 samples",
+            white_growing(600_000, 1.0, 10.0, seed),
+        ),
+        "x3" => (
+            "x3: white noise, sigma 1 deg/h, 60000 samples, data lost at 200-220 s and 400-500 s",
+            with_gaps(
+                white(60_000, 1.0, seed),
+                0.01,
+                &[(200.0, 220.0), (400.0, 500.0)],
+            ),
+        ),
+        _ => return None,
+    })
+}
+
 /// IEEE-952 noise terms of a simulated gyro, in the units `fit_noise` reports for a rate unit u and τ in s:
 /// Q (u·s), N (u·√s), B (u), K (u/√s), R (u/s).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -10,7 +10,7 @@ const ui = {
   events: $('events'),
   progress: $('progress'), status: $('status'), error: $('error'), memory: $('memory'),
   adev: $('plot-adev'), plotSurface: $('plot-surface'), coeffs: $('plot-coeffs'), fitTable: $('fit-table'),
-  readings: $('line-readings'),
+  readings: $('line-readings'), exportJson: $('export-json'), exportSettings: $('export-settings'), settingsInput: $('settings-input'),
 };
 
 const engine = { ready: null, wasmBytes: null, workerUrl: null };
@@ -29,6 +29,8 @@ function setState(state, text) {
   ui.exportCi.disabled = ui.exportCsv.disabled;
   ui.exportCoeffs.disabled = ui.exportCsv.disabled;
   ui.exportEvents.disabled = !(run && state === 'done');
+  ui.exportJson.disabled = ui.exportEvents.disabled;
+  for (const b of document.querySelectorAll('button.example, button.png')) b.disabled = b.classList.contains('example') ? running : !run;
 }
 
 function fail(message) {
@@ -228,21 +230,9 @@ function onWorkerMessage(current, msg, worker) {
       findEvents(current, msg.lost);
       ui.progress.value = 1;
       showMemory(msg.wasmBytes);
-      drawAll(current);
-      const r = msg.report;
-      const seconds = (performance.now() - current.started) / 1000;
-      const notes = [`${msg.samples.toLocaleString()} samples in ${formatDuration(seconds)} (${formatRate(msg.samples / Math.max(seconds, 1e-3))} samples/s)`, `${(current.channels[0] || { count: 0 }).count.toLocaleString()} windows`];
-      if (current.channels.length > 1) notes.push(`${current.channels.length} channels`);
-      if (r.tau0 !== undefined) notes.push(`τ0 = ${r.tau0} s from the time column`);
-      if (r.unreadable > 0) notes.push(`${r.unreadable.toLocaleString()} unreadable values (treated as missing)`);
-      if (r.inserted > 0) notes.push(`${r.dropouts} dropouts filled with ${r.inserted.toLocaleString()} missing samples`);
-      setState('done', `Done: ${notes.join(', ')}.`);
-      // The first few findings, each with its place; the rest counted.
-      const shownWarnings = 5;
-      const warnings = r.warnings.slice(0, shownWarnings);
-      const more = r.warnings.length - warnings.length + r.moreWarnings;
-      if (more > 0) warnings.push(`… and ${more.toLocaleString()} more`);
-      if (warnings.length) ui.error.textContent = warnings.join('\n');
+      drawAll(current).then(() => {
+        if (run === current) finishRun(current, msg);
+      });
       break;
     }
     case MSG.ERROR:
@@ -250,6 +240,25 @@ function onWorkerMessage(current, msg, worker) {
       fail(msg.message);
       break;
   }
+}
+
+/** The status and the reader's findings once a run's results are all in and drawn. */
+function finishRun(current, msg) {
+  const r = msg.report;
+  current.report = r;
+  const seconds = (performance.now() - current.started) / 1000;
+  const notes = [`${msg.samples.toLocaleString()} samples in ${formatDuration(seconds)} (${formatRate(msg.samples / Math.max(seconds, 1e-3))} samples/s)`, `${(current.channels[0] || { count: 0 }).count.toLocaleString()} windows`];
+  if (current.channels.length > 1) notes.push(`${current.channels.length} channels`);
+  if (r.tau0 !== undefined) notes.push(`τ0 = ${r.tau0} s from the time column`);
+  if (r.unreadable > 0) notes.push(`${r.unreadable.toLocaleString()} unreadable values (treated as missing)`);
+  if (r.inserted > 0) notes.push(`${r.dropouts} dropouts filled with ${r.inserted.toLocaleString()} missing samples`);
+  setState('done', `Done: ${notes.join(', ')}.`);
+  // The first few findings, each with its place; the rest counted.
+  const shownWarnings = 5;
+  const warnings = r.warnings.slice(0, shownWarnings);
+  const more = r.warnings.length - warnings.length + r.moreWarnings;
+  if (more > 0) warnings.push(`… and ${more.toLocaleString()} more`);
+  if (warnings.length) ui.error.textContent = warnings.join('\n');
 }
 
 /** Episodes of each channel: variance changes from its DAVAR, lost data from the stream. */
@@ -310,16 +319,18 @@ function windowsOf(channel) {
 }
 
 // Redraws while results stream in: a few a second is enough to watch them grow, and leaves the CPU to the worker.
-const REDRAW_EVERY_MS = 200;
+const REDRAW_EVERY_MS = 150;
 
 function scheduleDraw(current) {
   if (current.drawPending) return;
   current.drawPending = true;
   const wait = Math.max(0, current.lastDraw + REDRAW_EVERY_MS - performance.now());
   setTimeout(() => requestAnimationFrame(() => {
-    current.drawPending = false;
     current.lastDraw = performance.now();
-    if (run === current) drawAll(current);
+    const drawn = run === current ? drawAll(current) : Promise.resolve();
+    drawn.then(() => {
+      current.drawPending = false;
+    });
   }), wait);
 }
 
@@ -372,22 +383,32 @@ function showFit(fit) {
   }));
 }
 
-function drawAll(current) {
+const nextTask = () => new Promise((resolve) => setTimeout(resolve, 0));
+
+/** Episode bands of a channel for the drawing functions. */
+function bands(c) {
+  return [Float64Array.from(c.events, (e) => e.start), Float64Array.from(c.events, (e) => e.end)];
+}
+
+/**
+ * Draws the ADEV (with the fit table), the surface and the coefficients, each in its own task so that none holds
+ * the page for long; resolves when all three are drawn. A newer run's drawing supersedes it.
+ */
+async function drawAll(current) {
+  const superseded = () => run && run !== current;
   try {
     const c = shown(current) || newChannel('');
     const o = c.overall;
     const none = new Float64Array(0);
-    const label = c.name ? `σ(τ) of ${c.name}` : 'σ(τ)';
     const fit = noiseFit(o);
     showFit(fit);
     showReadings(o);
-    wasm_bindgen.drawAdev(ui.adev, o ? o.tau : none, o ? o.adev : none, o ? o.adevLo : none, o ? o.adevHi : none, label,
-      fit ? Float64Array.of(fit.Q, fit.N, fit.B, fit.K, fit.R) : none);
-    const w = windowsOf(c);
-    const tau = current.tau || none;
+    wasm_bindgen.drawAdev(ui.adev, o ? o.tau : none, o ? o.adev : none, o ? o.adevLo : none, o ? o.adevHi : none,
+      c.name ? `σ(τ) of ${c.name}` : 'σ(τ)', fit ? Float64Array.of(fit.Q, fit.N, fit.B, fit.K, fit.R) : none);
+    await nextTask();
+    if (superseded()) return;
     showEvents(c);
-    const starts = Float64Array.from(c.events, (e) => e.start);
-    const ends = Float64Array.from(c.events, (e) => e.end);
+    const w = windowsOf(c);
     // The ADEV surface, or one of its confidence surfaces.
     let surface = w.avar.map(Math.sqrt);
     let quantity = 'ADEV';
@@ -396,8 +417,11 @@ function drawAll(current) {
       surface = ui.surface.value === 'lo' ? ci.adevLo : ci.adevHi;
       quantity = `ADEV, ${ui.surface.value === 'lo' ? 'lower' : 'upper'} 68.3 % bound`;
     }
-    wasm_bindgen.drawHeatmap(ui.plotSurface, w.tCentre, tau, surface, starts, ends, quantity);
-    wasm_bindgen.drawCoefficients(ui.coeffs, w.tCentre, w.coefficients, w.errors, starts, ends);
+    wasm_bindgen.drawHeatmap(ui.plotSurface, w.tCentre, current.tau || none, surface, ...bands(c), quantity);
+    await nextTask();
+    if (superseded()) return;
+    const latest = windowsOf(c);
+    wasm_bindgen.drawCoefficients(ui.coeffs, latest.tCentre, latest.coefficients, latest.errors, ...bands(c));
   } catch (e) {
     fail(`Drawing failed: ${e.message}`);
   }
@@ -419,8 +443,8 @@ function davarCsv(current, channel) {
   return lines.join('\n') + '\n';
 }
 
-function download(name, text) {
-  const url = URL.createObjectURL(new Blob([text], { type: 'text/csv' }));
+function download(name, data, type = 'text/csv') {
+  const url = URL.createObjectURL(data instanceof Blob ? data : new Blob([data], { type }));
   const a = document.createElement('a');
   a.href = url;
   a.download = name;
@@ -431,9 +455,64 @@ function download(name, text) {
 }
 
 /** The shown channel's name part for export file names. */
-function exportName(kind) {
+function exportName(kind, extension = 'csv') {
   const base = run.file.name.replace(/\.[^.]*$/, '');
-  return run.channels.length > 1 ? `${base}-${shown(run).name}-${kind}.csv` : `${base}-${kind}.csv`;
+  return run.channels.length > 1 ? `${base}-${shown(run).name}-${kind}.${extension}` : `${base}-${kind}.${extension}`;
+}
+
+// The option controls, as "Export settings" saves them and "Load settings" restores them.
+const SETTINGS = ['format', 'column', 'timeColumn', 'channels', 'tau0', 'window', 'step', 'taus', 'mList', 'gaps'];
+const SETTINGS_VERSION = 1;
+
+function exportSettings() {
+  const settings = { davarSettings: SETTINGS_VERSION, ...Object.fromEntries(SETTINGS.map((k) => [k, ui[k].value])) };
+  download('davar-settings.json', `${JSON.stringify(settings, null, 2)}\n`, 'application/json');
+}
+
+/** Applies saved settings; anything unknown or out of the choices is refused with its name, changing nothing. */
+function applySettings(text) {
+  let settings;
+  try {
+    settings = JSON.parse(text);
+  } catch (e) {
+    throw new Error(`settings file: not JSON (${e.message})`);
+  }
+  if (!settings || settings.davarSettings !== SETTINGS_VERSION) throw new Error(`settings file: "davarSettings": ${SETTINGS_VERSION} is missing; is this a davar settings file?`);
+  const entries = Object.entries(settings).filter(([k]) => k !== 'davarSettings');
+  for (const [key, value] of entries) {
+    if (!SETTINGS.includes(key)) throw new Error(`settings file: unknown setting "${key}"`);
+    if (typeof value !== 'string') throw new Error(`settings file: "${key}" must be a string (got ${JSON.stringify(value)})`);
+    const field = ui[key];
+    if (field.tagName === 'SELECT' && ![...field.options].some((o) => o.value === value)) {
+      throw new Error(`settings file: "${key}" is "${value}", which is not one of ${[...field.options].map((o) => o.value).join(', ')}`);
+    }
+  }
+  for (const [key, value] of entries) ui[key].value = value;
+  ui.mList.disabled = ui.taus.value !== 'list';
+}
+
+/** Every result of the run as JSON: per channel the DAVAR windows, their fits, the whole-record curve, events. */
+function exportJson() {
+  if (!run) return;
+  const array = (a) => (a ? Array.from(a) : null);
+  const channels = run.channels.map((c) => {
+    const w = windowsOf(c);
+    const o = c.overall;
+    return {
+      name: c.name,
+      windows: { k: array(w.k), tCentre: array(w.tCentre), avar: array(w.avar), termsValid: array(w.termsValid), coefficients: array(w.coefficients), errors: array(w.errors) },
+      overall: o && Object.fromEntries(Object.entries(o).map(([k, v]) => [k, array(v)])),
+      events: c.events,
+    };
+  });
+  const settings = Object.fromEntries(SETTINGS.map((k) => [k, ui[k].value]));
+  const result = { file: run.file.name, settings, tau0: run.tau0, m: array(run.m), tau: array(run.tau), terms: ['Q', 'N', 'B', 'K', 'R'], channels, report: run.report };
+  // NaN has no JSON form: written as null.
+  download(exportName('results', 'json'), JSON.stringify(result, (k, v) => (typeof v === 'number' && !Number.isFinite(v) ? null : v)), 'application/json');
+}
+
+function exportPng(canvas) {
+  canvas.toBlob((blob) => download(exportName(canvas.id.replace(/^plot-/, ''), 'png'), blob));
 }
 
 function exportCi() {
@@ -490,6 +569,16 @@ function runSimulation() {
 }
 
 /** The bundled FOG recording, simulated here by the engine (no file to fetch from disk). */
+/** The paper's signals (°/h at 100 Hz, simulated by the engine) with the windows the paper uses. */
+const PAPER = { x1: { window: 1000, step: 30 }, x2: { window: 2000, step: 300 }, x3: { window: 1000, step: 100 } };
+
+function runPaperExample(signal) {
+  const rate = wasm_bindgen.paperSignal(signal, 1);
+  const text = `# Wang et al. (2016) signal ${signal}, deg/h at 100 Hz; NaN = lost data\nrate_deg_h\n${Array.from(rate, (v) => (Number.isNaN(v) ? 'NaN' : v.toFixed(6))).join('\n')}\n`;
+  applySettings(JSON.stringify({ davarSettings: SETTINGS_VERSION, format: 'auto', column: 'rate_deg_h', timeColumn: '', channels: '1', tau0: '0.01', window: String(PAPER[signal].window), step: String(PAPER[signal].step), taus: 'octave', gaps: 'omit' }));
+  start(new File([text], `paper-${signal}.txt`, { type: 'text/plain' }));
+}
+
 function runExample() {
   if (!exampleFile) exampleFile = new File([wasm_bindgen.fogExample(1)], 'fog-example-400hz.csv', { type: 'text/csv' });
   ui.format.value = 'auto';
@@ -508,6 +597,34 @@ ui.exportCsv.addEventListener('click', exportCsv);
 ui.exportEvents.addEventListener('click', exportEvents);
 ui.exportCi.addEventListener('click', exportCi);
 ui.exportCoeffs.addEventListener('click', exportCoefficients);
+ui.exportJson.addEventListener('click', exportJson);
+ui.exportSettings.addEventListener('click', exportSettings);
+ui.settingsInput.addEventListener('change', async () => {
+  const file = ui.settingsInput.files[0];
+  if (!file) return;
+  try {
+    applySettings(await file.text());
+    ui.error.textContent = '';
+    setState(ui.status.dataset.state === 'running' ? 'running' : 'idle', `Settings loaded from ${file.name}.`);
+  } catch (e) {
+    fail(e.message);
+  }
+  ui.settingsInput.value = '';
+});
+for (const b of document.querySelectorAll('button.example')) b.addEventListener('click', () => engine.ready.then(() => runPaperExample(b.dataset.signal)));
+for (const b of document.querySelectorAll('button.png')) b.addEventListener('click', () => exportPng($(b.dataset.canvas)));
+// A recording dropped anywhere on the page is analysed with the current options.
+document.addEventListener('dragover', (e) => {
+  e.preventDefault();
+  document.body.classList.add('dropping');
+});
+document.addEventListener('dragleave', () => document.body.classList.remove('dropping'));
+document.addEventListener('drop', (e) => {
+  e.preventDefault();
+  document.body.classList.remove('dropping');
+  const file = e.dataTransfer && e.dataTransfer.files[0];
+  if (file) engine.ready.then(() => start(file));
+});
 ui.surface.addEventListener('change', () => {
   if (run) drawAll(run);
 });

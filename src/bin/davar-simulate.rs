@@ -28,25 +28,8 @@ fn run(args: &[String]) -> Result<(), String> {
         return std::fs::write(out, davar::simulate::fog_example_csv(seed))
             .map_err(|e| format!("cannot write {out}: {e}"));
     }
-    let (description, rate) = match signal.as_str() {
-        "x1" => (
-            "x1: white noise, sigma 1 deg/h, 6000 samples",
-            simulate::paper_x1(seed),
-        ),
-        "x2" => (
-            "x2: white noise, sigma growing linearly from 1 to 10 deg/h, 600000 samples",
-            simulate::white_growing(600_000, 1.0, 10.0, seed),
-        ),
-        "x3" => (
-            "x3: white noise, sigma 1 deg/h, 60000 samples, data lost at 200-220 s and 400-500 s",
-            simulate::with_gaps(
-                simulate::white(60_000, 1.0, seed),
-                0.01,
-                &[(200.0, 220.0), (400.0, 500.0)],
-            ),
-        ),
-        other => return Err(format!("unknown signal \"{other}\"")),
-    };
+    let (description, rate) = simulate::paper_signal(signal, seed)
+        .ok_or_else(|| format!("unknown signal \"{signal}\""))?;
     let file = std::fs::File::create(out).map_err(|e| format!("cannot create {out}: {e}"))?;
     let mut w = std::io::BufWriter::new(file);
     let write = |w: &mut std::io::BufWriter<std::fs::File>| -> std::io::Result<()> {

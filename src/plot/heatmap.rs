@@ -1,4 +1,8 @@
 //! The DAVAR surface as a heatmap: window centre time across, τ up (log), colour = log10 ADEV.
+//!
+//! The cells are rasterised here, one colour per pixel of the plotting area, and handed to a painter as RGBA
+//! (on a canvas, one `putImageData`): a long record has more windows than the canvas has pixel columns, and
+//! drawing thousands of rectangles one by one would block the page.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -18,14 +22,15 @@ pub struct Heatmap<'a> {
     pub quantity: &'a str,
 }
 
-/// More columns than this are thinned: a canvas has fewer pixels than a long record has windows.
-const MAX_COLUMNS: usize = 1200;
+/// Paints an RGBA image of `(width, height)` pixels with its top-left corner at `(x, y)` of the drawing area.
+pub type Painter<'p> = dyn FnMut((i32, i32), (u32, u32), &[u8]) -> PlotResult + 'p;
 const MISSING: RGBColor = RGBColor(220, 220, 220);
 const EVENT: RGBColor = RGBColor(230, 40, 40);
 
 pub fn draw_heatmap<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     map: &Heatmap,
+    paint: &mut Painter,
 ) -> PlotResult {
     area.fill(&WHITE).map_err(plot_error)?;
     let (windows, taus) = (map.t_centre.len(), map.tau.len());
@@ -84,26 +89,18 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         .draw()
         .map_err(plot_error)?;
 
-    let stride = windows.div_ceil(MAX_COLUMNS);
-    let columns = (0..windows).step_by(stride);
-    let cells = columns
-        .flat_map(|w| (0..taus).map(move |j| (w, j)))
-        .map(|(w, j)| {
-            let value = log(map.adev[w * taus + j]);
-            let colour = if value.is_finite() {
-                ViridisRGB.get_color_normalized(value, lo, hi)
-            } else {
-                MISSING
-            };
-            let last = (w + stride).min(windows) - 1;
-            let x0 = map.t_centre[w] - half_step;
-            let x1 = map.t_centre[last] + half_step;
-            Rectangle::new(
-                [(x0, tau_edges[j]), (x1, tau_edges[j + 1])],
-                colour.filled(),
-            )
-        });
-    chart.draw_series(cells).map_err(plot_error)?;
+    let (x, y) = chart.plotting_area().get_base_pixel();
+    let (width, height) = chart.plotting_area().dim_in_pixel();
+    let cell_colour = |k: usize, j: usize| {
+        let value = log(map.adev[k * taus + j]);
+        if value.is_finite() {
+            ViridisRGB.get_color_normalized(value, lo, hi)
+        } else {
+            MISSING
+        }
+    };
+    let image = raster(map, (t0, t1), &tau_edges, (width, height), cell_colour);
+    paint((x, y), (width, height), &image)?;
     // Episodes as outlined bands over every τ (a single instant gets a thin band).
     let (lo, hi) = (tau_edges[0], tau_edges[taus]);
     let bands = map.events.iter().map(|&(s, e)| {
@@ -116,6 +113,51 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     });
     chart.draw_series(bands).map_err(plot_error)?;
     area.present().map_err(plot_error)
+}
+
+/// RGBA pixels of the plotting area, `(width, height)`, over time `t0..t1` across and τ between `tau_edges` (log)
+/// upward: each pixel takes the colour of the cell under its centre (`colour(window, tau)`).
+fn raster(
+    map: &Heatmap,
+    (t0, t1): (f64, f64),
+    tau_edges: &[f64],
+    (width, height): (u32, u32),
+    colour: impl Fn(usize, usize) -> RGBColor,
+) -> Vec<u8> {
+    let (windows, taus) = (map.t_centre.len(), map.tau.len());
+    // Window centres are evenly spaced: the window under pixel column x is the nearest centre.
+    let spacing = if windows > 1 {
+        (map.t_centre[windows - 1] - map.t_centre[0]) / (windows - 1) as f64
+    } else {
+        1.0
+    };
+    let column_window: Vec<usize> = (0..width)
+        .map(|x| {
+            let t = t0 + (x as f64 + 0.5) / width as f64 * (t1 - t0);
+            (((t - map.t_centre[0]) / spacing).round().max(0.0) as usize).min(windows - 1)
+        })
+        .collect();
+    let (log_lo, log_hi) = (tau_edges[0].ln(), tau_edges[taus].ln());
+    let row_tau: Vec<usize> = (0..height)
+        .map(|y| {
+            let tau = (log_hi - (y as f64 + 0.5) / height as f64 * (log_hi - log_lo)).exp();
+            tau_edges[1..taus].partition_point(|&e| e <= tau)
+        })
+        .collect();
+    let mut image = vec![255u8; 4 * width as usize * height as usize];
+    for (y, &j) in row_tau.iter().enumerate() {
+        let row = &mut image[4 * y * width as usize..4 * (y + 1) * width as usize];
+        let mut last: Option<(usize, RGBColor)> = None;
+        for (pixel, &k) in row.chunks_exact_mut(4).zip(&column_window) {
+            let c = match last {
+                Some((seen, c)) if seen == k => c,
+                _ => colour(k, j),
+            };
+            last = Some((k, c));
+            pixel[..3].copy_from_slice(&[c.0, c.1, c.2]);
+        }
+    }
+    image
 }
 
 /// Cell boundaries around log-spaced centres: geometric midpoints, extended by half a step at both ends.
@@ -135,4 +177,37 @@ fn edges_log(tau: &[f64]) -> Vec<f64> {
         tau[0] * 1.5
     });
     edges
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_pixel_takes_the_cell_under_its_centre() {
+        // Three windows 10 s apart, two τ a decade apart; cells span ±5 s and the geometric midpoints in τ.
+        let (t_centre, tau) = ([10.0, 20.0, 30.0], [0.1, 1.0]);
+        let adev = [1.0; 6];
+        let map = Heatmap {
+            t_centre: &t_centre,
+            tau: &tau,
+            adev: &adev,
+            events: &[],
+            quantity: "ADEV",
+        };
+        let edges = edges_log(&tau);
+        let colour = |k: usize, j: usize| RGBColor(k as u8, j as u8, 7);
+        let (w, h) = (30u32, 20u32);
+        let image = raster(&map, (5.0, 35.0), &edges, (w, h), colour);
+        let at = |x: u32, y: u32| {
+            let i = 4 * (y * w + x) as usize;
+            (image[i], image[i + 1], image[i + 2], image[i + 3])
+        };
+        // Columns 0–9 over window 0, 10–19 over window 1, 20–29 over window 2; the upper half is the larger τ.
+        assert_eq!(at(0, 0), (0, 1, 7, 255));
+        assert_eq!(at(9, 19), (0, 0, 7, 255));
+        assert_eq!(at(10, 9), (1, 1, 7, 255));
+        assert_eq!(at(19, 10), (1, 0, 7, 255));
+        assert_eq!(at(29, 0), (2, 1, 7, 255));
+    }
 }

@@ -97,6 +97,23 @@ pub fn simulate_gyro(
     Ok(crate::simulate::gyro(samples, tau0, terms, seed))
 }
 
+/// One of the three signals of Wang et al. (2016), in °/h at τ0 = 0.01 s: "x1" (white noise σ = 1, 6000
+/// samples), "x2" (σ growing linearly from 1 to 10, 600,000 samples) or "x3" (σ = 1, 60,000 samples, lost at
+/// 200–220 s and 400–500 s as NaN).
+#[wasm_bindgen(js_name = paperSignal)]
+pub fn paper_signal(
+    #[wasm_bindgen(unchecked_param_type = "\"x1\" | \"x2\" | \"x3\"")] name: &str,
+    seed: u32,
+) -> Result<Vec<f64>, JsError> {
+    crate::simulate::paper_signal(name, seed as u64)
+        .map(|(_, rate)| rate)
+        .ok_or_else(|| {
+            error(format!(
+                "paperSignal: unknown signal \"{name}\"; expected x1, x2 or x3"
+            ))
+        })
+}
+
 /// The bundled FOG example recording (CSV bytes, about 18 MB): see `simulate::fog_example_csv`.
 #[wasm_bindgen(js_name = fogExample)]
 pub fn fog_example(seed: u32) -> Vec<u8> {
@@ -525,6 +542,20 @@ pub fn draw_heatmap(
 ) -> Result<(), JsError> {
     let events = spans("drawHeatmap", event_start, event_end)?;
     check_grid("drawHeatmap", t_centre, tau, adev)?;
+    let context: web_sys::CanvasRenderingContext2d = canvas
+        .get_context("2d")
+        .ok()
+        .flatten()
+        .and_then(|c| c.dyn_into().ok())
+        .ok_or_else(|| error("drawHeatmap: no 2-D context on the canvas"))?;
+    let mut put_image = |(x, y): (i32, i32), (w, h): (u32, u32), rgba: &[u8]| {
+        let image =
+            web_sys::ImageData::new_with_u8_clamped_array_and_sh(wasm_bindgen::Clamped(rgba), w, h)
+                .map_err(|e| format!("{e:?}"))?;
+        context
+            .put_image_data(&image, x as f64, y as f64)
+            .map_err(|e| format!("{e:?}"))
+    };
     on_canvas(canvas, "drawHeatmap", |area| {
         plot::draw_heatmap(
             area,
@@ -535,6 +566,7 @@ pub fn draw_heatmap(
                 events: &events,
                 quantity,
             },
+            &mut put_image,
         )
     })
 }

@@ -53,7 +53,7 @@ test('the FOG example is one click away: three gyros, τ0 from the time column, 
   assert.deepEqual(requests.filter((u) => !/^(file|blob|data):/.test(u)), []);
 });
 
-test('a 200 MB recording streams with bounded memory, a responsive page and a working cancel', async () => {
+test('a 200 MB recording streams with bounded memory, a responsive page, growing plots and a prompt cancel', async () => {
   const file = join(dir, 'big.txt');
   const fd = openSync(file, 'w');
   const line = (j) => `${(15 + Math.sin(j * 0.001) + ((j * 7919) % 1000) / 1000).toFixed(6)}\n`;
@@ -65,7 +65,26 @@ test('a 200 MB recording streams with bounded memory, a responsive page and a wo
   await page.setInputFiles('[data-testid=file-input]', file);
   await page.fill('[data-testid=opt-window]', '4000');
   await page.fill('[data-testid=opt-step]', '4000');
+  // Every main-thread task over 50 ms is a long task; count redraws; fingerprint the surface as it grows.
+  await page.evaluate(() => {
+    window.longTasks = [];
+    new PerformanceObserver((list) => window.longTasks.push(...list.getEntries().map((e) => e.duration))).observe({ type: 'longtask' });
+    const draw = window.drawAll;
+    window.draws = 0;
+    window.drawAll = (...args) => {
+      window.draws++;
+      return draw(...args);
+    };
+  });
+  const fingerprint = () => page.$eval('[data-testid=plot-surface]', (c) => {
+    const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+    let h = 0;
+    for (let i = 0; i < data.length; i += 97) h = (h * 31 + data[i]) >>> 0;
+    return h;
+  });
+  const states = new Set();
   await page.click('[data-testid=run]');
+  const started = Date.now();
   const progress = () => page.$eval('[data-testid=progress]', (p) => p.value);
   await page.waitForFunction(() => document.querySelector('[data-testid=progress]').value > 0.05, null, { timeout: 60_000 });
   const early = await progress();
@@ -73,15 +92,40 @@ test('a 200 MB recording streams with bounded memory, a responsive page and a wo
   // The main thread answers within a frame or two while the worker streams.
   const frame = await page.evaluate(() => new Promise((resolve) => { const t = performance.now(); requestAnimationFrame(() => resolve(performance.now() - t)); }));
   assert.ok(frame < 250, `a frame took ${frame} ms`);
-  await page.waitForFunction(() => document.querySelector('[data-testid=progress]').value > 0.6, null, { timeout: 120_000 });
+  while (await page.$eval('[data-testid=progress]', (p) => p.value) < 0.6) {
+    states.add(await fingerprint());
+    await page.waitForTimeout(250);
+  }
+  const seconds = (Date.now() - started) / 1000;
+  const draws = await page.evaluate(() => window.draws);
+  assert.ok(states.size >= 3, `the surface showed ${states.size} distinct states while streaming`);
+  assert.ok(draws / seconds >= 4, `${draws} redraws in ${seconds.toFixed(1)} s`);
   const wasmBytes = Number(await page.getAttribute('[data-testid=memory]', 'data-bytes'));
   assert.ok(wasmBytes > 0 && wasmBytes < 96 * 1024 * 1024, `engine memory ${wasmBytes} bytes for a 200 MB file`);
   const heap = await page.evaluate(() => performance.memory ? performance.memory.usedJSHeapSize : 0);
   assert.ok(heap < 64 * 1024 * 1024, `page heap ${heap} bytes`);
   assert.equal(await state(page), 'running');
-  await page.click('[data-testid=cancel]');
-  await page.waitForFunction(() => document.querySelector('[data-testid=status]').dataset.state === 'cancelled', null, { timeout: 2_000 });
-  console.log(`200 MB stream: engine memory ${(wasmBytes / 1048576).toFixed(1)} MiB, page heap ${(heap / 1048576).toFixed(1)} MiB, frame ${frame.toFixed(0)} ms`);
+  const cancelMs = await page.evaluate(() => new Promise((resolve) => {
+    const status = document.querySelector('[data-testid=status]');
+    const t = performance.now();
+    const seen = new MutationObserver(() => {
+      if (status.dataset.state === 'cancelled') {
+        seen.disconnect();
+        resolve(performance.now() - t);
+      }
+    });
+    seen.observe(status, { attributes: true });
+    document.querySelector('[data-testid=cancel]').click();
+  }));
+  assert.ok(cancelMs < 200, `cancel took ${cancelMs} ms`);
+  // What was computed stays: drawn, and exportable.
+  const rows = (await exportCsv(page)).trim().split('\n').length - 1;
+  assert.ok(rows > 1000, `${rows} rows exported after the cancel`);
+  const longTasks = await page.evaluate(() => window.longTasks);
+  const longest = Math.max(0, ...longTasks);
+  assert.equal(longTasks.length, 0, `main-thread tasks over 50 ms: ${longTasks.map((d) => d.toFixed(0)).join(', ')} ms`);
+  console.log(`200 MB stream: engine memory ${(wasmBytes / 1048576).toFixed(1)} MiB, page heap ${(heap / 1048576).toFixed(1)} MiB, frame ${frame.toFixed(0)} ms, ` +
+    `${(draws / seconds).toFixed(1)} redraws/s, ${states.size} surface states, longest task ${longest ? `${longest.toFixed(0)} ms` : 'under 50 ms'}, cancel ${cancelMs.toFixed(1)} ms`);
 });
 
 test('"Simulate a gyro" gives back its own noise terms in the fit table', async () => {

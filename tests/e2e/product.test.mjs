@@ -1,0 +1,118 @@
+// End-to-end: the page as a product — its contract test ids, every bundled example run to the end (screenshots
+// saved to target/e2e-artifacts/), settings saved and loaded back to the same result, JSON and PNG exports.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdirSync, mkdtempSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { launch, openPage, analyse, exportCsv, readDownload, inkedFraction, root } from './browser.mjs';
+import { gaussian } from './reference.mjs';
+
+const artifacts = join(root, 'target', 'e2e-artifacts');
+const dir = mkdtempSync(join(tmpdir(), 'davar-product-'));
+let browser;
+before(async () => {
+  mkdirSync(artifacts, { recursive: true });
+  browser = await launch();
+});
+after(async () => { await browser.close(); });
+
+const finished = (page) => page.waitForFunction(
+  () => ['done', 'error', 'cancelled'].includes(document.querySelector('[data-testid=status]').dataset.state), null, { timeout: 120_000 },
+).then(() => page.getAttribute('[data-testid=status]', 'data-state'));
+
+async function download(page, testid) {
+  const [d] = await Promise.all([page.waitForEvent('download'), page.click(`[data-testid=${testid}]`)]);
+  return { name: d.suggestedFilename(), path: await d.path(), text: await readDownload(d) };
+}
+
+test('every test id of the page contract is present', async () => {
+  const { page } = await openPage(browser);
+  const ids = ['file-input', 'opt-tau0', 'opt-window', 'opt-step', 'opt-taus', 'opt-gaps', 'opt-column', 'run', 'cancel',
+    'progress', 'status', 'error', 'plot-adev', 'plot-surface', 'plot-coeffs', 'export-csv'];
+  for (const id of ids) assert.equal(await page.locator(`[data-testid=${id}]`).count(), 1, id);
+  assert.equal(await page.$eval('[data-testid=file-input]', (e) => e.type), 'file');
+  assert.equal(await page.$eval('[data-testid=progress]', (e) => e.tagName), 'PROGRESS');
+  assert.equal(await page.getAttribute('[data-testid=status]', 'data-state'), 'idle');
+});
+
+// The paper's signals with its windows: window counts by DESIGN §1, (M − W)/step + 1.
+const PAPER = [
+  { signal: 'x1', windows: 167 }, { signal: 'x2', windows: 1994 }, { signal: 'x3', windows: 591 },
+];
+
+for (const { signal, windows } of PAPER) {
+  test(`the paper's ${signal} is one click away and runs to the end`, async () => {
+    const { page, requests } = await openPage(browser);
+    await page.click(`[data-testid=example-${signal}]`);
+    assert.equal(await finished(page), 'done', await page.textContent('[data-testid=error]'));
+    assert.match(await page.textContent('[data-testid=status]'), new RegExp(`${windows.toLocaleString('en-US')} windows`));
+    for (const id of ['plot-adev', 'plot-surface', 'plot-coeffs']) assert.ok(await inkedFraction(page, id) > 0.02, id);
+    const rows = (await exportCsv(page)).trim().split('\n').slice(1).map((l) => l.split(','));
+    assert.equal(new Set(rows.map((r) => r[0])).size, windows);
+    const adev = (k, m) => Number(rows.find((r) => Number(r[0]) === k && Number(r[2]) === m)[5]);
+    if (signal === 'x1') assert.ok(Math.abs(adev(0, 1) - 1) < 0.1, `x1 ADEV(τ0) = ${adev(0, 1)}, σ = 1`);
+    // σ grows from 1 to 10 over the record.
+    if (signal === 'x2') assert.ok(adev(windows - 1, 1) / adev(0, 1) > 7, 'x2 ADEV(τ0) grows about tenfold');
+    // Windows inside the 400–500 s loss have no valid term: NaN under "omit".
+    if (signal === 'x3') assert.equal(rows.find((r) => Number(r[1]) === 450 && r[2] === '1')[4], 'NaN');
+    assert.deepEqual(requests.filter((u) => !/^(file|blob|data):/.test(u)), []);
+    await page.screenshot({ path: join(artifacts, `example-${signal}.png`), fullPage: true });
+  });
+}
+
+test('the FOG example finishes with its episodes, screenshot saved', async () => {
+  const { page } = await openPage(browser);
+  await page.click('[data-testid=example]');
+  assert.equal(await finished(page), 'done', await page.textContent('[data-testid=error]'));
+  assert.ok((await page.locator('[data-testid=events] li').count()) >= 2);
+  await page.screenshot({ path: join(artifacts, 'example-fog.png'), fullPage: true });
+});
+
+test('settings saved and loaded back into a fresh page reproduce the analysis exactly', async () => {
+  const next = gaussian(23);
+  const file = join(dir, 'gyro.txt');
+  writeFileSync(file, `t,gx\n${Array.from({ length: 30_000 }, (_, j) => `${(j * 0.005).toFixed(3)},${j % 997 === 0 ? '####' : next().toFixed(5)}`).join('\n')}\n`);
+  const first = await openPage(browser);
+  const options = { column: 'gx', 'time-column': 't', window: '3000', step: '700', taus: 'list', 'm-list': '1, 2, 5, 50, 300', gaps: 'zero' };
+  assert.equal(await analyse(first.page, file, options), 'done');
+  const csv = await exportCsv(first.page);
+  const settings = await download(first.page, 'export-settings');
+  assert.equal(settings.name, 'davar-settings.json');
+  assert.equal(JSON.parse(settings.text).gaps, 'zero');
+
+  const second = await openPage(browser);
+  await second.page.setInputFiles('[data-testid=settings-input]', settings.path);
+  await second.page.waitForFunction(() => /Settings loaded/.test(document.querySelector('[data-testid=status]').textContent));
+  assert.equal(await second.page.inputValue('[data-testid=opt-m-list]'), '1, 2, 5, 50, 300');
+  await second.page.setInputFiles('[data-testid=file-input]', file);
+  await second.page.click('[data-testid=run]');
+  assert.equal(await finished(second.page), 'done');
+  assert.equal(await exportCsv(second.page), csv);
+
+  // JSON of every result: the same numbers as the CSV (NaN as null), plus the fits and the whole-record curve.
+  const json = JSON.parse((await download(second.page, 'export-json')).text);
+  const rows = csv.trim().split('\n').slice(1).map((l) => l.split(','));
+  const channel = json.channels[0];
+  assert.equal(channel.name, 'gx');
+  assert.deepEqual(json.m, [1, 2, 5, 50, 300]);
+  rows.forEach((r, i) => assert.equal(channel.windows.avar[i], r[4] === 'NaN' ? null : Number(r[4])));
+  assert.equal(channel.windows.coefficients.length, 5 * new Set(rows.map((r) => r[0])).size);
+  assert.ok(channel.overall.adev.length > 5);
+  assert.equal(json.report.unreadable, 31);
+
+  // Every plot as PNG.
+  for (const plot of ['adev', 'surface', 'coeffs']) {
+    const png = await download(second.page, `export-png-${plot}`);
+    assert.equal(png.name, `gyro-${plot}.png`);
+    assert.equal(png.text.slice(1, 4), 'PNG');
+  }
+
+  // A file that is not davar settings is refused with what is wrong, and the options stay as they were.
+  const bad = join(dir, 'bad-settings.json');
+  writeFileSync(bad, JSON.stringify({ davarSettings: 1, gaps: 'sometimes' }));
+  await second.page.setInputFiles('[data-testid=settings-input]', bad);
+  await second.page.waitForFunction(() => document.querySelector('[data-testid=status]').dataset.state === 'error');
+  assert.match(await second.page.textContent('[data-testid=error]'), /"gaps" is "sometimes", which is not one of omit, zero/);
+  assert.equal(await second.page.inputValue('[data-testid=opt-gaps]'), 'zero');
+});
