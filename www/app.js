@@ -10,7 +10,7 @@ const ui = {
   events: $('events'),
   progress: $('progress'), status: $('status'), error: $('error'), memory: $('memory'),
   adev: $('plot-adev'), plotSurface: $('plot-surface'), coeffs: $('plot-coeffs'), fitTable: $('fit-table'),
-  readings: $('line-readings'), exportJson: $('export-json'), exportSettings: $('export-settings'), settingsInput: $('settings-input'),
+  readings: $('line-readings'), preview: $('preview'), readout: $('readout'), zoomReset: $('zoom-reset'), applyDetected: $('apply-detected'), previewBox: $('preview-box'), detected: $('detected'), exportJson: $('export-json'), exportSettings: $('export-settings'), settingsInput: $('settings-input'),
 };
 
 const engine = { ready: null, wasmBytes: null, workerUrl: null };
@@ -30,7 +30,7 @@ function setState(state, text) {
   ui.exportCoeffs.disabled = ui.exportCsv.disabled;
   ui.exportEvents.disabled = !(run && state === 'done');
   ui.exportJson.disabled = ui.exportEvents.disabled;
-  for (const b of document.querySelectorAll('button.example, button.png')) b.disabled = b.classList.contains('example') ? running : !run;
+  for (const b of document.querySelectorAll('button.example, button.png[data-canvas]')) b.disabled = b.classList.contains('example') ? running : !run;
 }
 
 function fail(message) {
@@ -116,6 +116,7 @@ function start(file) {
   }
   if (run) finishWorker(run);
   run = newRun(file, options);
+  ui.zoomReset.disabled = true;
   const current = run;
   setChannels([]);
   setState('running', `Reading ${file.name}…`);
@@ -385,9 +386,66 @@ function showFit(fit) {
 
 const nextTask = () => new Promise((resolve) => setTimeout(resolve, 0));
 
-/** Episode bands of a channel for the drawing functions. */
-function bands(c) {
-  return [Float64Array.from(c.events, (e) => e.start), Float64Array.from(c.events, (e) => e.end)];
+/** Episode bands of a channel for the drawing functions, clipped to the time zoom. */
+function bands(current, c) {
+  const [from, to] = current.view || [-Infinity, Infinity];
+  const shown = c.events.filter((e) => e.end >= from && e.start <= to);
+  return [Float64Array.from(shown, (e) => Math.max(e.start, from)), Float64Array.from(shown, (e) => Math.min(e.end, to))];
+}
+
+/** The windows whose centre lies in the time zoom (all of them without one); per-window rows sliced alike. */
+function inView(current, w) {
+  if (!current.view) return w;
+  const taus = current.m ? current.m.length : 0;
+  const first = w.tCentre.findIndex((t) => t >= current.view[0]);
+  const start = first < 0 ? w.tCentre.length : first;
+  let end = start;
+  while (end < w.tCentre.length && w.tCentre[end] <= current.view[1]) end++;
+  const rows = (a, width) => a.subarray(start * width, end * width);
+  return {
+    k: rows(w.k, 1), tCentre: rows(w.tCentre, 1), avar: rows(w.avar, taus), termsValid: rows(w.termsValid, taus),
+    coefficients: rows(w.coefficients, 5), errors: rows(w.errors, 5),
+  };
+}
+
+// The surface as last drawn, for the hover readout: its frame on the canvas and the values under it.
+let surfaceShown = null;
+
+/** The canvas pixel under a mouse event. */
+function canvasPoint(canvas, event) {
+  const r = canvas.getBoundingClientRect();
+  return [(event.clientX - r.left) * (canvas.width / r.width), (event.clientY - r.top) * (canvas.height / r.height)];
+}
+
+/** Time (s) and τ (s) under a canvas pixel of the surface, or null outside its plotting area. */
+function surfaceAt([px, py]) {
+  const f = surfaceShown && surfaceShown.frame;
+  if (!f || px < f.x || px >= f.x + f.width || py < f.y || py >= f.y + f.height) return null;
+  const t = f.t0 + ((px - f.x) / f.width) * (f.t1 - f.t0);
+  const tau = Math.exp(Math.log(f.tauHi) - ((py - f.y) / f.height) * (Math.log(f.tauHi) - Math.log(f.tauLo)));
+  return { t, tau };
+}
+
+function nearest(values, x, map = (v) => v) {
+  let best = 0;
+  for (let i = 1; i < values.length; i++) if (Math.abs(map(values[i]) - map(x)) < Math.abs(map(values[best]) - map(x))) best = i;
+  return best;
+}
+
+function showReadout(event) {
+  const at = surfaceAt(canvasPoint(ui.plotSurface, event));
+  if (!at) return;
+  const s = surfaceShown;
+  const k = nearest(s.tCentre, at.t);
+  const j = nearest(s.tau, at.tau, Math.log);
+  const v = s.values[k * s.tau.length + j];
+  ui.readout.textContent = `window ${s.k[k]} (centre ${s.tCentre[k].toFixed(2)} s), τ = ${s.tau[j].toPrecision(3)} s: ${s.quantity} ${Number.isFinite(v) ? v.toPrecision(4) : 'none (too few valid terms)'}`;
+}
+
+function zoomTo(current, view) {
+  current.view = view;
+  ui.zoomReset.disabled = !view;
+  drawAll(current);
 }
 
 /**
@@ -408,7 +466,7 @@ async function drawAll(current) {
     await nextTask();
     if (superseded()) return;
     showEvents(c);
-    const w = windowsOf(c);
+    const w = inView(current, windowsOf(c));
     // The ADEV surface, or one of its confidence surfaces.
     let surface = w.avar.map(Math.sqrt);
     let quantity = 'ADEV';
@@ -417,11 +475,13 @@ async function drawAll(current) {
       surface = ui.surface.value === 'lo' ? ci.adevLo : ci.adevHi;
       quantity = `ADEV, ${ui.surface.value === 'lo' ? 'lower' : 'upper'} 68.3 % bound`;
     }
-    wasm_bindgen.drawHeatmap(ui.plotSurface, w.tCentre, current.tau || none, surface, ...bands(c), quantity);
+    const frame = wasm_bindgen.drawHeatmap(ui.plotSurface, w.tCentre, current.tau || none, surface, ...bands(current, c), quantity);
+    // What the hover readout reads from.
+    surfaceShown = frame && { frame, tCentre: w.tCentre, k: w.k, tau: current.tau, values: surface, quantity };
     await nextTask();
     if (superseded()) return;
-    const latest = windowsOf(c);
-    wasm_bindgen.drawCoefficients(ui.coeffs, latest.tCentre, latest.coefficients, latest.errors, ...bands(c));
+    const latest = inView(current, windowsOf(c));
+    wasm_bindgen.drawCoefficients(ui.coeffs, latest.tCentre, latest.coefficients, latest.errors, ...bands(current, c));
   } catch (e) {
     fail(`Drawing failed: ${e.message}`);
   }
@@ -569,6 +629,50 @@ function runSimulation() {
 }
 
 /** The bundled FOG recording, simulated here by the engine (no file to fetch from disk). */
+const PREVIEW_BYTES = 64 * 1024;
+const PREVIEW_LINES = 8;
+
+/**
+ * Shows what the reader makes of a chosen file's first 64 KiB (format, header, τ0 from a time column) and its
+ * first lines; when the header's first column looks like time stamps, offers to use it as the time column.
+ */
+async function preview(file) {
+  const bytes = new Uint8Array(await file.slice(0, PREVIEW_BYTES).arrayBuffer());
+  const notes = [];
+  let lines;
+  try {
+    const reader = new wasm_bindgen.Reader({ format: ui.format.value, channels: Number(ui.channels.value) || 1 });
+    const samples = reader.push(bytes);
+    const report = reader.report();
+    reader.free();
+    const names = report.columns;
+    const timeLike = names && names.length > 1 && /^(t|time)(\b|_)/i.test(names[0]);
+    ui.applyDetected.hidden = !timeLike;
+    if (timeLike) {
+      notes.push(`the first column looks like time stamps`);
+      ui.applyDetected.textContent = `Use "${names[0]}" as time column and "${names.slice(1).join(',')}" as data`;
+      ui.applyDetected.onclick = () => {
+        ui.timeColumn.value = names[0];
+        ui.column.value = names.slice(1).join(',');
+        ui.applyDetected.hidden = true;
+      };
+    }
+    notes.unshift(`${report.format}${names ? `, header: ${names.join(', ')}` : ''}`);
+    if (report.format === 'text') {
+      lines = new TextDecoder().decode(bytes).split(/\r?\n/).slice(0, PREVIEW_LINES).map((l) => (l.length > 200 ? `${l.slice(0, 200)}…` : l));
+    } else {
+      lines = Array.from(samples.subarray(0, PREVIEW_LINES), (v) => String(v));
+    }
+    if (report.unreadable > 0) notes.push(`${report.unreadable} unreadable value(s) in the first ${PREVIEW_BYTES / 1024} KiB`);
+  } catch (e) {
+    notes.unshift(`not readable with these options: ${e.message}`);
+    lines = [];
+  }
+  ui.detected.textContent = `${file.name}: ${notes.join('; ')}`;
+  ui.preview.textContent = lines.join('\n');
+  ui.previewBox.hidden = false;
+}
+
 /** The paper's signals (°/h at 100 Hz, simulated by the engine) with the windows the paper uses. */
 const PAPER = { x1: { window: 1000, step: 30 }, x2: { window: 2000, step: 300 }, x3: { window: 1000, step: 100 } };
 
@@ -590,6 +694,9 @@ function runExample() {
 }
 
 ui.run.addEventListener('click', () => engine.ready.then(() => start(ui.file.files[0])));
+ui.file.addEventListener('change', () => {
+  if (ui.file.files[0]) engine.ready.then(() => preview(ui.file.files[0]));
+});
 ui.example.addEventListener('click', () => engine.ready.then(runExample));
 ui.simulate.addEventListener('click', () => engine.ready.then(runSimulation));
 ui.cancel.addEventListener('click', cancel);
@@ -612,7 +719,24 @@ ui.settingsInput.addEventListener('change', async () => {
   ui.settingsInput.value = '';
 });
 for (const b of document.querySelectorAll('button.example')) b.addEventListener('click', () => engine.ready.then(() => runPaperExample(b.dataset.signal)));
-for (const b of document.querySelectorAll('button.png')) b.addEventListener('click', () => exportPng($(b.dataset.canvas)));
+for (const b of document.querySelectorAll('button.png[data-canvas]')) b.addEventListener('click', () => exportPng($(b.dataset.canvas)));
+ui.plotSurface.addEventListener('mousemove', showReadout);
+// Dragging across the surface zooms both time plots to that stretch; "Whole record" (or a double click) undoes it.
+let dragFrom = null;
+ui.plotSurface.addEventListener('mousedown', (e) => {
+  dragFrom = surfaceAt(canvasPoint(ui.plotSurface, e));
+});
+ui.plotSurface.addEventListener('mouseup', (e) => {
+  const to = surfaceAt(canvasPoint(ui.plotSurface, e));
+  if (run && dragFrom && to && Math.abs(to.t - dragFrom.t) > 0) {
+    const f = surfaceShown.frame;
+    // A click is not a zoom: at least 1 % of the width.
+    if (Math.abs(to.t - dragFrom.t) > 0.01 * (f.t1 - f.t0)) zoomTo(run, [Math.min(dragFrom.t, to.t), Math.max(dragFrom.t, to.t)]);
+  }
+  dragFrom = null;
+});
+ui.plotSurface.addEventListener('dblclick', () => run && zoomTo(run, null));
+ui.zoomReset.addEventListener('click', () => run && zoomTo(run, null));
 // A recording dropped anywhere on the page is analysed with the current options.
 document.addEventListener('dragover', (e) => {
   e.preventDefault();

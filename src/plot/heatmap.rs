@@ -8,7 +8,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::{ColorMap, ViridisRGB};
 
-use super::{framed, placeholder, plot_error, PlotResult};
+use super::{framed, placeholder, plot_error, PlotFrame, PlotResult};
 
 pub struct Heatmap<'a> {
     /// Window centre times (s), one per row of `adev`.
@@ -31,11 +31,11 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     map: &Heatmap,
     paint: &mut Painter,
-) -> PlotResult {
+) -> Result<Option<PlotFrame>, String> {
     area.fill(&WHITE).map_err(plot_error)?;
     let (windows, taus) = (map.t_centre.len(), map.tau.len());
     if windows == 0 || taus == 0 || map.adev.len() != windows * taus {
-        return placeholder(area, "DAVAR surface: no windows yet");
+        return placeholder(area, "DAVAR surface: no windows yet").map(|()| None);
     }
     // The colour scale spans every window (drawn or thinned out); logarithms only for the cells drawn.
     let log = |a: f64| if a > 0.0 { a.log10() } else { f64::NAN };
@@ -112,7 +112,16 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         Rectangle::new([(s - pad, lo), (e + pad, hi)], EVENT.stroke_width(2))
     });
     chart.draw_series(bands).map_err(plot_error)?;
-    area.present().map_err(plot_error)
+    area.present().map_err(plot_error)?;
+    Ok(Some(PlotFrame {
+        x,
+        y,
+        width,
+        height,
+        x_range: (t0, t1),
+        y_range: (lo, hi),
+        log_y: true,
+    }))
 }
 
 /// RGBA pixels of the plotting area, `(width, height)`, over time `t0..t1` across and τ between `tau_edges` (log)

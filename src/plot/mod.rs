@@ -8,6 +8,19 @@ pub use adev::{draw_adev, AdevCurve};
 pub use coefficients::{draw_coefficients, CoefficientTraces};
 pub use heatmap::{draw_heatmap, Heatmap};
 
+/// Where a chart's plotting area landed on the drawing area (pixels) and the data ranges it shows, for hover
+/// readouts and zooming by the caller. `log_y`: the y axis is logarithmic.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlotFrame {
+    pub x: i32,
+    pub y: i32,
+    pub width: u32,
+    pub height: u32,
+    pub x_range: (f64, f64),
+    pub y_range: (f64, f64),
+    pub log_y: bool,
+}
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

@@ -173,3 +173,15 @@ export interface GyroOptions extends Partial<NoiseCoefficients> {
   tau0: number;
   seed?: number;
 }
+
+/** The plotting area of a drawn surface on its canvas (canvas pixels) and the time (s) and τ (s) it spans. */
+export interface PlotFrame {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+  t0: number;
+  t1: number;
+  tauLo: number;
+  tauHi: number;
+}

@@ -529,8 +529,9 @@ pub fn draw_adev(
 }
 
 /// Draws a DAVAR surface (`adev` row-major `[window][tau]`, described by `quantity`) with event bands
-/// `[eventStart, eventEnd]` (s).
-#[wasm_bindgen(js_name = drawHeatmap)]
+/// `[eventStart, eventEnd]` (s); returns where its plotting area is on the canvas (pixels) and the time and τ it
+/// spans, or null while there is nothing to draw.
+#[wasm_bindgen(js_name = drawHeatmap, unchecked_return_type = "PlotFrame | null")]
 pub fn draw_heatmap(
     canvas: HtmlCanvasElement,
     #[wasm_bindgen(js_name = tCentre)] t_centre: &[f64],
@@ -539,7 +540,7 @@ pub fn draw_heatmap(
     #[wasm_bindgen(js_name = eventStart)] event_start: &[f64],
     #[wasm_bindgen(js_name = eventEnd)] event_end: &[f64],
     quantity: &str,
-) -> Result<(), JsError> {
+) -> Result<JsValue, JsError> {
     let events = spans("drawHeatmap", event_start, event_end)?;
     check_grid("drawHeatmap", t_centre, tau, adev)?;
     let context: web_sys::CanvasRenderingContext2d = canvas
@@ -556,8 +557,9 @@ pub fn draw_heatmap(
             .put_image_data(&image, x as f64, y as f64)
             .map_err(|e| format!("{e:?}"))
     };
+    let mut frame = None;
     on_canvas(canvas, "drawHeatmap", |area| {
-        plot::draw_heatmap(
+        frame = plot::draw_heatmap(
             area,
             &Heatmap {
                 t_centre,
@@ -567,8 +569,21 @@ pub fn draw_heatmap(
                 quantity,
             },
             &mut put_image,
-        )
-    })
+        )?;
+        Ok(())
+    })?;
+    Ok(frame.map_or(JsValue::NULL, |f| {
+        object(vec![
+            ("x", f.x.into()),
+            ("y", f.y.into()),
+            ("width", f.width.into()),
+            ("height", f.height.into()),
+            ("t0", f.x_range.0.into()),
+            ("t1", f.x_range.1.into()),
+            ("tauLo", f.y_range.0.into()),
+            ("tauHi", f.y_range.1.into()),
+        ])
+    }))
 }
 
 /// Draws the IEEE-952 coefficients over time (rows of Q, N, B, K, R per window, as `fitWindows` gives them),

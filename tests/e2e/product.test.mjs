@@ -116,3 +116,55 @@ test('settings saved and loaded back into a fresh page reproduce the analysis ex
   assert.match(await second.page.textContent('[data-testid=error]'), /"gaps" is "sometimes", which is not one of omit, zero/);
   assert.equal(await second.page.inputValue('[data-testid=opt-gaps]'), 'zero');
 });
+
+test('the surface reads out the value under the mouse, and a drag zooms both time plots', async () => {
+  const { page } = await openPage(browser);
+  await page.click('[data-testid=example-x2]');
+  assert.equal(await finished(page), 'done');
+  const box = await page.locator('[data-testid=plot-surface]').boundingBox();
+  const frame = await page.evaluate(() => surfaceShown.frame);
+  const scale = box.width / (await page.$eval('[data-testid=plot-surface]', (c) => c.width));
+  // Canvas pixel (x, y) of the plotting area → page coordinates.
+  const at = (fx, fy) => [box.x + (frame.x + fx * frame.width) * scale, box.y + (frame.y + fy * frame.height) * scale];
+  await page.mouse.move(...at(0.5, 0.99));
+  const readout = await page.textContent('[data-testid=readout]');
+  const match = readout.match(/^window (\d+) \(centre ([\d.]+) s\), τ = ([\d.e-]+) s: ADEV ([\d.e-]+)$/);
+  assert.ok(match, readout);
+  // The lowest row is τ0 = 0.01 s; the window under the middle is near the record's middle; σ there is about 5.5.
+  assert.equal(Number(match[3]), 0.01);
+  assert.ok(Math.abs(Number(match[1]) - 997) < 20, readout);
+  assert.ok(Math.abs(Number(match[4]) - 5.5) < 1, readout);
+
+  await page.mouse.move(...at(0.25, 0.5));
+  await page.mouse.down();
+  await page.mouse.move(...at(0.5, 0.5));
+  await page.mouse.up();
+  await page.waitForFunction(() => !document.querySelector('[data-testid=zoom-reset]').disabled);
+  await page.waitForFunction(() => surfaceShown.tCentre.length < 1000);
+  const zoomed = await page.evaluate(() => [surfaceShown.tCentre[0], surfaceShown.tCentre[surfaceShown.tCentre.length - 1], surfaceShown.tCentre.length]);
+  const span = frame.t1 - frame.t0;
+  assert.ok(Math.abs(zoomed[0] - (frame.t0 + 0.25 * span)) < 0.01 * span, `zoom starts at ${zoomed[0]}`);
+  assert.ok(Math.abs(zoomed[1] - (frame.t0 + 0.5 * span)) < 0.01 * span, `zoom ends at ${zoomed[1]}`);
+  await page.click('[data-testid=zoom-reset]');
+  await page.waitForFunction(() => surfaceShown.tCentre.length === 1994);
+  // Exports stay whole whatever the zoom.
+  assert.equal(new Set((await exportCsv(page)).trim().split('\n').slice(1).map((l) => l.split(',')[0])).size, 1994);
+});
+
+test('a chosen file is previewed with what the reader detects, and a time column is offered', async () => {
+  const file = join(dir, 'with-time.csv');
+  writeFileSync(file, `t_s,gx,gy\n${Array.from({ length: 500 }, (_, j) => `${(j * 0.0025).toFixed(4)},${(j % 7) / 10},${(j % 5) / 10}`).join('\n')}\n`);
+  const { page } = await openPage(browser);
+  await page.setInputFiles('[data-testid=file-input]', file);
+  await page.waitForFunction(() => document.querySelector('[data-testid=detected]').textContent !== '');
+  assert.match(await page.textContent('[data-testid=detected]'), /^with-time\.csv: text, header: t_s, gx, gy; the first column looks like time stamps$/);
+  assert.match(await page.textContent('[data-testid=preview]'), /^t_s,gx,gy\n0\.0000,0,0\n0\.0025,0\.1,0\.1\n/);
+  await page.click('[data-testid=apply-detected]');
+  assert.equal(await page.inputValue('[data-testid=opt-time-column]'), 't_s');
+  assert.equal(await page.inputValue('[data-testid=opt-column]'), 'gx,gy');
+  await page.fill('[data-testid=opt-window]', '100');
+  await page.fill('[data-testid=opt-step]', '50');
+  await page.click('[data-testid=run]');
+  assert.equal(await finished(page), 'done');
+  assert.match(await page.textContent('[data-testid=status]'), /2 channels, τ0 = 0\.0025 s from the time column/);
+});
