@@ -10,7 +10,7 @@ const ui = {
   events: $('events'),
   progress: $('progress'), status: $('status'), error: $('error'), memory: $('memory'),
   adev: $('plot-adev'), plotSurface: $('plot-surface'), coeffs: $('plot-coeffs'), fitTable: $('fit-table'),
-  readings: $('line-readings'), preview: $('preview'), readout: $('readout'), zoomReset: $('zoom-reset'), applyDetected: $('apply-detected'), previewBox: $('preview-box'), detected: $('detected'), exportJson: $('export-json'), exportSettings: $('export-settings'), settingsInput: $('settings-input'),
+  readings: $('line-readings'), preview: $('preview'), surface3d: $('plot-surface-3d'), readout: $('readout'), zoomReset: $('zoom-reset'), applyDetected: $('apply-detected'), previewBox: $('preview-box'), detected: $('detected'), exportJson: $('export-json'), exportSettings: $('export-settings'), settingsInput: $('settings-input'),
 };
 
 const engine = { ready: null, wasmBytes: null, workerUrl: null };
@@ -442,6 +442,27 @@ function showReadout(event) {
   ui.readout.textContent = `window ${s.k[k]} (centre ${s.tCentre[k].toFixed(2)} s), τ = ${s.tau[j].toPrecision(3)} s: ${s.quantity} ${Number.isFinite(v) ? v.toPrecision(4) : 'none (too few valid terms)'}`;
 }
 
+// The 3-D view's orientation (radians), turned by dragging or the arrow keys.
+const view3d = { yaw: 0.6, pitch: 0.35 };
+
+function drawSurface3d(tCentre, tau, values, quantity) {
+  view3d.drawn = { tCentre, tau, values, quantity };
+  wasm_bindgen.drawSurface3d(ui.surface3d, tCentre, tau, values, quantity, view3d.yaw, view3d.pitch);
+}
+
+function turn3d(dYaw, dPitch) {
+  view3d.yaw += dYaw;
+  view3d.pitch = Math.min(1.5, Math.max(0, view3d.pitch + dPitch));
+  const d = view3d.drawn;
+  if (d && !view3d.pending) {
+    view3d.pending = true;
+    requestAnimationFrame(() => {
+      view3d.pending = false;
+      drawSurface3d(d.tCentre, d.tau, d.values, d.quantity);
+    });
+  }
+}
+
 function zoomTo(current, view) {
   current.view = view;
   ui.zoomReset.disabled = !view;
@@ -476,8 +497,11 @@ async function drawAll(current) {
       quantity = `ADEV, ${ui.surface.value === 'lo' ? 'lower' : 'upper'} 68.3 % bound`;
     }
     const frame = wasm_bindgen.drawHeatmap(ui.plotSurface, w.tCentre, current.tau || none, surface, ...bands(current, c), quantity);
-    // What the hover readout reads from.
+    // What the hover readout and the 3-D view read from.
     surfaceShown = frame && { frame, tCentre: w.tCentre, k: w.k, tau: current.tau, values: surface, quantity };
+    await nextTask();
+    if (superseded()) return;
+    drawSurface3d(w.tCentre, current.tau || none, surface, quantity);
     await nextTask();
     if (superseded()) return;
     const latest = inView(current, windowsOf(c));
@@ -721,6 +745,24 @@ ui.settingsInput.addEventListener('change', async () => {
 for (const b of document.querySelectorAll('button.example')) b.addEventListener('click', () => engine.ready.then(() => runPaperExample(b.dataset.signal)));
 for (const b of document.querySelectorAll('button.png[data-canvas]')) b.addEventListener('click', () => exportPng($(b.dataset.canvas)));
 ui.plotSurface.addEventListener('mousemove', showReadout);
+let turning = null;
+ui.surface3d.addEventListener('mousedown', (e) => {
+  turning = [e.clientX, e.clientY];
+});
+window.addEventListener('mousemove', (e) => {
+  if (!turning) return;
+  turn3d((e.clientX - turning[0]) * 0.01, (e.clientY - turning[1]) * 0.01);
+  turning = [e.clientX, e.clientY];
+});
+window.addEventListener('mouseup', () => {
+  turning = null;
+});
+ui.surface3d.addEventListener('keydown', (e) => {
+  const turns = { ArrowLeft: [-0.1, 0], ArrowRight: [0.1, 0], ArrowUp: [0, -0.1], ArrowDown: [0, 0.1] };
+  if (!turns[e.key]) return;
+  e.preventDefault();
+  turn3d(...turns[e.key]);
+});
 // Dragging across the surface zooms both time plots to that stretch; "Whole record" (or a double click) undoes it.
 let dragFrom = null;
 ui.plotSurface.addEventListener('mousedown', (e) => {

@@ -3,10 +3,12 @@
 mod adev;
 mod coefficients;
 mod heatmap;
+mod surface3d;
 
 pub use adev::{draw_adev, AdevCurve};
 pub use coefficients::{draw_coefficients, CoefficientTraces};
 pub use heatmap::{draw_heatmap, Heatmap};
+pub use surface3d::{draw_surface_3d, Surface3d};
 
 /// Where a chart's plotting area landed on the drawing area (pixels) and the data ranges it shows, for hover
 /// readouts and zooming by the caller. `log_y`: the y axis is logarithmic.

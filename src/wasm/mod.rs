@@ -586,6 +586,33 @@ pub fn draw_heatmap(
     }))
 }
 
+/// Draws a DAVAR surface in 3-D (`adev` row-major `[window][tau]`), seen from `yaw` and `pitch` (radians).
+#[wasm_bindgen(js_name = drawSurface3d)]
+pub fn draw_surface_3d(
+    canvas: HtmlCanvasElement,
+    #[wasm_bindgen(js_name = tCentre)] t_centre: &[f64],
+    tau: &[f64],
+    adev: &[f64],
+    quantity: &str,
+    yaw: f64,
+    pitch: f64,
+) -> Result<(), JsError> {
+    check_grid("drawSurface3d", t_centre, tau, adev)?;
+    on_canvas(canvas, "drawSurface3d", |area| {
+        plot::draw_surface_3d(
+            area,
+            &plot::Surface3d {
+                t_centre,
+                tau,
+                adev,
+                quantity,
+                yaw,
+                pitch,
+            },
+        )
+    })
+}
+
 /// Draws the IEEE-952 coefficients over time (rows of Q, N, B, K, R per window, as `fitWindows` gives them),
 /// with event bands `[eventStart, eventEnd]` (s).
 #[wasm_bindgen(js_name = drawCoefficients)]

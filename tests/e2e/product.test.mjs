@@ -67,6 +67,21 @@ test('the FOG example finishes with its episodes, screenshot saved', async () =>
   assert.equal(await finished(page), 'done', await page.textContent('[data-testid=error]'));
   assert.ok((await page.locator('[data-testid=events] li').count()) >= 2);
   await page.screenshot({ path: join(artifacts, 'example-fog.png'), fullPage: true });
+  // The 3-D surface is drawn, and turns with the arrow keys (or a mouse drag).
+  assert.ok(await inkedFraction(page, 'plot-surface-3d') > 0.1);
+  const pixels = () => page.$eval('[data-testid=plot-surface-3d]', (c) => c.toDataURL());
+  const before = await pixels();
+  await page.focus('[data-testid=plot-surface-3d]');
+  await page.keyboard.press('ArrowRight');
+  await page.waitForFunction((b) => document.querySelector('[data-testid=plot-surface-3d]').toDataURL() !== b, before);
+  const box = await page.locator('[data-testid=plot-surface-3d]').boundingBox();
+  const turned = await pixels();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 80, box.y + box.height / 2 + 20);
+  await page.mouse.up();
+  await page.waitForFunction((b) => document.querySelector('[data-testid=plot-surface-3d]').toDataURL() !== b, turned);
+  await page.locator('[data-testid=plot-surface-3d]').screenshot({ path: join(artifacts, 'example-fog-3d.png') });
 });
 
 test('settings saved and loaded back into a fresh page reproduce the analysis exactly', async () => {
