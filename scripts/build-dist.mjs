@@ -4,6 +4,7 @@
 // no-modules wasm-bindgen glue is loaded as a classic script, the wasm is inlined as base64 and the worker's
 // source (glue + message schema + analysis + worker) is a string that the page starts from a Blob URL.
 import { readFileSync, writeFileSync, mkdirSync, copyFileSync } from 'node:fs';
+import { createHash } from 'node:crypto';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -16,7 +17,7 @@ export function assemble({ pkgDir = join(root, 'pkg/no-modules'), wwwDir = join(
   const analysis = readFileSync(join(wwwDir, 'analysis.js'), 'utf8');
   const worker = readFileSync(join(wwwDir, 'worker.js'), 'utf8');
   mkdirSync(outDir, { recursive: true });
-  for (const file of ['index.html', 'app.js', 'messages.js', 'style.css']) {
+  for (const file of ['index.html', 'app.js', 'messages.js', 'style.css', 'manifest.webmanifest', 'icon.svg']) {
     copyFileSync(join(wwwDir, file), join(outDir, file));
   }
   writeFileSync(join(outDir, 'davar.js'), glue);
@@ -27,6 +28,9 @@ export function assemble({ pkgDir = join(root, 'pkg/no-modules'), wwwDir = join(
     '',
   ].join('\n');
   writeFileSync(join(outDir, 'bundle.js'), bundle);
+  // The service worker's cache is named after the build, so an update replaces every cached file.
+  const digest = createHash('sha256').update(bundle).update(readFileSync(join(wwwDir, 'app.js'))).digest('hex').slice(0, 16);
+  writeFileSync(join(outDir, 'sw.js'), readFileSync(join(wwwDir, 'sw.js'), 'utf8').replace('BUILD_DIGEST', digest));
   return { wasmBytes: wasm.length, bundleBytes: bundle.length };
 }
 

@@ -49,6 +49,9 @@ async function loadEngine() {
   engine.wasmBytes = base64ToBytes(DAVAR_WASM_BASE64);
   engine.workerUrl = URL.createObjectURL(new Blob([DAVAR_WORKER_SOURCE], { type: 'text/javascript' }));
   await wasm_bindgen({ module_or_path: engine.wasmBytes });
+  // The first number formatted loads the locale's data (tens of ms): here at load rather than in the first
+  // progress message of a run.
+  (1234.5).toLocaleString();
 }
 
 /** A column given as text: an index when it is a whole number, else a header name. */
@@ -326,13 +329,13 @@ function scheduleDraw(current) {
   if (current.drawPending) return;
   current.drawPending = true;
   const wait = Math.max(0, current.lastDraw + REDRAW_EVERY_MS - performance.now());
-  setTimeout(() => requestAnimationFrame(() => {
+  setTimeout(() => {
     current.lastDraw = performance.now();
     const drawn = run === current ? drawAll(current) : Promise.resolve();
     drawn.then(() => {
       current.drawPending = false;
     });
-  }), wait);
+  }, wait);
 }
 
 /** The IEEE-952 fit of a channel's whole-record curve, or null while there are too few points. */
@@ -476,6 +479,8 @@ function zoomTo(current, view) {
 async function drawAll(current) {
   const superseded = () => run && run !== current;
   try {
+    await nextTask();
+    if (superseded()) return;
     const c = shown(current) || newChannel('');
     const o = c.overall;
     const none = new Float64Array(0);
@@ -815,3 +820,8 @@ ui.taus.addEventListener('change', () => {
   ui.mList.disabled = ui.taus.value !== 'list';
   if (!ui.mList.disabled) ui.mList.focus();
 });
+
+// Served over http(s), the page installs as an app that works offline (sw.js); from disk it needs nothing.
+if (location.protocol.startsWith('http') && 'serviceWorker' in navigator) {
+  navigator.serviceWorker.register('sw.js').catch((e) => console.warn(`offline install unavailable: ${e.message}`));
+}

@@ -1,0 +1,63 @@
+// End-to-end: dist/ served over http installs as an app (manifest, service worker) that then opens and runs an
+// analysis with the network gone.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { createServer } from 'node:http';
+import { readFile } from 'node:fs/promises';
+import { join, normalize, extname } from 'node:path';
+import { launch, root } from './browser.mjs';
+
+const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.svg': 'image/svg+xml', '.webmanifest': 'application/manifest+json' };
+let server;
+let origin;
+let browser;
+
+before(async () => {
+  server = createServer(async (req, res) => {
+    const path = normalize(decodeURIComponent(new URL(req.url, 'http://x').pathname)).replace(/^\/$/, '/index.html');
+    try {
+      const body = await readFile(join(root, 'dist', path));
+      res.writeHead(200, { 'content-type': TYPES[extname(path)] || 'application/octet-stream' }).end(body);
+    } catch {
+      res.writeHead(404).end();
+    }
+  });
+  await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
+  origin = `http://127.0.0.1:${server.address().port}`;
+  browser = await launch();
+});
+
+after(async () => {
+  await browser?.close();
+  server?.close();
+});
+
+test('served over http the page installs, then opens and analyses with no network', async () => {
+  const context = await browser.newContext();
+  const page = await context.newPage();
+  const problems = [];
+  page.on('pageerror', (e) => problems.push(e.message));
+  await page.goto(`${origin}/index.html`);
+  const manifest = await page.evaluate(async () => (await fetch(document.querySelector('link[rel=manifest]').href)).json()).catch(() => null);
+  // The page itself may not fetch (connect-src 'none'): read the manifest from the server instead.
+  const served = JSON.parse(await readFile(join(root, 'dist', 'manifest.webmanifest'), 'utf8'));
+  assert.equal(served.display, 'standalone');
+  assert.equal(manifest, null, 'the page cannot fetch anything itself');
+  await page.evaluate(() => navigator.serviceWorker.ready);
+  const cached = await page.evaluate(async () => {
+    const keys = await caches.keys();
+    const cache = await caches.open(keys.find((k) => k.startsWith('davar-')));
+    return (await cache.keys()).map((r) => new URL(r.url).pathname).sort();
+  });
+  assert.deepEqual(cached, ['/', '/app.js', '/bundle.js', '/davar.js', '/icon.svg', '/index.html', '/manifest.webmanifest', '/messages.js', '/style.css']);
+
+  await context.setOffline(true);
+  server.closeAllConnections();
+  await page.reload();
+  await page.waitForFunction(() => !document.getElementById('run').disabled, null, { timeout: 30_000 });
+  await page.click('[data-testid=example-x1]');
+  await page.waitForFunction(() => document.querySelector('[data-testid=status]').dataset.state === 'done', null, { timeout: 60_000 });
+  assert.match(await page.textContent('[data-testid=status]'), /167 windows/);
+  assert.deepEqual(problems, []);
+  await context.close();
+});
