@@ -35,7 +35,37 @@ function setState(state, text) {
 
 function fail(message) {
   ui.error.textContent = message;
+  markField(message);
   setState('error', 'Stopped: see the message below.');
+}
+
+// An option named in an error message ("option `window`: …" from the engine, "option window: …" from the page)
+// is marked invalid, with the message beside it.
+const FIELD_OF_OPTION = {
+  'τ0': 'tau0', tau0: 'tau0', window: 'window', step: 'step', taus: 'mList', 'm list': 'mList', gaps: 'gaps',
+  column: 'column', timeColumn: 'timeColumn', format: 'format', channels: 'channels', scale: 'channels',
+};
+
+function markField(message) {
+  clearFieldMarks();
+  const named = message.match(/option `?([^`:]+?)`?:/);
+  const key = named && FIELD_OF_OPTION[named[1]];
+  if (!key) return;
+  const field = ui[key];
+  field.setAttribute('aria-invalid', 'true');
+  const note = Object.assign(document.createElement('small'), { className: 'field-error', id: `${field.id}-error`, textContent: message });
+  field.after(note);
+  field.dataset.describedBy = field.getAttribute('aria-describedby') || '';
+  field.setAttribute('aria-describedby', `${field.dataset.describedBy} ${note.id}`.trim());
+}
+
+function clearFieldMarks() {
+  for (const note of document.querySelectorAll('.field-error')) note.remove();
+  for (const field of document.querySelectorAll('[aria-invalid=true]')) {
+    field.removeAttribute('aria-invalid');
+    if (field.dataset.describedBy) field.setAttribute('aria-describedby', field.dataset.describedBy);
+    else field.removeAttribute('aria-describedby');
+  }
 }
 
 function base64ToBytes(b64) {
@@ -110,6 +140,7 @@ function shown(current) {
 
 function start(file) {
   ui.error.textContent = '';
+  clearFieldMarks();
   if (!file) return fail('Choose a recording file first.');
   let options;
   try {

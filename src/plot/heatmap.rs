@@ -25,6 +25,8 @@ pub struct Heatmap<'a> {
 /// Paints an RGBA image of `(width, height)` pixels with its top-left corner at `(x, y)` of the drawing area.
 pub type Painter<'p> = dyn FnMut((i32, i32), (u32, u32), &[u8]) -> PlotResult + 'p;
 const MISSING: RGBColor = RGBColor(220, 220, 220);
+/// Right margin (pixels) holding the colour bar and its labels.
+const COLOUR_BAR_ROOM: u32 = 58;
 const EVENT: RGBColor = RGBColor(230, 40, 40);
 
 pub fn draw_heatmap<DB: DrawingBackend>(
@@ -71,15 +73,12 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         map.t_centre[0] - half_step,
         map.t_centre[windows - 1] + half_step,
     );
-    let mut chart = framed(
-        area,
-        &format!(
-            "DAVAR: log10 {} from {lo:.2} (dark) to {hi:.2} (yellow)",
-            map.quantity
-        ),
-    )
-    .build_cartesian_2d(t0..t1, (tau_edges[0]..tau_edges[taus]).log_scale())
-    .map_err(plot_error)?;
+    let caption = format!("DAVAR: log10 {}", map.quantity);
+    let mut builder = framed(area, &caption);
+    builder.margin_right(COLOUR_BAR_ROOM);
+    let mut chart = builder
+        .build_cartesian_2d(t0..t1, (tau_edges[0]..tau_edges[taus]).log_scale())
+        .map_err(plot_error)?;
     chart
         .configure_mesh()
         .disable_mesh()
@@ -102,16 +101,20 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     let image = raster(map, (t0, t1), &tau_edges, (width, height), cell_colour);
     paint((x, y), (width, height), &image)?;
     // Episodes as outlined bands over every τ (a single instant gets a thin band).
-    let (lo, hi) = (tau_edges[0], tau_edges[taus]);
+    let (tau_lo, tau_hi) = (tau_edges[0], tau_edges[taus]);
     let bands = map.events.iter().map(|&(s, e)| {
         let pad = if e > s {
             0.0
         } else {
             half_step.max(1e-9) / 2.0
         };
-        Rectangle::new([(s - pad, lo), (e + pad, hi)], EVENT.stroke_width(2))
+        Rectangle::new(
+            [(s - pad, tau_lo), (e + pad, tau_hi)],
+            EVENT.stroke_width(2),
+        )
     });
     chart.draw_series(bands).map_err(plot_error)?;
+    colour_bar(area, (x + width as i32 + 10, y), height, (lo, hi))?;
     area.present().map_err(plot_error)?;
     Ok(Some(PlotFrame {
         x,
@@ -119,9 +122,41 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         width,
         height,
         x_range: (t0, t1),
-        y_range: (lo, hi),
+        y_range: (tau_lo, tau_hi),
         log_y: true,
     }))
+}
+
+/// The colour scale beside the plot: log10 of the quantity from `lo` (bottom) to `hi` (top), and "no data" grey.
+fn colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    (x, y): (i32, i32),
+    height: u32,
+    (lo, hi): (f64, f64),
+) -> PlotResult {
+    const STEPS: i32 = 48;
+    let (width, h) = (12, height as i32);
+    for i in 0..STEPS {
+        let (top, bottom) = (y + h * i / STEPS, y + h * (i + 1) / STEPS);
+        let value = hi - (hi - lo) * (i as f64 + 0.5) / STEPS as f64;
+        let colour = ViridisRGB.get_color_normalized(value, lo, hi);
+        area.draw(&Rectangle::new(
+            [(x, top), (x + width, bottom)],
+            colour.filled(),
+        ))
+        .map_err(plot_error)?;
+    }
+    let font = ("sans-serif", 11).into_font();
+    let label = |text: String, at: (i32, i32)| area.draw(&Text::new(text, at, font.clone()));
+    label(format!("{hi:.2}"), (x + width + 3, y)).map_err(plot_error)?;
+    label(format!("{lo:.2}"), (x + width + 3, y + h - 11)).map_err(plot_error)?;
+    let missing = y + h + 6;
+    area.draw(&Rectangle::new(
+        [(x, missing), (x + width, missing + 10)],
+        MISSING.filled(),
+    ))
+    .map_err(plot_error)?;
+    label("none".into(), (x + width + 3, missing)).map_err(plot_error)
 }
 
 /// RGBA pixels of the plotting area, `(width, height)`, over time `t0..t1` across and τ between `tau_edges` (log)

@@ -183,3 +183,16 @@ test('a chosen file is previewed with what the reader detects, and a time column
   assert.equal(await finished(page), 'done');
   assert.match(await page.textContent('[data-testid=status]'), /2 channels, τ0 = 0\.0025 s from the time column/);
 });
+
+test('an impossible option is marked next to its field, and the mark goes with the next run', async () => {
+  const { page } = await openPage(browser);
+  const file = join(dir, 'marks.txt');
+  writeFileSync(file, Array.from({ length: 3000 }, (_, j) => String((j * 7) % 11)).join('\n'));
+  assert.equal(await analyse(page, file, { window: '2', step: '10' }), 'error');
+  assert.equal(await page.getAttribute('[data-testid=opt-window]', 'aria-invalid'), 'true');
+  assert.match(await page.textContent('#opt-window-error'), /window/);
+  assert.equal(await page.getAttribute('[data-testid=opt-step]', 'aria-invalid'), null);
+  assert.equal(await analyse(page, file, { window: '300', step: '10' }), 'done');
+  assert.equal(await page.getAttribute('[data-testid=opt-window]', 'aria-invalid'), null);
+  assert.equal(await page.locator('.field-error').count(), 0);
+});
