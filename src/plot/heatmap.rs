@@ -188,16 +188,21 @@ fn raster(
             tau_edges[1..taus].partition_point(|&e| e <= tau)
         })
         .collect();
+    // Each cell's colour once per pixel column (rows of the same τ reuse it).
+    let mut column_colours: Vec<RGBColor> = Vec::with_capacity(width as usize * taus);
+    for (x, &k) in column_window.iter().enumerate() {
+        if x > 0 && column_window[x - 1] == k {
+            let previous = column_colours.len() - taus;
+            column_colours.extend_from_within(previous..);
+        } else {
+            column_colours.extend((0..taus).map(|j| colour(k, j)));
+        }
+    }
     let mut image = vec![255u8; 4 * width as usize * height as usize];
     for (y, &j) in row_tau.iter().enumerate() {
         let row = &mut image[4 * y * width as usize..4 * (y + 1) * width as usize];
-        let mut last: Option<(usize, RGBColor)> = None;
-        for (pixel, &k) in row.chunks_exact_mut(4).zip(&column_window) {
-            let c = match last {
-                Some((seen, c)) if seen == k => c,
-                _ => colour(k, j),
-            };
-            last = Some((k, c));
+        for (x, pixel) in row.chunks_exact_mut(4).enumerate() {
+            let c = column_colours[x * taus + j];
             pixel[..3].copy_from_slice(&[c.0, c.1, c.2]);
         }
     }
