@@ -445,3 +445,61 @@ fn simulate_gyro_through_the_api() {
             .contains("option `samples`")
     );
 }
+
+// The drawing functions need a canvas (a DOM) and debugPanic aborts the module: the browser end-to-end tests
+// exercise those.
+#[wasm_bindgen_test]
+fn window_fits_intervals_signals_and_housekeeping_through_the_api() {
+    use davar::wasm::{
+        davar_intervals, fit_windows, fog_example, last_panic, paper_signal, wasm_memory_bytes,
+    };
+    let x1 = paper_signal("x1", 1).unwrap();
+    assert_eq!(x1, simulate::paper_x1(1));
+    assert_eq!(
+        paper_signal("x3", 1)
+            .unwrap()
+            .iter()
+            .filter(|v| v.is_nan())
+            .count(),
+        12_000
+    );
+    assert!(message(paper_signal("x4", 1)).contains("unknown signal \"x4\""));
+
+    let mut d = DavarJs::new(opts(r#"{"tau0": 0.01, "window": 1000, "step": 250}"#)).unwrap();
+    let (k, avar, valid) = windows_of(&mut d, &x1, 4096);
+    let (m, tau) = (d.m(), d.tau());
+    let fits = fit_windows(&tau, &m, &avar, &valid, JsValue::UNDEFINED).unwrap();
+    let (coefficients, errors) = (f64s(&fits, "coefficients"), f64s(&fits, "errors"));
+    assert_eq!(
+        (coefficients.len(), errors.len()),
+        (5 * k.len(), 5 * k.len())
+    );
+    // White rate noise σ = 1 at τ0 = 0.01 s: N = σ·√τ0 = 0.1 in every window.
+    for n in coefficients.iter().skip(1).step_by(5) {
+        assert!((n / 0.1 - 1.0).abs() < 0.15, "N = {n}");
+    }
+    assert!(message(fit_windows(
+        &tau,
+        &m[1..],
+        &avar,
+        &valid,
+        JsValue::UNDEFINED
+    ))
+    .contains("fitWindows"));
+
+    let ci = davar_intervals(&m, &avar, &valid, None).unwrap();
+    let (lo, hi) = (f64s(&ci, "adevLo"), f64s(&ci, "adevHi"));
+    for ((a, l), h) in avar.iter().zip(&lo).zip(&hi) {
+        assert!(*l < a.sqrt() && a.sqrt() < *h);
+    }
+    assert!(message(davar_intervals(&m, &avar, &valid, Some(1.5))).contains("option `confidence`"));
+
+    let fog = fog_example(1);
+    // A comment line, then the header.
+    assert!(fog.starts_with(b"# davar example: FOG"));
+    assert!(std::str::from_utf8(&fog[..200])
+        .unwrap()
+        .contains("\nt_s,gx,gy,gz\n"));
+    assert!(wasm_memory_bytes() >= fog.len() as f64);
+    assert_eq!(last_panic(), "");
+}

@@ -814,6 +814,20 @@ ui.plotSurface.addEventListener('mouseup', (e) => {
   dragFrom = null;
 });
 ui.plotSurface.addEventListener('dblclick', () => run && zoomTo(run, null));
+// The same from the keyboard: + and − halve and double the span shown, ← → move it by a quarter, 0 shows all.
+ui.plotSurface.addEventListener('keydown', (e) => {
+  const f = surfaceShown && surfaceShown.frame;
+  if (!run || !f) return;
+  const [from, to] = run.view || [f.t0, f.t1];
+  const [mid, half] = [(from + to) / 2, (to - from) / 2];
+  const views = {
+    '+': [mid - half / 2, mid + half / 2], '=': [mid - half / 2, mid + half / 2], '-': [mid - 2 * half, mid + 2 * half],
+    ArrowLeft: [from - half / 2, to - half / 2], ArrowRight: [from + half / 2, to + half / 2], 0: null,
+  };
+  if (!(e.key in views)) return;
+  e.preventDefault();
+  zoomTo(run, views[e.key]);
+});
 ui.zoomReset.addEventListener('click', () => run && zoomTo(run, null));
 // A recording dropped anywhere on the page is analysed with the current options.
 document.addEventListener('dragover', (e) => {

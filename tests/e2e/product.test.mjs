@@ -162,6 +162,12 @@ test('the surface reads out the value under the mouse, and a drag zooms both tim
   assert.ok(Math.abs(zoomed[1] - (frame.t0 + 0.5 * span)) < 0.01 * span, `zoom ends at ${zoomed[1]}`);
   await page.click('[data-testid=zoom-reset]');
   await page.waitForFunction(() => surfaceShown.tCentre.length === 1994);
+  // From the keyboard: + shows the middle half, 0 the whole record again.
+  await page.focus('[data-testid=plot-surface]');
+  await page.keyboard.press('+');
+  await page.waitForFunction(() => surfaceShown.tCentre.length < 1100 && surfaceShown.tCentre.length > 900);
+  await page.keyboard.press('0');
+  await page.waitForFunction(() => surfaceShown.tCentre.length === 1994);
   // Exports stay whole whatever the zoom.
   assert.equal(new Set((await exportCsv(page)).trim().split('\n').slice(1).map((l) => l.split(',')[0])).size, 1994);
 });
