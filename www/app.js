@@ -445,13 +445,33 @@ function inView(current, w) {
 // The surface as last drawn, for the hover readout: its frame on the canvas and the values under it.
 let surfaceShown = null;
 
-/** The canvas pixel under a mouse event. */
-function canvasPoint(canvas, event) {
+/** The point under a mouse event in the plot's own (CSS-pixel) coordinates, `scale` device pixels each. */
+function canvasPoint(canvas, event, scale) {
   const r = canvas.getBoundingClientRect();
-  return [(event.clientX - r.left) * (canvas.width / r.width), (event.clientY - r.top) * (canvas.height / r.height)];
+  return [(event.clientX - r.left) * (canvas.width / scale / r.width), (event.clientY - r.top) * (canvas.height / scale / r.height)];
 }
 
-/** Time (s) and τ (s) under a canvas pixel of the surface, or null outside its plotting area. */
+// Plots draw in CSS pixels on a backing store of devicePixelRatio device pixels each, so they stay sharp on
+// high-DPI screens; the canvases' width and height attributes give their CSS size.
+const PLOTS = ['plot-adev', 'plot-surface', 'plot-surface-3d', 'plot-coeffs'].map((id) => $(id));
+
+function sizeForDevice() {
+  const ratio = window.devicePixelRatio || 1;
+  for (const canvas of PLOTS) {
+    canvas.dataset.cssWidth ||= String(canvas.width);
+    canvas.dataset.cssHeight ||= String(canvas.height);
+    const [w, h] = [Number(canvas.dataset.cssWidth), Number(canvas.dataset.cssHeight)];
+    canvas.style.width = `${w}px`;
+    canvas.width = Math.round(w * ratio);
+    canvas.height = Math.round(h * ratio);
+  }
+}
+
+function pointOnSurface(event) {
+  return canvasPoint(ui.plotSurface, event, surfaceShown ? surfaceShown.frame.scale : 1);
+}
+
+/** Time (s) and τ (s) under a point of the surface, or null outside its plotting area. */
 function surfaceAt([px, py]) {
   const f = surfaceShown && surfaceShown.frame;
   if (!f || px < f.x || px >= f.x + f.width || py < f.y || py >= f.y + f.height) return null;
@@ -467,7 +487,7 @@ function nearest(values, x, map = (v) => v) {
 }
 
 function showReadout(event) {
-  const at = surfaceAt(canvasPoint(ui.plotSurface, event));
+  const at = surfaceAt(pointOnSurface(event));
   if (!at) return;
   const s = surfaceShown;
   const k = nearest(s.tCentre, at.t);
@@ -802,10 +822,10 @@ ui.surface3d.addEventListener('keydown', (e) => {
 // Dragging across the surface zooms both time plots to that stretch; "Whole record" (or a double click) undoes it.
 let dragFrom = null;
 ui.plotSurface.addEventListener('mousedown', (e) => {
-  dragFrom = surfaceAt(canvasPoint(ui.plotSurface, e));
+  dragFrom = surfaceAt(pointOnSurface(e));
 });
 ui.plotSurface.addEventListener('mouseup', (e) => {
-  const to = surfaceAt(canvasPoint(ui.plotSurface, e));
+  const to = surfaceAt(pointOnSurface(e));
   if (run && dragFrom && to && Math.abs(to.t - dragFrom.t) > 0) {
     const f = surfaceShown.frame;
     // A click is not a zoom: at least 1 % of the width.
@@ -848,12 +868,36 @@ ui.channel.addEventListener('change', () => {
   if (run) drawAll(run);
   setState(ui.status.dataset.state, ui.status.textContent);
 });
+sizeForDevice();
+// A move to a screen of another pixel ratio (or a browser zoom) resizes the backing stores and redraws.
+function watchRatio() {
+  matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener('change', () => {
+    sizeForDevice();
+    if (run) drawAll(run);
+    watchRatio();
+  }, { once: true });
+}
+watchRatio();
 setState('idle', ui.status.textContent);
 ui.run.disabled = true;
 ui.example.disabled = true;
 ui.simulate.disabled = true;
+// The first drawing of each kind compiles its code and loads fonts (tens of ms): paid once at load, on a canvas
+// that is never shown, so that no task of a run does.
+function warmUpDrawing() {
+  const canvas = Object.assign(document.createElement('canvas'), { width: 320, height: 200 });
+  const [t, tau, none] = [Float64Array.of(1, 2, 3), Float64Array.of(0.01, 0.02), new Float64Array(0)];
+  const cells = Float64Array.of(1, 0.7, 1.1, 0.8, 0.9, 0.6);
+  wasm_bindgen.drawAdev(canvas, tau, Float64Array.of(1, 0.7), Float64Array.of(0.9, 0.6), Float64Array.of(1.1, 0.8), 'σ', Float64Array.of(0, 0.1, 0, 0, 0));
+  wasm_bindgen.drawHeatmap(canvas, t, tau, cells, Float64Array.of(1), Float64Array.of(2), 'ADEV');
+  wasm_bindgen.drawSurface3d(canvas, t, tau, cells, 'ADEV', 0.6, 0.35);
+  const terms = Float64Array.from({ length: 15 }, (_, i) => 0.01 * (1 + (i % 5)));
+  wasm_bindgen.drawCoefficients(canvas, t, terms, terms.map((v) => v / 10), none, none);
+}
+
 engine.ready = loadEngine().then(
   () => {
+    warmUpDrawing();
     ui.run.disabled = false;
     ui.example.disabled = false;
     ui.simulate.disabled = false;

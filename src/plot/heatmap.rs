@@ -1,7 +1,7 @@
 //! The DAVAR surface as a heatmap: window centre time across, τ up (log), colour = log10 ADEV.
 //!
 //! The cells are rasterised here, one colour per pixel of the plotting area, and handed to a painter as RGBA
-//! (on a canvas, one `putImageData`): a long record has more windows than the canvas has pixel columns, and
+//! (on a canvas, one `putImageData` at the device's resolution): a long record has more windows than the canvas has pixel columns, and
 //! drawing thousands of rectangles one by one would block the page.
 
 use plotters::coord::Shift;
@@ -22,8 +22,10 @@ pub struct Heatmap<'a> {
     pub quantity: &'a str,
 }
 
-/// Paints an RGBA image of `(width, height)` pixels with its top-left corner at `(x, y)` of the drawing area.
-pub type Painter<'p> = dyn FnMut((i32, i32), (u32, u32), &[u8]) -> PlotResult + 'p;
+/// Paints the cells over the rectangle at `(x, y)` of size `(width, height)` of the drawing area; the raster
+/// gives the RGBA image at any resolution the painter asks (a high-DPI canvas wants device pixels).
+pub type Painter<'p> =
+    dyn FnMut((i32, i32), (u32, u32), &dyn Fn((u32, u32)) -> Vec<u8>) -> PlotResult + 'p;
 const MISSING: RGBColor = RGBColor(220, 220, 220);
 /// Right margin (pixels) holding the colour bar and its labels.
 const COLOUR_BAR_ROOM: u32 = 58;
@@ -98,8 +100,9 @@ pub fn draw_heatmap<DB: DrawingBackend>(
             MISSING
         }
     };
-    let image = raster(map, (t0, t1), &tau_edges, (width, height), cell_colour);
-    paint((x, y), (width, height), &image)?;
+    paint((x, y), (width, height), &|pixels| {
+        raster(map, (t0, t1), &tau_edges, pixels, cell_colour)
+    })?;
     // Episodes as outlined bands over every τ (a single instant gets a thin band).
     let (tau_lo, tau_hi) = (tau_edges[0], tau_edges[taus]);
     let bands = map.events.iter().map(|&(s, e)| {

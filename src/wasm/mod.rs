@@ -1,10 +1,10 @@
 //! wasm-bindgen bindings (shared/DESIGN.md §2): convert JS values, call the engine, convert back.
 
+mod canvas;
 mod options;
 
 use js_sys::{Float64Array, Object, Reflect, Uint32Array};
 use plotters::prelude::IntoDrawingArea;
-use plotters_canvas::CanvasBackend;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
@@ -454,17 +454,19 @@ impl ReaderJs {
     }
 }
 
-type CanvasArea = plotters::drawing::DrawingArea<CanvasBackend, plotters::coord::Shift>;
+type CanvasArea = plotters::drawing::DrawingArea<canvas::ScaledCanvas, plotters::coord::Shift>;
 
-/// Runs one of the plot module's drawings on a canvas.
+/// Runs one of the plot module's drawings on a canvas, in CSS pixels (`draw` also gets the 2-D context and the
+/// device pixels per CSS pixel).
 fn on_canvas(
     canvas: HtmlCanvasElement,
     what: &str,
-    draw: impl FnOnce(&CanvasArea) -> plot::PlotResult,
+    draw: impl FnOnce(&CanvasArea, &web_sys::CanvasRenderingContext2d, f64) -> plot::PlotResult,
 ) -> Result<(), JsError> {
-    let backend = CanvasBackend::with_canvas_object(canvas)
+    let backend = canvas::ScaledCanvas::new(canvas)
         .ok_or_else(|| error(format!("{what}: no 2-D context on the canvas")))?;
-    draw(&backend.into_drawing_area()).map_err(|e| error(format!("{what}: {e}")))
+    let (context, scale) = (backend.context.clone(), backend.scale);
+    draw(&backend.into_drawing_area(), &context, scale).map_err(|e| error(format!("{what}: {e}")))
 }
 
 /// Episode bands `(start, end)` from the two arrays the drawing functions take.
@@ -513,7 +515,7 @@ pub fn draw_adev(
             ))
         }
     };
-    on_canvas(canvas, "drawAdev", |area| {
+    on_canvas(canvas, "drawAdev", |area, _, _| {
         plot::draw_adev(
             area,
             &AdevCurve {
@@ -543,22 +545,26 @@ pub fn draw_heatmap(
 ) -> Result<JsValue, JsError> {
     let events = spans("drawHeatmap", event_start, event_end)?;
     check_grid("drawHeatmap", t_centre, tau, adev)?;
-    let context: web_sys::CanvasRenderingContext2d = canvas
-        .get_context("2d")
-        .ok()
-        .flatten()
-        .and_then(|c| c.dyn_into().ok())
-        .ok_or_else(|| error("drawHeatmap: no 2-D context on the canvas"))?;
-    let mut put_image = |(x, y): (i32, i32), (w, h): (u32, u32), rgba: &[u8]| {
-        let image =
-            web_sys::ImageData::new_with_u8_clamped_array_and_sh(wasm_bindgen::Clamped(rgba), w, h)
-                .map_err(|e| format!("{e:?}"))?;
-        context
-            .put_image_data(&image, x as f64, y as f64)
-            .map_err(|e| format!("{e:?}"))
-    };
     let mut frame = None;
-    on_canvas(canvas, "drawHeatmap", |area| {
+    let mut shown_scale = 1.0;
+    on_canvas(canvas, "drawHeatmap", |area, context, scale| {
+        shown_scale = scale;
+        // putImageData ignores the context's scale: the cells go in at device pixels.
+        let mut put_image =
+            |(x, y): (i32, i32), (w, h): (u32, u32), raster: &dyn Fn((u32, u32)) -> Vec<u8>| {
+                let device = |v: f64| (v * scale).round();
+                let (dw, dh) = (device(w as f64) as u32, device(h as f64) as u32);
+                let rgba = raster((dw, dh));
+                let image = web_sys::ImageData::new_with_u8_clamped_array_and_sh(
+                    wasm_bindgen::Clamped(&rgba),
+                    dw,
+                    dh,
+                )
+                .map_err(|e| format!("{e:?}"))?;
+                context
+                    .put_image_data(&image, device(x as f64), device(y as f64))
+                    .map_err(|e| format!("{e:?}"))
+            };
         frame = plot::draw_heatmap(
             area,
             &Heatmap {
@@ -582,6 +588,7 @@ pub fn draw_heatmap(
             ("t1", f.x_range.1.into()),
             ("tauLo", f.y_range.0.into()),
             ("tauHi", f.y_range.1.into()),
+            ("scale", shown_scale.into()),
         ])
     }))
 }
@@ -598,7 +605,7 @@ pub fn draw_surface_3d(
     pitch: f64,
 ) -> Result<(), JsError> {
     check_grid("drawSurface3d", t_centre, tau, adev)?;
-    on_canvas(canvas, "drawSurface3d", |area| {
+    on_canvas(canvas, "drawSurface3d", |area, _, _| {
         plot::draw_surface_3d(
             area,
             &plot::Surface3d {
@@ -630,7 +637,7 @@ pub fn draw_coefficients(
             "drawCoefficients: coefficients and errors must hold 5 values per window",
         ));
     }
-    on_canvas(canvas, "drawCoefficients", |area| {
+    on_canvas(canvas, "drawCoefficients", |area, _, _| {
         plot::draw_coefficients(
             area,
             &CoefficientTraces {

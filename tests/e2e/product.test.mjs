@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { mkdirSync, mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { launch, openPage, analyse, exportCsv, readDownload, inkedFraction, root } from './browser.mjs';
+import { launch, openPage, analyse, exportCsv, readDownload, inkedFraction, root, pageUrl } from './browser.mjs';
 import { gaussian } from './reference.mjs';
 
 const artifacts = join(root, 'target', 'e2e-artifacts');
@@ -138,7 +138,7 @@ test('the surface reads out the value under the mouse, and a drag zooms both tim
   assert.equal(await finished(page), 'done');
   const box = await page.locator('[data-testid=plot-surface]').boundingBox();
   const frame = await page.evaluate(() => surfaceShown.frame);
-  const scale = box.width / (await page.$eval('[data-testid=plot-surface]', (c) => c.width));
+  const scale = box.width / ((await page.$eval('[data-testid=plot-surface]', (c) => c.width)) / frame.scale);
   // Canvas pixel (x, y) of the plotting area → page coordinates.
   const at = (fx, fy) => [box.x + (frame.x + fx * frame.width) * scale, box.y + (frame.y + fy * frame.height) * scale];
   await page.mouse.move(...at(0.5, 0.99));
@@ -201,4 +201,23 @@ test('an impossible option is marked next to its field, and the mark goes with t
   assert.equal(await analyse(page, file, { window: '300', step: '10' }), 'done');
   assert.equal(await page.getAttribute('[data-testid=opt-window]', 'aria-invalid'), null);
   assert.equal(await page.locator('.field-error').count(), 0);
+});
+
+test('on a high-DPI screen the plots draw at device resolution and the readout still finds its cell', async () => {
+  const context = await browser.newContext({ deviceScaleFactor: 2, viewport: { width: 1360, height: 1280 } });
+  const page = await context.newPage();
+  await page.goto(pageUrl);
+  await page.waitForFunction(() => !document.getElementById('run').disabled);
+  await page.click('[data-testid=example-x1]');
+  assert.equal(await finished(page), 'done');
+  const sizes = await page.$eval('[data-testid=plot-surface]', (c) => [c.width, c.height, c.getBoundingClientRect().width]);
+  assert.deepEqual(sizes, [1280, 840, 640]);
+  const frame = await page.evaluate(() => surfaceShown.frame);
+  assert.equal(frame.scale, 2);
+  assert.ok(frame.width < 640, 'the frame is in CSS pixels');
+  assert.ok(await inkedFraction(page, 'plot-surface') > 0.3);
+  const box = await page.locator('[data-testid=plot-surface]').boundingBox();
+  await page.mouse.move(box.x + frame.x + 0.5 * frame.width, box.y + frame.y + 0.99 * frame.height);
+  assert.match(await page.textContent('[data-testid=readout]'), /^window 8[0-6] \(centre [\d.]+ s\), τ = 0\.0100 s: ADEV /);
+  await context.close();
 });
