@@ -49,6 +49,14 @@ async function follow(path: string): Promise<number> {
   return windows;
 }
 
+async function followStream(stream: AsyncIterable<Uint8Array>): Promise<number> {
+  let total = 0;
+  for await (const e of analyse(stream, { tau0: 0.01, window: 1000, step: 100, format: 'f32le' })) {
+    if (e.type === 'progress') total = e.total;
+  }
+  return total;
+}
+
 // @ts-expect-error an unknown τ grid name
 allan(rate, { tau0: 0.01, taus: 'weekly' });
 // @ts-expect-error tau0 is required
@@ -60,4 +68,4 @@ new Reader({ format: 'csv' });
 // @ts-expect-error the helper's options are checked too
 analyse('x.f32', { tau0: 1, window: 10, step: 1, algorithm: 'fast' });
 
-export const used = [completed, errN, units, readings, fits, kinds, bounds, samples, tau0, whole, lost, memory, panic, follow];
+export const used = [followStream, completed, errN, units, readings, fits, kinds, bounds, samples, tau0, whole, lost, memory, panic, follow];

@@ -1,4 +1,4 @@
-// Node streaming helper: the analysis of a file (path) or Blob in this process, as an async iterator of events,
+// Node streaming helper: the analysis of a file (path), a Blob or a readable stream in this process, as an async iterator of events,
 // with the same analysis code as the davar page. Reads 4 MiB at a time, so a file of any size streams.
 import { createRequire } from 'node:module';
 import { open } from 'node:fs/promises';
@@ -23,9 +23,51 @@ async function pathSource(path) {
   };
 }
 
+/** A Readable stream (or any async iterable of byte chunks) read in order; its size is unknown. */
+function streamSource(stream, name) {
+  const chunks = stream[Symbol.asyncIterator]();
+  let pending = new Uint8Array(0);
+  let ended = false;
+  return {
+    name,
+    size: Infinity,
+    read: async (start, end) => {
+      const parts = [];
+      let have = 0;
+      const want = Math.min(end - start, 1 << 30);
+      while (have < want) {
+        if (pending.length === 0) {
+          if (ended) break;
+          const next = await chunks.next();
+          if (next.done) {
+            ended = true;
+            break;
+          }
+          pending = typeof next.value === 'string' ? new TextEncoder().encode(next.value) : new Uint8Array(next.value.buffer, next.value.byteOffset, next.value.byteLength);
+        }
+        const take = pending.subarray(0, want - have);
+        pending = pending.subarray(take.length);
+        parts.push(take);
+        have += take.length;
+      }
+      const bytes = new Uint8Array(have);
+      parts.reduce((at, p) => (bytes.set(p, at), at + p.length), 0);
+      return bytes;
+    },
+  };
+}
+
+const isStream = (source) => source != null && typeof source[Symbol.asyncIterator] === 'function';
+
+function sourceOf(source) {
+  if (typeof source === 'string') return pathSource(source);
+  if (source instanceof Blob) return blobSource(source);
+  return streamSource(source, source.path ? basename(String(source.path)) : 'the stream');
+}
+
 export function analyse(source, options, { signal } = {}) {
-  if (typeof source !== 'string' && !(source instanceof Blob)) {
-    throw new TypeError('analyse: in Node the source must be a file path or a Blob');
+  if (typeof source !== 'string' && !(source instanceof Blob) && !isStream(source)) {
+    throw new TypeError('analyse: in Node the source must be a file path, a Blob or a readable stream');
   }
   const settings = normalise(options);
   let stopped = false;
@@ -36,7 +78,7 @@ export function analyse(source, options, { signal } = {}) {
   const pause = () => new Promise((resolve, reject) => setImmediate(() => (stopped || signal?.aborted ? reject(abortError()) : resolve())));
   (async () => {
     if (signal?.aborted) throw abortError();
-    const src = typeof source === 'string' ? await pathSource(source) : blobSource(source);
+    const src = await sourceOf(source);
     try {
       await analyseRecording(api, src, settings, (type, payload) => queue.push({ type, ...payload }), pause);
     } finally {

@@ -67,12 +67,13 @@ export interface DoneEvent {
 export type AnalysisEvent = MetaEvent | WindowsEvent | OverallEvent | ProgressEvent | DoneEvent;
 
 /**
- * Streams a recording (a File or Blob; in Node also a file path) through the engine and yields its results as
+ * Streams a recording (a File or Blob; in Node also a file path or a readable stream, whose size is unknown, so its
+ * progress events carry total = Infinity) through the engine and yields its results as
  * they complete. An abort (or leaving the loop early) stops the analysis; an abort rejects with an AbortError,
  * a bad file or option with an Error saying what and where.
  */
 export function analyse(
-  source: Blob | string,
+  source: Blob | string | AsyncIterable<Uint8Array | string>,
   options: AnalysisOptions,
   init?: { signal?: AbortSignal },
 ): AsyncIterableIterator<AnalysisEvent>;

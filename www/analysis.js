@@ -24,7 +24,8 @@ function channelOf(records, width, c) {
 const YIELD_EVERY_MS = 50;
 
 /**
- * Streams `source` ({ name, size, read(start, end) → Promise<Uint8Array> }) through the engines of `api` (the
+ * Streams `source` ({ name, size, read(start, end) → Promise<Uint8Array>, empty at the end; size may be Infinity
+ * for a stream, read then being called with consecutive ranges only}) through the engines of `api` (the
  * wasm module) and reports with `emit(type, payload)` in the MSG schema; `pause()` → a Promise that yields to
  * the event loop. Shared by the page's worker and the npm package's streaming helper.
  */
@@ -53,6 +54,7 @@ async function analyseRecording(api, source, options, emit, pause) {
     const inferred = options.timeColumn == null ? undefined : reader.report().tau0;
     const tau0 = inferred === undefined ? options.tau0 : inferred;
     const settings = { tau0, window: options.window, step: options.step, taus: options.taus, gaps: options.gaps };
+    // The longest τ the record can hold (at least 4 bytes a sample); all of them when the size is unknown.
     const maxM = Math.max(1, Math.min(OVERALL_MAX_M, Math.floor(source.size / 4 / width)));
     engines = options.columns.map(() => ({
       tau0,
@@ -113,15 +115,18 @@ async function analyseRecording(api, source, options, emit, pause) {
     } while (at < records.length);
   };
 
-  for (let offset = 0; offset < source.size; offset += CHUNK_BYTES) {
-    const end = Math.min(offset + CHUNK_BYTES, source.size);
-    const bytes = await source.read(offset, end);
+  // Until the source runs dry: a stream's size may be unknown (Infinity).
+  let offset = 0;
+  for (;;) {
+    const bytes = await source.read(offset, Math.min(offset + CHUNK_BYTES, source.size));
+    if (bytes.length === 0) break;
     for (let at = 0; at < bytes.length; at += DECODE_BYTES) {
       const part = bytes.subarray(at, at + DECODE_BYTES);
       await feed(reader.push(part), offset + at, offset + at + part.length);
     }
+    offset += bytes.length;
   }
-  await feed(reader.finish(), source.size, source.size);
+  await feed(reader.finish(), offset, offset);
   if (!engines) throw new Error(`${source.name} holds no samples`);
   if (windowsPart) engines.forEach((e, channel) => sendWindows(channel, e.davar.finish()));
   sendOverall();

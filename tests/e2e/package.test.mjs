@@ -43,6 +43,26 @@ test('the Node example streams a binary recording and prints the ADEV table and 
   assert.ok(Math.abs(adev / (0.3 / Math.sqrt(0.01)) - 1) < 0.02, `ADEV(0.01 s) = ${adev}`);
 });
 
+test('a readable stream gives the same analysis as the path it reads', () => {
+  const script = `
+    import { createReadStream } from 'node:fs';
+    import { analyse } from 'davar/stream';
+    const options = { tau0: 0.01, window: 20000, step: 5000, format: 'f32le' };
+    const collect = async (source) => {
+      const out = { windows: [], samples: 0, overall: null };
+      for await (const e of analyse(source, options)) {
+        if (e.type === 'windows') out.windows.push(...e.avar);
+        if (e.type === 'overall') out.overall = Array.from(e.result.adev);
+        if (e.type === 'done') out.samples = e.samples;
+      }
+      return out;
+    };
+    const [a, b] = [await collect('rec.f32'), await collect(createReadStream('rec.f32', { highWaterMark: 12345 }))];
+    console.log(JSON.stringify({ same: JSON.stringify(a) === JSON.stringify(b), samples: b.samples, windows: b.windows.length }));`;
+  const out = JSON.parse(execFileSync('node', ['--input-type=module', '-e', script], { cwd: project, encoding: 'utf8' }));
+  assert.deepEqual(out, { same: true, samples: 2_000_000, windows: 397 * 14 });
+});
+
 test('the examples and the types type-check with strict TypeScript', () => {
   mkdirSync(join(project, 'node_modules', '@types'), { recursive: true });
   symlinkSync(join(root, 'node_modules', '@types', 'node'), join(project, 'node_modules', '@types', 'node'));
