@@ -2,17 +2,11 @@
 import type { AllanResult } from './bundler/davar.js';
 import type { AnalysisEvent, AnalysisOptions, DoneEvent, MetaEvent, OverallEvent, ProgressEvent, WindowsEvent } from './stream.js';
 
-/** The first channel's results so far. */
-export interface SurfaceResults {
+/** The first channel's results so far: its windows joined, the grid, and the whole-record curve. */
+export interface SurfaceResults extends Pick<WindowsEvent, "k" | "tCentre" | "avar" | "termsValid" | "coefficients" | "errors"> {
   m: Uint32Array | null;
   tau: Float64Array | null;
   overall: AllanResult | null;
-  k: Uint32Array;
-  tCentre: Float64Array;
-  avar: Float64Array;
-  termsValid: Uint32Array;
-  coefficients: Float64Array;
-  errors: Float64Array;
 }
 
 export declare class DavarSurface extends HTMLElement {

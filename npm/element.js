@@ -3,6 +3,7 @@
 // results arrive as events davar-meta, davar-windows, davar-overall, davar-progress, davar-done, davar-error.
 import init, * as api from './web/davar.js';
 import { analyse } from './stream.js';
+import { concat } from './analysis.js';
 
 const ready = init();
 const REDRAW_EVERY_MS = 200;
@@ -17,16 +18,6 @@ const TEMPLATE = `
 <canvas part="adev" width="900" height="420" aria-label="Allan deviation"></canvas>
 <canvas part="surface" width="900" height="420" aria-label="DAVAR surface"></canvas>
 <canvas part="coefficients" width="900" height="420" aria-label="Noise coefficients over time"></canvas>`;
-
-function concat(parts, Type) {
-  const out = new Type(parts.reduce((n, p) => n + p.length, 0));
-  let offset = 0;
-  for (const p of parts) {
-    out.set(p, offset);
-    offset += p.length;
-  }
-  return out;
-}
 
 export class DavarSurface extends HTMLElement {
   static observedAttributes = ['tau0', 'window', 'step', 'taus', 'gaps', 'column', 'time-column', 'format', 'channels'];

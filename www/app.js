@@ -333,16 +333,6 @@ function cancel() {
   setState('cancelled', `Cancelled; ${windows.toLocaleString()} windows had been computed.`);
 }
 
-function concat(parts, Type) {
-  const out = new Type(parts.reduce((n, p) => n + p.length, 0));
-  let offset = 0;
-  for (const p of parts) {
-    out.set(p, offset);
-    offset += p.length;
-  }
-  return out;
-}
-
 /** Merges a channel's received chunks into single arrays (once per draw or export). */
 function windowsOf(channel) {
   const keys = [['k', Uint32Array], ['tCentre', Float64Array], ['avar', Float64Array], ['termsValid', Uint32Array],

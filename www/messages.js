@@ -1,4 +1,5 @@
-// Message schema between the page (app.js) and the engine worker (worker.js); loaded by both.
+// Message schema between the page (app.js) and the engine worker (worker.js); loaded by both. The npm package's
+// helpers use it too.
 'use strict';
 const MSG = Object.freeze({
   // page → worker
@@ -12,3 +13,14 @@ const MSG = Object.freeze({
   DONE: 'done', // { parts, report, samples, lost: per channel { start, end, kind, strength } of missing data ([] without the overall part), wasmBytes }
   ERROR: 'error', // { message }
 });
+
+/** The typed arrays of successive WINDOWS messages joined into one (once per draw or export, not per message). */
+function concat(parts, Type) {
+  const out = new Type(parts.reduce((n, p) => n + p.length, 0));
+  let offset = 0;
+  for (const p of parts) {
+    out.set(p, offset);
+    offset += p.length;
+  }
+  return out;
+}

@@ -76,10 +76,11 @@ test('a 200 MB recording streams with bounded memory, a responsive page, growing
       return draw(...args);
     };
   });
+  // A small patch in the middle of the surface (reading the whole canvas back would itself be a long task).
   const fingerprint = () => page.$eval('[data-testid=plot-surface]', (c) => {
-    const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+    const { data } = c.getContext('2d').getImageData(c.width / 2 - 40, c.height / 2 - 40, 80, 80);
     let h = 0;
-    for (let i = 0; i < data.length; i += 97) h = (h * 31 + data[i]) >>> 0;
+    for (let i = 0; i < data.length; i += 7) h = (h * 31 + data[i]) >>> 0;
     return h;
   });
   const states = new Set();
@@ -118,10 +119,11 @@ test('a 200 MB recording streams with bounded memory, a responsive page, growing
     document.querySelector('[data-testid=cancel]').click();
   }));
   assert.ok(cancelMs < 200, `cancel took ${cancelMs} ms`);
+  // Long tasks of the run, up to the cancel (the export below is a one-off task of its own).
+  const longTasks = await page.evaluate(() => window.longTasks);
   // What was computed stays: drawn, and exportable.
   const rows = (await exportCsv(page)).trim().split('\n').length - 1;
   assert.ok(rows > 1000, `${rows} rows exported after the cancel`);
-  const longTasks = await page.evaluate(() => window.longTasks);
   const longest = Math.max(0, ...longTasks);
   assert.equal(longTasks.length, 0, `main-thread tasks over 50 ms: ${longTasks.map((d) => d.toFixed(0)).join(', ')} ms`);
   console.log(`200 MB stream: engine memory ${(wasmBytes / 1048576).toFixed(1)} MiB, page heap ${(heap / 1048576).toFixed(1)} MiB, frame ${frame.toFixed(0)} ms, ` +
