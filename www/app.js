@@ -559,18 +559,33 @@ async function drawAll(current) {
 
 const CSV_HEADER = 'window,t_centre_s,m,tau_s,avar,adev,terms_valid,terms_total';
 
+// Rows of a CSV built per task: a long record's export (millions of rows) never freezes the page.
+const CSV_ROWS_PER_TASK = 20_000;
+
+/** A CSV Blob: the header, then `row(i, j)` for each of `count` windows × `perWindow` rows. */
+async function csvBlob(header, count, perWindow, row) {
+  const parts = [`${header}\n`];
+  let lines = [];
+  for (let i = 0; i < count; i++) {
+    for (let j = 0; j < perWindow; j++) lines.push(row(i, j));
+    if (lines.length >= CSV_ROWS_PER_TASK) {
+      parts.push(`${lines.join('\n')}\n`);
+      lines = [];
+      await nextTask();
+    }
+  }
+  if (lines.length) parts.push(`${lines.join('\n')}\n`);
+  return new Blob(parts, { type: 'text/csv' });
+}
+
 function davarCsv(current, channel) {
   const w = windowsOf(channel);
   const { m, tau } = current;
-  const lines = [CSV_HEADER];
-  for (let i = 0; i < w.k.length; i++) {
-    for (let j = 0; j < m.length; j++) {
-      const cell = i * m.length + j;
-      const avar = w.avar[cell];
-      lines.push(`${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${avar},${Math.sqrt(avar)},${w.termsValid[cell]},${current.options.window - 2 * m[j] + 1}`);
-    }
-  }
-  return lines.join('\n') + '\n';
+  return csvBlob(CSV_HEADER, w.k.length, m.length, (i, j) => {
+    const cell = i * m.length + j;
+    const avar = w.avar[cell];
+    return `${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${avar},${Math.sqrt(avar)},${w.termsValid[cell]},${current.options.window - 2 * m[j] + 1}`;
+  });
 }
 
 function download(name, data, type = 'text/csv') {
@@ -645,41 +660,38 @@ function exportPng(canvas) {
   canvas.toBlob((blob) => download(exportName(canvas.id.replace(/^plot-/, ''), 'png'), blob));
 }
 
-function exportCi() {
+async function exportCi() {
   const channel = run && shown(run);
   if (!channel || channel.count === 0) return;
   const w = windowsOf(channel);
   const { m, tau } = run;
+  const name = exportName('davar-confidence');
   const ci = wasm_bindgen.davarIntervals(m, w.avar, w.termsValid);
-  const lines = ['window,t_centre_s,m,tau_s,adev,adev_lo,adev_hi,edf'];
-  for (let i = 0; i < w.k.length; i++) {
-    for (let j = 0; j < m.length; j++) {
-      const cell = i * m.length + j;
-      lines.push(`${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${Math.sqrt(w.avar[cell])},${ci.adevLo[cell]},${ci.adevHi[cell]},${ci.edf[cell]}`);
-    }
-  }
-  download(exportName('davar-confidence'), lines.join('\n') + '\n');
+  download(name, await csvBlob('window,t_centre_s,m,tau_s,adev,adev_lo,adev_hi,edf', w.k.length, m.length, (i, j) => {
+    const cell = i * m.length + j;
+    return `${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${Math.sqrt(w.avar[cell])},${ci.adevLo[cell]},${ci.adevHi[cell]},${ci.edf[cell]}`;
+  }));
 }
 
 /** Coefficients per window in the fit's own units for a rate in u: Q u·s, N u·√s, B u, K u/√s, R u/s. */
-function exportCoefficients() {
+async function exportCoefficients() {
   const channel = run && shown(run);
   if (!channel || channel.count === 0) return;
   const w = windowsOf(channel);
   const terms = ['Q', 'N', 'B', 'K', 'R'];
-  const lines = [`window,t_centre_s,${terms.join(',')},${terms.map((t) => `${t}_err`).join(',')}`];
-  for (let i = 0; i < w.k.length; i++) {
+  const name = exportName('coefficients');
+  download(name, await csvBlob(`window,t_centre_s,${terms.join(',')},${terms.map((t) => `${t}_err`).join(',')}`, w.k.length, 1, (i) => {
     const row = Array.from(w.coefficients.subarray(5 * i, 5 * i + 5));
     const err = Array.from(w.errors.subarray(5 * i, 5 * i + 5));
-    lines.push(`${w.k[i]},${w.tCentre[i]},${row.join(',')},${err.join(',')}`);
-  }
-  download(exportName('coefficients'), lines.join('\n') + '\n');
+    return `${w.k[i]},${w.tCentre[i]},${row.join(',')},${err.join(',')}`;
+  }));
 }
 
-function exportCsv() {
+async function exportCsv() {
   const channel = run && shown(run);
   if (!channel || channel.count === 0) return;
-  download(exportName('davar'), davarCsv(run, channel));
+  const name = exportName('davar');
+  download(name, await davarCsv(run, channel));
 }
 
 /** Two simulated hours of the "Simulate a gyro" button, in the fit's units for °/h: N 0.3 (°/h)·√s = 0.005 °/√h,

@@ -76,11 +76,13 @@ test('a 200 MB recording streams with bounded memory, a responsive page, growing
       return draw(...args);
     };
   });
-  // A small patch in the middle of the surface (reading the whole canvas back would itself be a long task).
+  // The surface shrunk to 64 × 42 pixels (reading the whole canvas back would itself be a long task).
   const fingerprint = () => page.$eval('[data-testid=plot-surface]', (c) => {
-    const { data } = c.getContext('2d').getImageData(c.width / 2 - 40, c.height / 2 - 40, 80, 80);
+    const small = Object.assign(document.createElement('canvas'), { width: 64, height: 42 });
+    small.getContext('2d').drawImage(c, 0, 0, 64, 42);
+    const { data } = small.getContext('2d').getImageData(0, 0, 64, 42);
     let h = 0;
-    for (let i = 0; i < data.length; i += 7) h = (h * 31 + data[i]) >>> 0;
+    for (let i = 0; i < data.length; i++) h = (h * 31 + data[i]) >>> 0;
     return h;
   });
   const states = new Set();
@@ -124,6 +126,7 @@ test('a 200 MB recording streams with bounded memory, a responsive page, growing
   // What was computed stays: drawn, and exportable.
   const rows = (await exportCsv(page)).trim().split('\n').length - 1;
   assert.ok(rows > 1000, `${rows} rows exported after the cancel`);
+
   const longest = Math.max(0, ...longTasks);
   assert.equal(longTasks.length, 0, `main-thread tasks over 50 ms: ${longTasks.map((d) => d.toFixed(0)).join(', ')} ms`);
   console.log(`200 MB stream: engine memory ${(wasmBytes / 1048576).toFixed(1)} MiB, page heap ${(heap / 1048576).toFixed(1)} MiB, frame ${frame.toFixed(0)} ms, ` +
