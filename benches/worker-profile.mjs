@@ -4,12 +4,12 @@
 import { createRequire } from 'node:module';
 import { openSync, readSync, closeSync, fstatSync } from 'node:fs';
 import { streamSettings } from './settings.mjs';
+// The worker's own limit of the whole-record curve (make npm builds this module from www/analysis.js).
+import { OVERALL_MAX_M } from '../pkg/npm/analysis.js';
 
 const require = createRequire(import.meta.url);
 const davar = require('../pkg/node/davar.js');
 const SAMPLES = 20_000_000;
-// The worker's whole-record curve: octave grid up to 2²⁰ (www/worker.js, OVERALL_MAX_M).
-const OVERALL_MAX_M = 1 << 20;
 
 const fd = openSync(process.argv[2], 'r');
 const recordSamples = fstatSync(fd).size / 4;

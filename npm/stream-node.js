@@ -34,7 +34,7 @@ function streamSource(stream, name) {
     read: async (start, end) => {
       const parts = [];
       let have = 0;
-      const want = Math.min(end - start, 1 << 30);
+      const want = end - start;
       while (have < want) {
         if (pending.length === 0) {
           if (ended) break;

@@ -609,13 +609,18 @@ function exportName(kind, extension = 'csv') {
 const SETTINGS = ['format', 'column', 'timeColumn', 'channels', 'tau0', 'window', 'step', 'taus', 'mList', 'gaps'];
 const SETTINGS_VERSION = 1;
 
+/** The option controls' values, by setting name. */
+function currentSettings() {
+  return Object.fromEntries(SETTINGS.map((k) => [k, ui[k].value]));
+}
+
 function exportSettings() {
-  const settings = { davarSettings: SETTINGS_VERSION, ...Object.fromEntries(SETTINGS.map((k) => [k, ui[k].value])) };
+  const settings = { davarSettings: SETTINGS_VERSION, ...currentSettings() };
   download('davar-settings.json', `${JSON.stringify(settings, null, 2)}\n`, 'application/json');
 }
 
-/** Applies saved settings; anything unknown or out of the choices is refused with its name, changing nothing. */
-function applySettings(text) {
+/** The settings of a file "Export settings" wrote. */
+function parseSettings(text) {
   let settings;
   try {
     settings = JSON.parse(text);
@@ -623,7 +628,13 @@ function applySettings(text) {
     throw new Error(`settings file: not JSON (${e.message})`);
   }
   if (!settings || settings.davarSettings !== SETTINGS_VERSION) throw new Error(`settings file: "davarSettings": ${SETTINGS_VERSION} is missing; is this a davar settings file?`);
-  const entries = Object.entries(settings).filter(([k]) => k !== 'davarSettings');
+  const { davarSettings, ...values } = settings;
+  return values;
+}
+
+/** Sets the option controls; anything unknown or out of the choices is refused with its name, changing nothing. */
+function applySettings(settings) {
+  const entries = Object.entries(settings);
   for (const [key, value] of entries) {
     if (!SETTINGS.includes(key)) throw new Error(`settings file: unknown setting "${key}"`);
     if (typeof value !== 'string') throw new Error(`settings file: "${key}" must be a string (got ${JSON.stringify(value)})`);
@@ -650,8 +661,7 @@ function exportJson() {
       events: c.events,
     };
   });
-  const settings = Object.fromEntries(SETTINGS.map((k) => [k, ui[k].value]));
-  const result = { file: run.file.name, settings, tau0: run.tau0, m: array(run.m), tau: array(run.tau), terms: ['Q', 'N', 'B', 'K', 'R'], channels, report: run.report };
+  const result = { file: run.file.name, settings: currentSettings(), tau0: run.tau0, m: array(run.m), tau: array(run.tau), terms: ['Q', 'N', 'B', 'K', 'R'], channels, report: run.report };
   // NaN has no JSON form: written as null.
   download(exportName('results', 'json'), JSON.stringify(result, (k, v) => (typeof v === 'number' && !Number.isFinite(v) ? null : v)), 'application/json');
 }
@@ -701,12 +711,7 @@ const SIMULATED = { samples: 720_000, tau0: 0.01, Q: 0.01, N: 0.3, B: 0.05, K: 0
 function runSimulation() {
   const rate = wasm_bindgen.simulateGyro(SIMULATED);
   const text = `# simulated gyro, °/h at 100 Hz: ${JSON.stringify(SIMULATED)}\nrate_deg_h\n${Array.from(rate, (v) => v.toFixed(6)).join('\n')}\n`;
-  ui.format.value = 'auto';
-  ui.column.value = 'rate_deg_h';
-  ui.timeColumn.value = '';
-  ui.tau0.value = String(SIMULATED.tau0);
-  ui.window.value = '36000';
-  ui.step.value = '3600';
+  applySettings({ format: 'auto', column: 'rate_deg_h', timeColumn: '', tau0: String(SIMULATED.tau0), window: '36000', step: '3600' });
   start(new File([text], 'simulated-gyro.csv', { type: 'text/csv' }));
 }
 
@@ -761,17 +766,13 @@ const PAPER = { x1: { window: 1000, step: 30 }, x2: { window: 2000, step: 300 },
 function runPaperExample(signal) {
   const rate = wasm_bindgen.paperSignal(signal, 1);
   const text = `# Wang et al. (2016) signal ${signal}, deg/h at 100 Hz; NaN = lost data\nrate_deg_h\n${Array.from(rate, (v) => (Number.isNaN(v) ? 'NaN' : v.toFixed(6))).join('\n')}\n`;
-  applySettings(JSON.stringify({ davarSettings: SETTINGS_VERSION, format: 'auto', column: 'rate_deg_h', timeColumn: '', channels: '1', tau0: '0.01', window: String(PAPER[signal].window), step: String(PAPER[signal].step), taus: 'octave', gaps: 'omit' }));
+  applySettings({ format: 'auto', column: 'rate_deg_h', timeColumn: '', channels: '1', tau0: '0.01', window: String(PAPER[signal].window), step: String(PAPER[signal].step), taus: 'octave', gaps: 'omit' });
   start(new File([text], `paper-${signal}.txt`, { type: 'text/plain' }));
 }
 
 function runExample() {
   if (!exampleFile) exampleFile = new File([wasm_bindgen.fogExample(1)], 'fog-example-400hz.csv', { type: 'text/csv' });
-  ui.format.value = 'auto';
-  ui.column.value = 'gx,gy,gz';
-  ui.timeColumn.value = 't_s';
-  ui.window.value = '40000';
-  ui.step.value = '4000';
+  applySettings({ format: 'auto', column: 'gx,gy,gz', timeColumn: 't_s', window: '40000', step: '4000' });
   start(exampleFile);
 }
 
@@ -792,7 +793,7 @@ ui.settingsInput.addEventListener('change', async () => {
   const file = ui.settingsInput.files[0];
   if (!file) return;
   try {
-    applySettings(await file.text());
+    applySettings(parseSettings(await file.text()));
     ui.error.textContent = '';
     setState(ui.status.dataset.state === 'running' ? 'running' : 'idle', `Settings loaded from ${file.name}.`);
   } catch (e) {

@@ -57,10 +57,15 @@ export async function readDownload(download) {
   return Buffer.concat(parts).toString('utf8');
 }
 
+/** Clicks the button `testid` and returns the file it downloads: its suggested name, path and text. */
+export async function download(page, testid) {
+  const [d] = await Promise.all([page.waitForEvent('download'), page.click(`[data-testid=${testid}]`)]);
+  return { name: d.suggestedFilename(), path: await d.path(), text: await readDownload(d) };
+}
+
 /** Clicks export and returns the DAVAR CSV text. */
 export async function exportCsv(page) {
-  const [download] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid=export-csv]')]);
-  return readDownload(download);
+  return (await download(page, 'export-csv')).text;
 }
 
 /** Share of a canvas's pixels that are not the white background. */

@@ -4,7 +4,7 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { launch, openPage, analyse, exportCsv, inkedFraction, readDownload } from './browser.mjs';
+import { launch, openPage, analyse, download, exportCsv, inkedFraction } from './browser.mjs';
 import { gaussian, davarRows, octave, decade } from './reference.mjs';
 
 const dir = mkdtempSync(join(tmpdir(), 'davar-e2e-'));
@@ -80,15 +80,13 @@ test('analyse a recording from file://, draw, export the CSV, run again, with no
   assert.ok(lowImage !== adevImage && (await surfaceImage()) !== lowImage, 'the confidence surfaces are drawn');
   await page.selectOption('[data-testid=opt-surface]', 'adev');
   // The confidence surfaces bracket every finite ADEV; the coefficients have a row per window.
-  const [ciDownload] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid=export-ci]')]);
-  const ciRows = (await readDownload(ciDownload)).trim().split('\n');
+  const ciRows = (await download(page, 'export-ci')).text.trim().split('\n');
   assert.equal(ciRows[0], 'window,t_centre_s,m,tau_s,adev,adev_lo,adev_hi,edf');
   for (const row of ciRows.slice(1)) {
     const [, , , , adev, lo, hi] = row.split(',').map(Number);
     if (Number.isFinite(adev)) assert.ok(lo <= adev && adev <= hi, row);
   }
-  const [coeffDownload] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid=export-coeffs]')]);
-  const coeffRows = (await readDownload(coeffDownload)).trim().split('\n');
+  const coeffRows = (await download(page, 'export-coeffs')).text.trim().split('\n');
   assert.equal(coeffRows[0], 'window,t_centre_s,Q,N,B,K,R,Q_err,N_err,B_err,K_err,R_err');
   assert.equal(coeffRows.length - 1, new Set(ciRows.slice(1).map((r) => r.split(',')[0])).size);
   assert.ok(nan > 0, 'windows inside the lost stretch are NaN under "omit"');

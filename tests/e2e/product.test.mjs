@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { mkdirSync, mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { launch, openPage, analyse, exportCsv, readDownload, inkedFraction, root, pageUrl } from './browser.mjs';
+import { launch, openPage, analyse, download, exportCsv, inkedFraction, root, pageUrl } from './browser.mjs';
 import { gaussian } from './reference.mjs';
 
 const artifacts = join(root, 'target', 'e2e-artifacts');
@@ -20,11 +20,6 @@ after(async () => { await browser.close(); });
 const finished = (page) => page.waitForFunction(
   () => ['done', 'error', 'cancelled'].includes(document.querySelector('[data-testid=status]').dataset.state), null, { timeout: 120_000 },
 ).then(() => page.getAttribute('[data-testid=status]', 'data-state'));
-
-async function download(page, testid) {
-  const [d] = await Promise.all([page.waitForEvent('download'), page.click(`[data-testid=${testid}]`)]);
-  return { name: d.suggestedFilename(), path: await d.path(), text: await readDownload(d) };
-}
 
 test('every test id of the page contract is present', async () => {
   const { page } = await openPage(browser);

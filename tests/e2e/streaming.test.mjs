@@ -4,7 +4,7 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, openSync, writeSync, closeSync, statSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { launch, openPage, exportCsv, readDownload } from './browser.mjs';
+import { launch, openPage, download, exportCsv } from './browser.mjs';
 
 const dir = mkdtempSync(join(tmpdir(), 'davar-stream-'));
 let browser;
@@ -46,8 +46,7 @@ test('the FOG example is one click away: three gyros, τ0 from the time column, 
   const vibration = events.map((e) => e.match(/^variance ([0-9.]+)–([0-9.]+) s: .*the typical variance$/)).filter(Boolean);
   assert.equal(vibration.length, 1, events.join(' | '));
   assert.ok(Math.abs(Number(vibration[0][1]) - 330) <= 100 && Math.abs(Number(vibration[0][2]) - 630) <= 100, vibration[0][0]);
-  const [download] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid=export-events]')]);
-  const csv = await readDownload(download);
+  const csv = (await download(page, 'export-events')).text;
   assert.match(csv, /^channel,kind,start_s,end_s,strength\n/);
   assert.match(csv, /\ngy,lost data,432,450,7200\n/);
   assert.deepEqual(requests.filter((u) => !/^(file|blob|data):/.test(u)), []);
