@@ -92,7 +92,8 @@ pub struct NoiseTerms {
 
 /// Flicker (1/f) rate noise of IEEE-952 level B — one-sided spectrum h/f with AVAR 2 ln2·h = (2 ln2/π) B², so
 /// h = B²/π — as a sum of first-order Gauss–Markov processes with corner frequencies two per decade from a
-/// decade below 1/(samples·τ0) (so that the floor holds up to the longest τ) to 1/(2τ0): log-spaced Lorentzians 4σ²T/(1 + (2πfT)²) of equal variance σ² = h·ln r (r their
+/// decade below 1/(samples·τ0) (so that the floor holds up to the longest τ) to the Nyquist frequency 1/(2τ0)
+/// (a corner beyond it would add white noise at the sample rate, not flicker): log-spaced Lorentzians 4σ²T/(1 + (2πfT)²) of equal variance σ² = h·ln r (r their
 /// spacing) add up to h/f within a few per cent.
 struct Flicker {
     states: Vec<f64>,
@@ -107,7 +108,7 @@ impl Flicker {
         let (f_low, f_high) = (0.1 / (samples.max(2) as f64 * tau0), 0.5 / tau0);
         let mut corners = Vec::new();
         let mut f = f_low / ratio;
-        while f < f_high * ratio {
+        while f <= f_high {
             corners.push(f);
             f *= ratio;
         }

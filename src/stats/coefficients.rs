@@ -1,7 +1,9 @@
 //! IEEE-952 coefficients over time: the noise fit of every DAVAR window (Wang et al. 2016 show Q(t)…R(t)).
 
+use super::correlation::white_rate_correlation;
 use super::edf::edf_white_rate;
-use super::noise_fit::fit_noise_from;
+use super::noise_fit::{fit_noise_from, FitSettings, NoiseFit};
+use crate::OptionError;
 
 /// Per window: the five coefficients and their one-sigma uncertainties (NaN where the window's curve
 /// determines no term), rows of 5 in the order Q, N, B, K, R.
@@ -12,7 +14,8 @@ pub struct WindowCoefficients {
 }
 
 /// Fits each window's AVAR (`avar`, `terms_valid`: row-major `[window][tau]`), weighting each τ by the EDF of
-/// its valid terms.
+/// its valid terms and allowing for the correlation of the estimates at different τ (they share the window's
+/// samples), so that each term's err is honest: an absent term counts as present (c > 2·err) rarely.
 pub fn fit_windows(
     tau: &[f64],
     m: &[u32],
@@ -25,15 +28,11 @@ pub fn fit_windows(
     if taus == 0 {
         return out;
     }
+    let fitter = WindowFitter::new(tau, m, terms_valid, enabled);
     // Consecutive windows mostly keep the same terms: each fit tries the previous one's first.
     let mut previous: Option<Vec<usize>> = None;
     for (row, valid) in avar.chunks_exact(taus).zip(terms_valid.chunks_exact(taus)) {
-        let edf: Vec<f64> = m
-            .iter()
-            .zip(valid)
-            .map(|(&m, &v)| edf_white_rate(m, v as u64))
-            .collect();
-        match fit_noise_from(tau, row, Some(&edf), enabled, previous.as_deref()) {
+        match fitter.fit(row, valid, previous.as_deref()) {
             Ok((fit, set)) => {
                 previous = Some(set);
                 out.coefficients.extend(fit.coefficients);
@@ -46,6 +45,64 @@ pub fn fit_windows(
         }
     }
     out
+}
+
+/// What every window's fit shares.
+struct WindowFitter<'a> {
+    tau: &'a [f64],
+    m: &'a [u32],
+    correlation: Vec<f64>,
+    settings: FitSettings,
+}
+
+impl<'a> WindowFitter<'a> {
+    fn new(tau: &'a [f64], m: &'a [u32], terms_valid: &[u32], enabled: [bool; 5]) -> Self {
+        // The correlation between τ depends on m and the term counts, nearly the same in every window: the
+        // most terms any window has at each τ stands for all.
+        let most_terms: Vec<u64> = (0..m.len())
+            .map(|j| {
+                terms_valid
+                    .iter()
+                    .skip(j)
+                    .step_by(m.len())
+                    .copied()
+                    .max()
+                    .unwrap_or(0) as u64
+            })
+            .collect();
+        Self {
+            tau,
+            m,
+            correlation: white_rate_correlation(m, &most_terms),
+            settings: FitSettings {
+                enabled,
+                tau_range: None,
+                find_span: false,
+            },
+        }
+    }
+
+    fn fit(
+        &self,
+        row: &[f64],
+        valid: &[u32],
+        hint: Option<&[usize]>,
+    ) -> Result<(NoiseFit, Vec<usize>), OptionError> {
+        let edf: Vec<f64> = self
+            .m
+            .iter()
+            .zip(valid)
+            .map(|(&m, &v)| edf_white_rate(m, v as u64))
+            .collect();
+        fit_noise_from(
+            self.tau,
+            row,
+            Some(&edf),
+            Some(&self.correlation),
+            self.settings,
+            hint,
+        )
+    }
 }
 
 #[cfg(test)]
@@ -74,16 +131,12 @@ mod tests {
         let w = Davar::run(&cfg, &rate).unwrap();
         let hinted = fit_windows(&tau, &m, &w.avar, &w.terms_valid, [true; 5]);
         let taus = tau.len();
+        let fitter = WindowFitter::new(&tau, &m, &w.terms_valid, [true; 5]);
         for k in 0..w.count() {
-            let row = &w.avar[k * taus..(k + 1) * taus];
-            let valid = &w.terms_valid[k * taus..(k + 1) * taus];
-            let edf: Vec<f64> = m
-                .iter()
-                .zip(valid)
-                .map(|(&m, &v)| edf_white_rate(m, v as u64))
-                .collect();
-            let full =
-                crate::stats::noise_fit::fit_noise(&tau, row, Some(&edf), [true; 5]).unwrap();
+            let cells = k * taus..(k + 1) * taus;
+            let (full, _) = fitter
+                .fit(&w.avar[cells.clone()], &w.terms_valid[cells], None)
+                .unwrap();
             for j in 0..5 {
                 let (a, b) = (hinted.coefficients[k * 5 + j], full.coefficients[j]);
                 assert!(
@@ -131,5 +184,85 @@ mod tests {
             [true; 5],
         );
         assert!(c.coefficients.iter().all(|v| v.is_nan()) && c.coefficients.len() == 5);
+    }
+}
+
+#[cfg(test)]
+mod honesty {
+    use super::*;
+    use crate::simulate;
+    use crate::stats::{Davar, DavarConfig, TauGrid};
+
+    /// Share of windows in which each term counts as present (coefficient > 2 × err).
+    fn present_shares(rate: &[f64], tau0: f64, window: usize, step: usize) -> [f64; 5] {
+        let cfg = DavarConfig {
+            taus: TauGrid::Octave,
+            ..DavarConfig::new(tau0, window, step)
+        };
+        let d = Davar::new(&cfg).unwrap();
+        let (m, tau) = (d.m().to_vec(), d.tau());
+        let w = Davar::run(&cfg, rate).unwrap();
+        let c = fit_windows(&tau, &m, &w.avar, &w.terms_valid, [true; 5]);
+        let mut present = [0usize; 5];
+        for (row, err) in c.coefficients.chunks_exact(5).zip(c.errors.chunks_exact(5)) {
+            for j in 0..5 {
+                present[j] += (row[j] > 2.0 * err[j]) as usize;
+            }
+        }
+        present.map(|p| p as f64 / w.count() as f64)
+    }
+
+    #[test]
+    fn absent_terms_count_as_present_in_at_most_five_percent_of_windows() {
+        // Stationary records of 60 k samples (W = 1000, step 100) and 600 k (W = 10,000, step 1000), 8 seeds
+        // each: white rate noise (N only), white plus a rate random walk (N, K), flicker (B).
+        let cases = [
+            (
+                "white",
+                simulate::NoiseTerms {
+                    n: 0.1,
+                    ..Default::default()
+                },
+            ),
+            (
+                "white + random walk",
+                simulate::NoiseTerms {
+                    n: 0.1,
+                    k: 0.05,
+                    ..Default::default()
+                },
+            ),
+            (
+                "flicker",
+                simulate::NoiseTerms {
+                    b: 0.05,
+                    ..Default::default()
+                },
+            ),
+        ];
+        for (label, terms) in cases {
+            let truth = [terms.q, terms.n, terms.b, terms.k, terms.r];
+            for (samples, window, step) in [(60_000, 1000, 100), (600_000, 10_000, 1000)] {
+                let mut share = [0.0; 5];
+                for seed in 0..8 {
+                    let rate = simulate::gyro(samples, 0.01, terms, 100 + seed);
+                    let s = present_shares(&rate, 0.01, window, step);
+                    (0..5).for_each(|j| share[j] += s[j] / 8.0);
+                }
+                for j in 0..5 {
+                    if truth[j] == 0.0 {
+                        assert!(
+                            share[j] <= 0.05,
+                            "{label}, {samples} samples, W = {window}: {} present in {:.1} % of windows",
+                            crate::stats::noise_fit::TERMS[j],
+                            share[j] * 100.0
+                        );
+                    }
+                }
+                // The terms that are there are found (flicker's B in most windows; N, K wherever they dominate).
+                let found = if label == "flicker" { 2 } else { 1 };
+                assert!(share[found] > 0.9, "{label}: {share:?}");
+            }
+        }
     }
 }

@@ -2,12 +2,14 @@
 
 pub mod avar;
 pub mod coefficients;
+pub mod correlation;
 pub mod davar;
 pub mod edf;
 pub mod events;
 mod integrated;
 pub mod noise_fit;
 mod prefix;
+pub mod readings;
 pub mod stream;
 mod summation;
 pub mod taus;

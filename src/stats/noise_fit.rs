@@ -2,11 +2,9 @@
 //! `σ²(τ) = 3Q²/τ² + N²/τ + (2 ln2/π) B² + K²τ/3 + R²τ²/2`.
 //!
 //! The model is linear in the squares `p = (Q², N², B², K², R²)`, which must be non-negative: with five terms
-//! every active set can be tried, and the non-negative least-squares optimum is the best feasible one. Each
-//! point is weighted by the inverse variance of its AVAR estimate, `edf/(2σ²)²` (χ² statistics), or by
-//! `1/σ⁴` when no EDF is given (relative residuals, scaled by the residual variance). Weighting by the measured
-//! σ̂² would favour the points that happen to come out low, so σ² is taken from the model itself, refitted
-//! a few times (iteratively reweighted least squares), starting from the measured values.
+//! every active set can be tried, and the non-negative least-squares optimum is the best feasible one. The
+//! residuals are relative (`(model − σ̂²)/σ̂²`, as nmayorov/allan-variance scales each row by 1/AVAR), weighted by
+//! each point's EDF; the fit reports the τ span over which the model describes the curve.
 
 use crate::OptionError;
 
@@ -32,14 +30,19 @@ pub struct NoiseFit {
     pub errors: [f64; 5],
     /// The model's AVAR at each τ of the input.
     pub fitted: Vec<f64>,
+    /// The τ span the model describes (every point within [`SPAN_TOLERANCE`]); NaN where it describes none.
+    pub tau_lo: f64,
+    pub tau_hi: f64,
+    /// Goodness of fit over the points fitted: the weighted squared relative residual per degree of freedom
+    /// (≈ 1 when the model holds and the EDF are right), and the largest |model ADEV / measured ADEV − 1|.
+    pub reduced_chi2: f64,
+    pub worst_deviation: f64,
 }
 
 /// A weighted least-squares problem over the usable points.
 struct Problem {
     tau: Vec<f64>,
     avar: Vec<f64>,
-    /// Whether the weights are absolute inverse variances (from the EDF).
-    absolute: bool,
     /// Per term j, `√w_i · basis(j, τ_i)`, and its norm; `√w_i · avar_i`. Set by `weigh`, shared by every
     /// active set's solve.
     columns: [Vec<f64>; 5],
@@ -56,29 +59,36 @@ struct Solution {
 }
 
 impl Problem {
-    fn new(tau: Vec<f64>, avar: Vec<f64>, absolute: bool) -> Self {
+    fn new(tau: Vec<f64>, avar: Vec<f64>) -> Self {
         Self {
             tau,
             avar,
-            absolute,
             columns: Default::default(),
             norms: [0.0; 5],
             rhs: Vec::new(),
         }
     }
 
-    /// Sets the weights `w_i` (inverse variances of the points).
-    fn weigh(&mut self, weight: &[f64]) {
+    /// Sets the weights `w_i` (inverse variances of the points) and, where the points are correlated
+    /// (`correlation`, row-major over the points), whitens the weighted rows by the Cholesky factor `L` of
+    /// that matrix (generalised least squares: `L⁻¹` makes the residuals independent).
+    fn weigh(&mut self, weight: &[f64], correlation: Option<&[f64]>) {
         let sw: Vec<f64> = weight.iter().map(|w| w.sqrt()).collect();
+        let whiten = correlation.and_then(cholesky);
+        let apply = |v: Vec<f64>| match &whiten {
+            Some(l) => forward_substitute(l, v),
+            None => v,
+        };
         for (j, column) in self.columns.iter_mut().enumerate() {
-            *column = sw
-                .iter()
-                .zip(&self.tau)
-                .map(|(s, &t)| s * basis(j, t))
-                .collect();
+            *column = apply(
+                sw.iter()
+                    .zip(&self.tau)
+                    .map(|(s, &t)| s * basis(j, t))
+                    .collect(),
+            );
             self.norms[j] = column.iter().map(|v| v * v).sum::<f64>().sqrt();
         }
-        self.rhs = sw.iter().zip(&self.avar).map(|(s, a)| s * a).collect();
+        self.rhs = apply(sw.iter().zip(&self.avar).map(|(s, a)| s * a).collect());
     }
 
     /// Unconstrained weighted least squares on the terms of `set`, by Householder QR of the weighted,
@@ -162,8 +172,36 @@ impl Problem {
     }
 }
 
-/// Rounds of reweighting by the model (the first uses the measured AVAR).
-const REWEIGHTINGS: usize = 4;
+/// The lower Cholesky factor of a symmetric positive-definite `n × n` matrix (row-major), or `None` if it is not.
+fn cholesky(a: &[f64]) -> Option<Vec<f64>> {
+    let n = (a.len() as f64).sqrt() as usize;
+    let mut l = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..=i {
+            let dot: f64 = (0..j).map(|k| l[i * n + k] * l[j * n + k]).sum();
+            if i == j {
+                let d = a[i * n + i] - dot;
+                if !(d > 1e-12) {
+                    return None;
+                }
+                l[i * n + i] = d.sqrt();
+            } else {
+                l[i * n + j] = (a[i * n + j] - dot) / l[j * n + j];
+            }
+        }
+    }
+    Some(l)
+}
+
+/// `L⁻¹ v` for a lower-triangular `L`.
+fn forward_substitute(l: &[f64], mut v: Vec<f64>) -> Vec<f64> {
+    let n = v.len();
+    for i in 0..n {
+        let dot: f64 = (0..i).map(|k| l[i * n + k] * v[k]).sum();
+        v[i] = (v[i] - dot) / l[i * n + i];
+    }
+    v
+}
 
 impl Problem {
     /// Whether the solution on `set` is the non-negative least-squares optimum over `allowed`: feasible, and no
@@ -223,24 +261,57 @@ fn best_feasible(
         .min_by(|a, b| a.1.residual.total_cmp(&b.1.residual))
 }
 
-/// Fits the enabled terms (`enabled[j]` for Q, N, B, K, R) to `avar` at `tau`. Points with a non-finite or
-/// non-positive AVAR (or EDF) are left out.
+/// What to fit and where.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitSettings {
+    /// Which of Q, N, B, K, R the model may use.
+    pub enabled: [bool; 5],
+    /// The τ the user allows the fit to use (inclusive), as Stable32's fit range.
+    pub tau_range: Option<(f64, f64)>,
+    /// Search the widest τ span the model describes (whole-record curves); `false` fits every usable point
+    /// (DAVAR windows, where thousands of fits must stay cheap).
+    pub find_span: bool,
+}
+
+impl Default for FitSettings {
+    fn default() -> Self {
+        Self {
+            enabled: [true; 5],
+            tau_range: None,
+            find_span: true,
+        }
+    }
+}
+
+/// The model "describes" a point when its ADEV lies within this fraction of the measured ADEV.
+pub const SPAN_TOLERANCE: f64 = 0.10;
+
+/// The span search looks at no more than this many points, log-spaced in τ: on an all-τ grid neighbouring
+/// estimates are nearly the same number, and a grid dense at long τ would otherwise outweigh the short τ.
+const MAX_FIT_POINTS: usize = 64;
+
+/// Fits the enabled terms to `avar` at `tau` (points with a non-finite or non-positive τ, AVAR or EDF are left
+/// out), on relative residuals `(model − σ̂²)/σ̂²`, each weighted by its inverse variance `edf/2` (χ² statistics:
+/// `var(σ̂²/σ²) = 2/edf`), or equally when no EDF is given. Relative residuals keep a model that runs above the
+/// data from lowering its own weights, the failure of weights taken from the model.
 pub fn fit_noise(
     tau: &[f64],
     avar: &[f64],
     edf: Option<&[f64]>,
-    enabled: [bool; 5],
+    settings: FitSettings,
 ) -> Result<NoiseFit, OptionError> {
-    fit_noise_from(tau, avar, edf, enabled, None).map(|(fit, _)| fit)
+    fit_noise_from(tau, avar, edf, None, settings, None).map(|(fit, _)| fit)
 }
 
-/// `fit_noise`, trying first the terms of `hint` (a neighbouring curve's fit, as for consecutive DAVAR
-/// windows); also returns the terms the fit kept.
+/// `fit_noise` with the correlation between the points (row-major over all of `tau`, for generalised least
+/// squares), trying first the terms of `hint` (a neighbouring curve's fit, as for consecutive DAVAR windows);
+/// also returns the terms the fit kept.
 pub(crate) fn fit_noise_from(
     tau: &[f64],
     avar: &[f64],
     edf: Option<&[f64]>,
-    enabled: [bool; 5],
+    correlation: Option<&[f64]>,
+    settings: FitSettings,
     hint: Option<&[usize]>,
 ) -> Result<(NoiseFit, Vec<usize>), OptionError> {
     if tau.len() != avar.len() || edf.is_some_and(|e| e.len() != tau.len()) {
@@ -249,15 +320,27 @@ pub(crate) fn fit_noise_from(
             "tau, avar (and edf) must have the same length",
         ));
     }
+    let enabled = settings.enabled;
     if !enabled.iter().any(|&e| e) {
         return Err(OptionError::new(
             "terms",
             "choose at least one of Q, N, B, K, R",
         ));
     }
+    let (lo, hi) = match settings.tau_range {
+        Some((lo, hi)) if lo > 0.0 && lo <= hi && !hi.is_nan() => (lo, hi),
+        Some((lo, hi)) => {
+            return Err(OptionError::new(
+                "tauRange",
+                format!("must be [low, high] with 0 < low ≤ high (got [{lo}, {hi}])"),
+            ))
+        }
+        None => (0.0, f64::INFINITY),
+    };
     let usable = |i: usize| {
         tau[i].is_finite()
-            && tau[i] > 0.0
+            && tau[i] >= lo
+            && tau[i] <= hi
             && avar[i].is_finite()
             && avar[i] > 0.0
             && edf.is_none_or(|e| e[i].is_finite() && e[i] > 0.0)
@@ -266,86 +349,209 @@ pub(crate) fn fit_noise_from(
     if points.is_empty() {
         return Err(OptionError::new(
             "avar",
-            "no point with a finite, positive AVAR to fit",
+            if settings.tau_range.is_some() {
+                "no point inside tauRange with a finite, positive AVAR to fit"
+            } else {
+                "no point with a finite, positive AVAR to fit"
+            },
         ));
     }
-    let mut problem = Problem::new(
-        points.iter().map(|&i| tau[i]).collect(),
-        points.iter().map(|&i| avar[i]).collect(),
-        edf.is_some(),
-    );
-    let dof = |i: usize| edf.map_or(1.0, |e| e[points[i]] / 2.0);
     let allowed: Vec<usize> = (0..5).filter(|&j| enabled[j]).collect();
-    let mut variance: Vec<f64> = problem.avar.clone();
-    let mut best = None;
-    for _ in 0..REWEIGHTINGS {
-        let weight: Vec<f64> = (0..points.len())
-            .map(|i| dof(i) / (variance[i] * variance[i]))
-            .collect();
-        problem.weigh(&weight);
-        let round_hint = best
-            .as_ref()
-            .map(|(set, _): &(Vec<usize>, Solution)| &set[..])
-            .or(hint);
-        let Some((set, solution)) = best_feasible(&problem, &allowed, round_hint) else {
-            break;
-        };
-        let model: Vec<f64> = problem
-            .tau
-            .iter()
-            .map(|&t| (0..5).map(|j| solution.p[j] * basis(j, t)).sum())
-            .collect();
-        // Where the model vanishes (a term-less stretch), keep the measured value as the variance.
-        variance = model
-            .iter()
-            .zip(&problem.avar)
-            .map(|(&m, &a)| if m > 0.0 { m } else { a })
-            .collect();
-        best = Some((set, solution));
-    }
-    let best = best.ok_or_else(|| {
+    let points = if settings.find_span {
+        thin_log_spaced(tau, &points, MAX_FIT_POINTS)
+    } else {
+        points
+    };
+    let candidate = |from: usize, to: usize, hint: Option<&[usize]>| {
+        Candidate::fit(
+            tau,
+            avar,
+            edf,
+            correlation,
+            &points[from..=to],
+            &allowed,
+            hint,
+        )
+    };
+    let whole = candidate(0, points.len() - 1, hint).ok_or_else(|| {
         OptionError::new(
             "avar",
             "the points do not determine any of the chosen terms",
         )
     })?;
-    let (set, solution) = best;
-    let dof = problem.tau.len().saturating_sub(set.len());
-    // With relative weights the covariance is scaled by the residual variance.
-    let variance_scale = if problem.absolute {
-        1.0
-    } else if dof > 0 {
-        solution.residual / dof as f64
+    let (chosen, span) = if !settings.find_span || whole.describes_all() {
+        let span = whole.describes_all().then_some((0, points.len() - 1));
+        (whole, span)
     } else {
-        f64::NAN
-    };
-    // Terms left at zero: the one-sigma room the data leave for them, from the fit that includes them.
-    let full = problem.solve(&allowed);
-    let mut fit = NoiseFit {
-        coefficients: [0.0; 5],
-        errors: [0.0; 5],
-        fitted: Vec::with_capacity(tau.len()),
-    };
-    for j in 0..5 {
-        if !enabled[j] {
-            continue;
+        // The widest stretch (in log τ) of at least three points that the model describes at every point.
+        let n = points.len();
+        let mut stretches: Vec<(usize, usize)> = (0..n)
+            .flat_map(|a| (a + 2..n).map(move |b| (a, b)))
+            .collect();
+        let width = |&(a, b): &(usize, usize)| tau[points[b]].ln() - tau[points[a]].ln();
+        stretches.sort_by(|x, y| width(y).total_cmp(&width(x)));
+        let hint = Some(&whole.set[..]);
+        match stretches.into_iter().find_map(|(a, b)| {
+            candidate(a, b, hint)
+                .filter(Candidate::describes_all)
+                .map(|c| (c, (a, b)))
+        }) {
+            Some((c, span)) => (c, Some(span)),
+            None => (whole, None),
         }
-        let c = solution.p[j].sqrt();
-        fit.coefficients[j] = c;
-        fit.errors[j] = if set.contains(&j) {
-            // Delta method on c = √p.
-            (solution.covariance[j][j] * variance_scale).sqrt() / (2.0 * c)
-        } else {
-            full.as_ref().map_or(f64::NAN, |f| {
-                (f.covariance[j][j] * variance_scale).sqrt().sqrt()
-            })
-        };
+    };
+    let (tau_lo, tau_hi) = span.map_or((f64::NAN, f64::NAN), |(a, b)| {
+        (tau[points[a]], tau[points[b]])
+    });
+    Ok((
+        chosen.into_fit(tau, enabled, edf.is_some(), tau_lo, tau_hi),
+        chosen.set,
+    ))
+}
+
+/// At most `limit` of `points` (indices into `tau`, ascending τ), one per equal step of log τ.
+fn thin_log_spaced(tau: &[f64], points: &[usize], limit: usize) -> Vec<usize> {
+    if points.len() <= limit {
+        return points.to_vec();
     }
-    fit.fitted = tau
-        .iter()
-        .map(|&t| (0..5).map(|j| solution.p[j] * basis(j, t)).sum())
-        .collect();
-    Ok((fit, set))
+    let (first, last) = (tau[points[0]].ln(), tau[*points.last().unwrap()].ln());
+    let step = (last - first) / (limit - 1) as f64;
+    let mut kept: Vec<usize> = Vec::with_capacity(limit);
+    for &i in points {
+        let bin = ((tau[i].ln() - first) / step).round();
+        let previous_bin = kept.last().map(|&k| ((tau[k].ln() - first) / step).round());
+        if previous_bin != Some(bin) {
+            kept.push(i);
+        }
+    }
+    kept
+}
+
+/// One fit on a set of points, with what it says of them.
+struct Candidate {
+    set: Vec<usize>,
+    solution: Solution,
+    problem: Problem,
+    /// The model's ADEV over the measured one, at each point of the problem.
+    ratio: Vec<f64>,
+}
+
+impl Candidate {
+    fn fit(
+        tau: &[f64],
+        avar: &[f64],
+        edf: Option<&[f64]>,
+        correlation: Option<&[f64]>,
+        points: &[usize],
+        allowed: &[usize],
+        hint: Option<&[usize]>,
+    ) -> Option<Self> {
+        let mut problem = Problem::new(
+            points.iter().map(|&i| tau[i]).collect(),
+            points.iter().map(|&i| avar[i]).collect(),
+        );
+        let weight: Vec<f64> = points
+            .iter()
+            .map(|&i| edf.map_or(1.0, |e| e[i] / 2.0) / (avar[i] * avar[i]))
+            .collect();
+        let n = tau.len();
+        let correlation = correlation.map(|rho| {
+            points
+                .iter()
+                .flat_map(|&i| points.iter().map(move |&j| rho[i * n + j]))
+                .collect::<Vec<f64>>()
+        });
+        problem.weigh(&weight, correlation.as_deref());
+        let (set, solution) = best_feasible(&problem, allowed, hint)?;
+        let ratio = problem
+            .tau
+            .iter()
+            .zip(&problem.avar)
+            .map(|(&t, &a)| (model(&solution.p, t) / a).sqrt())
+            .collect();
+        Some(Self {
+            set,
+            solution,
+            problem,
+            ratio,
+        })
+    }
+
+    fn describes_all(&self) -> bool {
+        self.ratio.iter().all(|r| (r - 1.0).abs() <= SPAN_TOLERANCE)
+    }
+
+    fn into_fit(
+        &self,
+        tau: &[f64],
+        enabled: [bool; 5],
+        absolute: bool,
+        tau_lo: f64,
+        tau_hi: f64,
+    ) -> NoiseFit {
+        let (set, solution) = (&self.set, &self.solution);
+        let dof = self.problem.tau.len().saturating_sub(set.len());
+        let reduced_chi2 = if dof > 0 {
+            solution.residual / dof as f64
+        } else {
+            f64::NAN
+        };
+        // Absolute (EDF) weights promise the covariance as it is, unless the residuals say the model or the
+        // independence of the points is worse than assumed (Birge ratio > 1); relative weights scale by it.
+        let variance_scale = if absolute {
+            reduced_chi2.max(1.0)
+        } else {
+            reduced_chi2
+        };
+        let allowed: Vec<usize> = (0..5).filter(|&j| enabled[j]).collect();
+        let full = self.problem.solve(&allowed);
+        let mut fit = NoiseFit {
+            coefficients: [0.0; 5],
+            errors: [0.0; 5],
+            fitted: tau.iter().map(|&t| model(&solution.p, t)).collect(),
+            tau_lo,
+            tau_hi,
+            reduced_chi2,
+            worst_deviation: self
+                .ratio
+                .iter()
+                .map(|r| (r - 1.0).abs())
+                .fold(0.0, f64::max),
+        };
+        for &j in &allowed {
+            let p = solution.p[j];
+            let c = p.sqrt();
+            fit.coefficients[j] = c;
+            fit.errors[j] = if set.contains(&j) {
+                // The active set was chosen from these same data: a term's room is at least what the fit with
+                // every term leaves it, or choosing the set would make a term look surer than it is.
+                let room = full
+                    .as_ref()
+                    .map_or(0.0, |f| f.covariance[j][j])
+                    .max(solution.covariance[j][j]);
+                coefficient_error(p, (room * variance_scale).sqrt())
+            } else {
+                // Left at zero: the one-sigma room the data leave for it, from the fit that includes it.
+                full.as_ref().map_or(f64::NAN, |f| {
+                    (f.covariance[j][j] * variance_scale).sqrt().sqrt()
+                })
+            };
+        }
+        fit
+    }
+}
+
+/// One-sigma error of a coefficient `c = √p` from `p` and its standard error `sigma_p`: half the distance from
+/// `c` down to the square root of `p`'s two-sigma lower bound. Where `p` is well determined this is the delta
+/// method's `σ_p/(2c)`; near zero, where the delta method claims a term whose `p` is one sigma from zero, the
+/// rule "present where c > 2·err" becomes exactly "p more than two sigma above zero" (a one-sided 2.3 % test).
+fn coefficient_error(p: f64, sigma_p: f64) -> f64 {
+    (p.sqrt() - (p - 2.0 * sigma_p).max(0.0).sqrt()) / 2.0
+}
+
+/// The model's AVAR at `tau` for squared coefficients `p`.
+fn model(p: &[f64; 5], tau: f64) -> f64 {
+    (0..5).map(|j| p[j] * basis(j, tau)).sum()
 }
 
 #[cfg(test)]
@@ -354,6 +560,13 @@ mod tests {
 
     fn model(c: [f64; 5], tau: f64) -> f64 {
         (0..5).map(|j| c[j] * c[j] * basis(j, tau)).sum()
+    }
+
+    fn only(enabled: [bool; 5]) -> FitSettings {
+        FitSettings {
+            enabled,
+            ..FitSettings::default()
+        }
     }
 
     fn taus() -> Vec<f64> {
@@ -373,7 +586,7 @@ mod tests {
         ];
         for c in cases {
             let avar: Vec<f64> = tau.iter().map(|&t| model(c, t)).collect();
-            let fit = fit_noise(&tau, &avar, None, [true; 5]).unwrap();
+            let fit = fit_noise(&tau, &avar, None, FitSettings::default()).unwrap();
             for j in 0..5 {
                 assert!(
                     (fit.coefficients[j] - c[j]).abs()
@@ -395,107 +608,29 @@ mod tests {
             .iter()
             .map(|&t| model([0.0, 0.7, 0.3, 0.0, 0.0], t))
             .collect();
-        let fit = fit_noise(&tau, &avar, None, [false, true, false, false, false]).unwrap();
+        let fit = fit_noise(&tau, &avar, None, only([false, true, false, false, false])).unwrap();
         assert_eq!(fit.coefficients[2], 0.0);
         assert!(
             fit.coefficients[1] > 0.7,
             "N absorbs what B would have explained"
         );
         assert_eq!(
-            fit_noise(&tau, &avar[1..], None, [true; 5])
+            fit_noise(&tau, &avar[1..], None, FitSettings::default())
                 .unwrap_err()
                 .option,
             "tau"
         );
         assert_eq!(
-            fit_noise(&tau, &avar, None, [false; 5]).unwrap_err().option,
+            fit_noise(&tau, &avar, None, only([false; 5]))
+                .unwrap_err()
+                .option,
             "terms"
         );
         assert_eq!(
-            fit_noise(&[1.0], &[f64::NAN], None, [true; 5])
+            fit_noise(&[1.0], &[f64::NAN], None, FitSettings::default())
                 .unwrap_err()
                 .option,
             "avar"
         );
-    }
-}
-
-/// The classic readings off an ADEV curve that datasheets quote (IEEE Std 952-1997, Annex C): the angle random
-/// walk read on the −½ slope at τ = 1 s, and the bias instability as the flat minimum over 0.664 (= √(2 ln2/π)).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LineReadings {
-    /// σ(τ = 1 s)·√(1 s), log-log interpolated (NaN when the curve does not span 1 s), in unit·√s.
-    pub arw: f64,
-    /// min σ / 0.664, in the rate's unit, and the τ of that minimum.
-    pub bias_instability: f64,
-    pub bias_tau: f64,
-}
-
-pub fn line_readings(tau: &[f64], adev: &[f64]) -> LineReadings {
-    let points: Vec<(f64, f64)> = tau
-        .iter()
-        .zip(adev)
-        .filter(|(t, a)| t.is_finite() && **t > 0.0 && a.is_finite() && **a > 0.0)
-        .map(|(&t, &a)| (t, a))
-        .collect();
-    let arw = points
-        .windows(2)
-        .find(|p| p[0].0 <= 1.0 && 1.0 <= p[1].0)
-        .map_or(f64::NAN, |p| {
-            let ((t0, a0), (t1, a1)) = (p[0], p[1]);
-            if t1 == t0 {
-                return a0;
-            }
-            let f = (1.0f64.ln() - t0.ln()) / (t1.ln() - t0.ln());
-            (a0.ln() + f * (a1.ln() - a0.ln())).exp()
-        });
-    let (bias_tau, minimum) = points
-        .iter()
-        .copied()
-        .fold((f64::NAN, f64::INFINITY), |best, p| {
-            if p.1 < best.1 {
-                p
-            } else {
-                best
-            }
-        });
-    let flat = (2.0 * std::f64::consts::LN_2 / std::f64::consts::PI).sqrt();
-    LineReadings {
-        arw,
-        bias_instability: if minimum.is_finite() {
-            minimum / flat
-        } else {
-            f64::NAN
-        },
-        bias_tau,
-    }
-}
-
-#[cfg(test)]
-mod line_tests {
-    use super::*;
-
-    #[test]
-    fn readings_off_a_white_plus_flicker_curve() {
-        // σ² = N²/τ + (2 ln2/π) B², N = 0.1, B = 0.02: σ(1 s) ≈ N, and the flat floor is B·0.664.
-        let tau: Vec<f64> = (0..40).map(|i| 0.01 * 1.5f64.powi(i)).collect();
-        let adev: Vec<f64> = tau
-            .iter()
-            .map(|t| (0.01 / t + 2.0 * std::f64::consts::LN_2 / std::f64::consts::PI * 4e-4).sqrt())
-            .collect();
-        let r = line_readings(&tau, &adev);
-        let exact = (0.01f64 + 2.0 * std::f64::consts::LN_2 / std::f64::consts::PI * 4e-4).sqrt();
-        assert!((r.arw / exact - 1.0).abs() < 1e-3, "{} vs {exact}", r.arw);
-        assert!(
-            (r.bias_instability / 0.02 - 1.0).abs() < 0.02,
-            "{}",
-            r.bias_instability
-        );
-        assert_eq!(
-            r.bias_tau,
-            *tau.last().unwrap(),
-            "a flat curve keeps falling towards its floor"
-        );
-        assert!(line_readings(&[10.0, 20.0], &[1.0, 0.5]).arw.is_nan());
     }
 }

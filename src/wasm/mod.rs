@@ -295,7 +295,7 @@ pub fn line_readings(tau: &[f64], adev: &[f64]) -> Result<JsValue, JsError> {
             "lineReadings: tau and adev must have the same length",
         ));
     }
-    let r = stats::noise_fit::line_readings(tau, adev);
+    let r = stats::readings::line_readings(tau, adev);
     Ok(object(vec![
         ("arw", r.arw.into()),
         ("biasInstability", r.bias_instability.into()),
