@@ -46,8 +46,9 @@ pub struct Event {
     pub strength: f64,
 }
 
-/// Probability that a stationary record reports any variance episode.
+/// Probability that a stationary record reports any episode (variance or drift): each test spends half.
 pub const FALSE_ALARM: f64 = 0.01;
+const FALSE_ALARM_PER_TEST: f64 = FALSE_ALARM / 2.0;
 
 /// One DAVAR column: per window its AVAR and valid-term count, at averaging factor `m`.
 pub struct Column {
@@ -68,6 +69,53 @@ impl Column {
     }
 }
 
+/// The law of `σ̂²/σ²` of one window for white rate noise, by Pearson's three-moment approximation (a shifted,
+/// scaled χ²; Imhof, Biometrika 48, 1961): mean 1, variance 2/edf, and the skewness of the estimator's quadratic
+/// form, which is larger than that of χ²(edf) (by 1.57× at m = 1). Matching only two moments, as a plain
+/// χ²(edf) does, puts the upper tail too low and turns stationary windows into episodes.
+#[derive(Clone, Copy)]
+struct RatioLaw {
+    chi2: ChiSquared,
+    shape: f64,
+    scale: f64,
+}
+
+impl RatioLaw {
+    fn new(edf: f64, skew_over_chi2: f64) -> Option<Self> {
+        if !(edf.is_finite() && edf > 0.0) {
+            return None;
+        }
+        // Skewness γ = k·√(8/edf); a χ²(ν) has √(8/ν), so ν = edf/k².
+        let shape = edf / (skew_over_chi2 * skew_over_chi2);
+        Some(Self {
+            chi2: ChiSquared::new(shape).ok()?,
+            shape,
+            scale: (2.0 / edf).sqrt() / (2.0 * shape).sqrt(),
+        })
+    }
+
+    fn quantile(&self, p: f64) -> f64 {
+        1.0 + self.scale * (self.chi2.inverse_cdf(p) - self.shape)
+    }
+}
+
+/// The skewness of the overlapping AVAR at averaging factor `m` over that of the χ² with the same variance, for
+/// white rate noise over many terms: `√2·μ₁μ₃/μ₂²`, where `μ_r` are the moments of the estimator's eigenvalues,
+/// by Szegő's theorem those of the filter's power response `λ(θ) = 4 sin⁴(mθ/2)/sin²(θ/2)` over `θ ∈ (0, π)`.
+fn skewness_over_chi2(m: u32) -> f64 {
+    let points = (64 * m as usize).clamp(4096, 1 << 22);
+    let h = std::f64::consts::PI / points as f64;
+    let mut mu = [0.0; 3];
+    for i in 0..points {
+        let theta = (i as f64 + 0.5) * h;
+        let lambda = 4.0 * (m as f64 * theta / 2.0).sin().powi(4) / (theta / 2.0).sin().powi(2);
+        mu[0] += lambda;
+        mu[1] += lambda * lambda;
+        mu[2] += lambda * lambda * lambda;
+    }
+    std::f64::consts::SQRT_2 * mu[0] * mu[2] / (mu[1] * mu[1])
+}
+
 /// Per window, the ratio of its AVAR to the column's median where that lies outside the χ² band, else None.
 fn flags(column: &Column) -> Vec<Option<f64>> {
     let (avar, valid) = (&column.avar, &column.valid);
@@ -79,15 +127,26 @@ fn flags(column: &Column) -> Vec<Option<f64>> {
     if sorted.len() < 3 {
         return vec![None; avar.len()];
     }
+    let p = FALSE_ALARM_PER_TEST / (2.0 * sorted.len() as f64);
+    let skew = skewness_over_chi2(column.m);
+    let law = |count: u32| RatioLaw::new(edf_white_rate(column.m, count as u64), skew);
     sorted.sort_by(f64::total_cmp);
-    let median = sorted[sorted.len() / 2];
-    let p = FALSE_ALARM / (2.0 * sorted.len() as f64);
-    // The band depends on the valid-term count only, which rarely changes between windows: keep the last one.
-    let band = |count: u32| {
-        let edf = edf_white_rate(column.m, count as u64);
-        let chi2 = ChiSquared::new(edf).ok()?;
-        Some((chi2.inverse_cdf(p) / edf, chi2.inverse_cdf(1.0 - p) / edf))
+    let typical_count = {
+        let mut counts: Vec<u32> = (0..avar.len())
+            .filter(|&k| usable(k))
+            .map(|k| valid[k])
+            .collect();
+        counts.sort_unstable();
+        counts[counts.len() / 2]
     };
+    // The median of σ̂²/σ² lies below 1 (by 8 % at 8 degrees of freedom): the median window's AVAR over it
+    // estimates the true variance, where the median itself would bias every ratio upwards.
+    let Some(median) = law(typical_count).map(|l| sorted[sorted.len() / 2] / l.quantile(0.5))
+    else {
+        return vec![None; avar.len()];
+    };
+    // The band depends on the valid-term count only, which rarely changes between windows: keep the last one.
+    let band = |count: u32| law(count).map(|l| (l.quantile(p), l.quantile(1.0 - p)));
     let mut last: Option<(u32, Option<(f64, f64)>)> = None;
     (0..avar.len())
         .map(|k| {
@@ -277,19 +336,35 @@ mod tests {
     }
 
     #[test]
-    fn stationary_records_rarely_report_an_episode() {
-        let with_events = (0..100u64)
-            .filter(|&seed| {
-                let rate = simulate::white(20_000, 1.0, 500 + seed);
-                let (w, m) = davar(&rate, 0.01, 1000, 100);
-                // Variance or drift (the drift column for W = 1000 on the octave grid is m = 128).
-                !find_events(&w.t_centre, &m, &w.avar, &w.terms_valid, 1000).is_empty()
-            })
-            .count();
-        assert!(
-            with_events <= 5,
-            "{with_events} of 100 stationary records reported an episode"
-        );
+    fn the_estimator_is_more_skewed_than_its_chi2() {
+        // m = 1: λ = 2 − 2 cos θ, μ = (2, 6, 20), ratio √2·40/36.
+        assert!((skewness_over_chi2(1) - std::f64::consts::SQRT_2 * 40.0 / 36.0).abs() < 1e-6);
+        let law = RatioLaw::new(10.0, 1.0).unwrap();
+        let chi2 = ChiSquared::new(10.0).unwrap();
+        assert!((law.quantile(0.99) - chi2.inverse_cdf(0.99) / 10.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn stationary_records_report_an_episode_at_the_stated_rate() {
+        // 100 white records of each size: at a 1 % family-wise rate, at most 3 of 100 report anything (the
+        // chance of 4 or more would be 1.8 %).
+        for (samples, window, step) in [
+            (60_000, 1000, 100),
+            (200_000, 5000, 500),
+            (600_000, 2000, 200),
+        ] {
+            let alarms = (0..100u64)
+                .filter(|&seed| {
+                    let rate = simulate::white(samples, 1.0, 7000 + seed);
+                    let (w, m) = davar(&rate, 0.01, window, step);
+                    !find_events(&w.t_centre, &m, &w.avar, &w.terms_valid, window).is_empty()
+                })
+                .count();
+            assert!(
+                alarms <= 3,
+                "{alarms} of 100 stationary records ({samples} samples, W = {window}) reported an episode"
+            );
+        }
     }
 
     #[test]
