@@ -378,14 +378,68 @@ fn fit_noise_and_gyro_units_through_the_api() {
             .contains("unknown term \"X\"")
     );
     assert!(message(fit_noise(&tau, &avar[1..], JsValue::UNDEFINED)).contains("same length"));
-    let readings =
-        davar::wasm::line_readings(&tau, &avar.iter().map(|v| v.sqrt()).collect::<Vec<_>>())
-            .unwrap();
+    // The whole curve is described: the span is all of it.
+    assert_eq!(get(&fit, "tauLo").as_f64(), Some(tau[0]));
+    assert_eq!(get(&fit, "tauHi").as_f64(), Some(*tau.last().unwrap()));
+    assert!(get(&fit, "worstDeviation").as_f64().unwrap() < 1e-6);
+    let ranged = fit_noise(&tau, &avar, opts(r#"{"tauRange": [0.1, 10]}"#)).unwrap();
+    assert!(get(&ranged, "tauLo").as_f64().unwrap() >= 0.1);
+    assert!(get(&ranged, "tauHi").as_f64().unwrap() <= 10.0);
+    assert!(message(fit_noise(&tau, &avar, opts(r#"{"tauRange": [10, 1]}"#))).contains("tauRange"));
+    let adev: Vec<f64> = avar.iter().map(|v| v.sqrt()).collect();
+    let readings = davar::wasm::line_readings(&tau, &adev, None).unwrap();
     assert!(get(&readings, "biasInstability").as_f64().unwrap() > 0.3 * 0.99);
-    assert!(message(davar::wasm::line_readings(&tau, &avar[1..])).contains("same length"));
-    let u = gyro_units(0.0, 6.0, 0.5, 1.0 / 60.0, 1.0);
+    assert!((get(&get(&readings, "N"), "value").as_f64().unwrap() / 0.1 - 1.0).abs() < 0.05);
+    assert!(get(&get(&readings, "K"), "reason")
+        .as_string()
+        .unwrap()
+        .starts_with("not identifiable from this record"));
+    assert!(message(davar::wasm::line_readings(&tau, &avar[1..], None)).contains("same length"));
+    let u = gyro_units(0.0, 6.0, 0.5, 1.0 / 60.0, 1.0, None).unwrap();
     assert_eq!(get(&u, "N_deg_per_sqrt_h").as_f64(), Some(0.1));
     assert_eq!(get(&u, "K_deg_per_h_per_sqrt_h").as_f64(), Some(1.0));
+    let s = gyro_units(0.0, 0.1, 0.0, 0.0, 0.0, Some("deg/s".into())).unwrap();
+    assert!((get(&s, "N_deg_per_sqrt_h").as_f64().unwrap() - 6.0).abs() < 1e-12);
+    assert!(message(gyro_units(0.0, 0.1, 0.0, 0.0, 0.0, Some("knots".into()))).contains("unit"));
+}
+
+#[wasm_bindgen_test]
+fn input_kinds_and_the_stable32_model_through_the_api() {
+    let rate = simulate::white(4000, 1.0, 12);
+    let angle: Vec<f64> = std::iter::once(0.0)
+        .chain(rate.iter().scan(0.0, |s, w| {
+            *s += w * 0.5;
+            Some(*s)
+        }))
+        .collect();
+    let from_rate = davar::wasm::allan(&rate, opts(r#"{"tau0": 0.5}"#)).unwrap();
+    let from_angle = davar::wasm::allan(
+        &angle,
+        opts(r#"{"tau0": 0.5, "input": "phase", "ciModel": "stable32"}"#),
+    )
+    .unwrap();
+    for (a, b) in f64s(&from_angle, "adev")
+        .iter()
+        .zip(f64s(&from_rate, "adev"))
+    {
+        assert!((a / b - 1.0).abs() < 1e-9);
+    }
+    assert!(message(davar::wasm::allan(
+        &rate,
+        opts(r#"{"tau0": 1, "input": "speed"}"#)
+    ))
+    .contains("input"));
+    assert!(message(davar::wasm::allan(
+        &rate,
+        opts(r#"{"tau0": 1, "ciModel": "x"}"#)
+    ))
+    .contains("ciModel"));
+    let mut d = DavarJs::new(opts(
+        r#"{"tau0": 0.5, "window": 500, "step": 100, "input": "angle"}"#,
+    ))
+    .unwrap();
+    d.push(&angle).unwrap();
+    assert!(get(&d.finish(), "count").as_f64().unwrap() > 0.0);
 }
 
 #[wasm_bindgen_test]

@@ -5,7 +5,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{log_range, placeholder, plot_error, PlotResult};
-use crate::stats::units::gyro_units;
+use crate::stats::units::{gyro_units, RateUnit};
 
 pub struct CoefficientTraces<'a> {
     /// Window centre times (s).
@@ -31,7 +31,10 @@ const EVENT: RGBColor = RGBColor(230, 40, 40);
 
 /// Row `[Q, N, B, K, R]` in datasheet units.
 fn datasheet(row: &[f64]) -> [f64; 5] {
-    let u = gyro_units([row[0], row[1], row[2], row[3], row[4]]);
+    let u = gyro_units(
+        [row[0], row[1], row[2], row[3], row[4]],
+        RateUnit::DegPerHour,
+    );
     [
         u.q_arcsec,
         u.n_deg_per_sqrt_h,

@@ -1,6 +1,8 @@
 //! The overlapping Allan variance of a whole record (DESIGN §1), with gap policies and confidence intervals.
 
-use super::edf::{adev_interval, edf_overlapping_allan, identify_noise, CONFIDENCE};
+pub use super::edf::CiModel;
+use super::edf::{adev_interval, edf_overlapping_allan_model, identify_noise, CONFIDENCE};
+use super::input::{to_rate, InputKind};
 use super::integrated::Integrated;
 use super::taus::TauGrid;
 use crate::OptionError;
@@ -84,6 +86,10 @@ pub struct AllanOptions {
     pub ci: bool,
     /// Two-sided probability of `adev_lo..adev_hi`.
     pub confidence: f64,
+    /// What the samples are (converted to rate first).
+    pub input: InputKind,
+    /// Which EDF variant the intervals use.
+    pub ci_model: CiModel,
 }
 
 impl AllanOptions {
@@ -95,6 +101,8 @@ impl AllanOptions {
             min_coverage: Coverage::DEFAULT_MIN_COVERAGE,
             ci: true,
             confidence: CONFIDENCE,
+            input: InputKind::Rate,
+            ci_model: CiModel::Exact,
         }
     }
 }
@@ -120,6 +128,7 @@ pub struct AllanResult {
 pub(crate) struct Intervals {
     pub enabled: bool,
     pub confidence: f64,
+    pub model: CiModel,
 }
 
 impl Intervals {
@@ -133,6 +142,7 @@ impl Intervals {
         Ok(Self {
             enabled,
             confidence,
+            model: CiModel::Exact,
         })
     }
 }
@@ -170,29 +180,26 @@ pub fn max_m(samples: usize) -> u32 {
 }
 
 /// Overlapping Allan variance of the whole record at each m of the grid.
-pub fn allan(rate: &[f64], opts: &AllanOptions) -> Result<AllanResult, OptionError> {
+pub fn allan(samples: &[f64], opts: &AllanOptions) -> Result<AllanResult, OptionError> {
     let tau0 = validate_tau0(opts.tau0)?;
+    let rate = to_rate(samples, opts.input, tau0);
+    let rate = &rate[..];
     let coverage = Coverage::new(opts.gaps, opts.min_coverage)?;
     check_samples(rate).map_err(|(i, v)| OptionError::new("rate", sample_message(i as u64, v)))?;
     let m = opts.taus.resolve(max_m(rate.len()))?;
-    let intervals = Intervals::new(opts.ci, opts.confidence)?;
+    let intervals = Intervals {
+        model: opts.ci_model,
+        ..Intervals::new(opts.ci, opts.confidence)?
+    };
     let integrated = Integrated::new(rate, tau0);
     let sums: Vec<TermSums> = m
         .iter()
         .map(|&m| integrated.term_sums(m as usize))
         .collect();
-    // The noise type at each τ from the data. Power-law noises give way to steeper ones as τ grows (angle noise,
-    // then angle random walk, bias instability, rate random walk), so α never rises with τ: an identification
-    // from few blocks at long τ cannot turn a random walk back into white angle noise. Where too few blocks
-    // remain for the autocorrelation, the B1 ratio decides; with fewer than four, the previous type carries on.
-    let noise_types = |_tau: &[f64], avar: &[f64]| {
-        let mut last = 2;
+    // The noise type at each τ from the data at that τ alone.
+    let noise_types = |_tau: &[f64], _avar: &[f64]| {
         m.iter()
-            .zip(avar)
-            .map(|(&m, &avar)| {
-                last = identify_noise(rate, m as usize, avar).map_or(last, |a| a.min(last));
-                last
-            })
+            .map(|&m| identify_noise(rate, m as usize).unwrap_or(0))
             .collect()
     };
     Ok(allan_from_sums(
@@ -248,7 +255,7 @@ pub(crate) fn allan_from_sums(
         .zip(&alpha)
         .map(|(((&m, s), a), &alpha)| {
             if intervals.enabled && a.is_finite() {
-                edf_overlapping_allan(alpha, m, s.valid)
+                edf_overlapping_allan_model(alpha, m, s.valid, intervals.model)
             } else {
                 f64::NAN
             }

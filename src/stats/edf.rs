@@ -9,6 +9,29 @@
 
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 
+/// Which variant of Greenhall & Riley's EDF the intervals use for the rate noises (α ≤ 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CiModel {
+    /// Variant (b), F → ∞: the phase sampled at the sample times, which is what rate samples are.
+    #[default]
+    Exact,
+    /// Variant (a), F = m, as Stable32 and AllanTools compute it, so that their printed bounds are reproduced.
+    Stable32,
+}
+
+impl CiModel {
+    pub fn from_name(name: &str) -> Result<Self, crate::OptionError> {
+        match name {
+            "exact" => Ok(Self::Exact),
+            "stable32" => Ok(Self::Stable32),
+            other => Err(crate::OptionError::new(
+                "ciModel",
+                format!("unknown model \"{other}\"; expected \"exact\" or \"stable32\""),
+            )),
+        }
+    }
+}
+
 /// Two-sided probability of the default interval reported as `adevLo..adevHi`: one sigma of a normal law.
 pub const CONFIDENCE: f64 = 0.682_689_492_137_085_9;
 
@@ -80,6 +103,11 @@ const J_MAX: f64 = 100.0;
 /// EDF of the overlapping Allan variance (d = 2, F = S = m) at averaging factor `m` with `terms` valid second
 /// differences, for noise exponent `alpha`, by Greenhall & Riley (2003), their cases 2–4 and Tables 2–3.
 pub fn edf_overlapping_allan(alpha: i32, m: u32, terms: u64) -> f64 {
+    edf_overlapping_allan_model(alpha, m, terms, CiModel::Exact)
+}
+
+/// [`edf_overlapping_allan`] in the chosen variant for α ≤ 0.
+pub fn edf_overlapping_allan_model(alpha: i32, m: u32, terms: u64, model: CiModel) -> f64 {
     if terms == 0 {
         return f64::NAN;
     }
@@ -113,12 +141,17 @@ pub fn edf_overlapping_allan(alpha: i32, m: u32, terms: u64) -> f64 {
         }
         // Case 2, α ≤ 0: rate noises.
         _ => {
+            // Greenhall & Riley's variant (b), F → ∞: the phase sampled at the sample times, which is what a rate
+            // sample (the average over its interval) makes of it. Their variant (a), F = m, models an extra
+            // averaging a gyro's samples do not have: on white rate noise at m = 1 it gives 782 degrees of
+            // freedom where the exact value is 4n²/(6n−2) = 666 (n = 999 terms). Stable32 uses (a).
+            let filter = |f: f64| match model {
+                CiModel::Exact => None,
+                CiModel::Stable32 => Some(f),
+            };
             if j <= J_MAX {
-                // Greenhall & Riley's variant (b), F → ∞: the phase sampled at the sample times, which is what
-                // a rate sample (the average over its interval) makes of it. Their variant (a), F = m, models
-                // an extra averaging a gyro's samples do not have: on white rate noise at m = 1 it gives 782
-                // degrees of freedom where the exact value is 4n²/(6n−2) = 666 (n = 999 terms).
-                basic_sum(j, big_m, s, None, alpha) / (sz(0.0, None, alpha).powi(2) * big_m)
+                basic_sum(j, big_m, s, filter(m), alpha)
+                    / (sz(0.0, filter(m), alpha).powi(2) * big_m)
             } else if r > d + 1.0 {
                 let (a0, a1) = match alpha {
                     0 => (2.0 / 3.0, 1.0 / 3.0),
@@ -128,19 +161,74 @@ pub fn edf_overlapping_allan(alpha: i32, m: u32, terms: u64) -> f64 {
                 (a0 - a1 / r) / r
             } else {
                 let m_prime = J_MAX / r;
-                basic_sum(J_MAX, J_MAX, m_prime, None, alpha)
-                    / (sz(0.0, None, alpha).powi(2) * J_MAX)
+                basic_sum(J_MAX, J_MAX, m_prime, filter(m_prime), alpha)
+                    / (sz(0.0, filter(m), alpha).powi(2) * J_MAX)
             }
         }
     };
     (1.0 / inverse).max(1.0)
 }
 
-/// The noise exponent α at averaging factor `m`: by the lag-1 autocorrelation where at least 30 blocks of m
-/// complete samples remain, else by the B1 ratio against `avar`, the AVAR at m.
-pub fn identify_noise(rate: &[f64], m: usize, avar: f64) -> Option<i32> {
-    let blocks = block_means(rate, m);
-    identify_noise_acf(&blocks).or_else(|| identify_noise_b1(&blocks, avar))
+/// The noise exponent α at averaging factor `m`, from the data at that τ alone (as Stable32 does, so that α never
+/// depends on which other τ are asked): the lag-1 autocorrelation where at least 30 blocks of m complete samples
+/// remain; below, the B1 ratio of the same block means, with the R(n) ratio telling white from flicker angle
+/// noise; with fewer than four blocks, the identification at the largest m that still has four.
+pub fn identify_noise(rate: &[f64], m: usize) -> Option<i32> {
+    let m = m.max(1);
+    let blocks = if rate.len() / m < 4 && rate.len() >= 4 {
+        block_means(rate, rate.len() / 4)
+    } else {
+        block_means(rate, m)
+    };
+    identify_noise_acf(&blocks).or_else(|| {
+        identify_noise_b1(&blocks).map(|alpha| {
+            if alpha == 2 {
+                identify_angle_noise(rate, m).unwrap_or(2)
+            } else {
+                alpha
+            }
+        })
+    })
+}
+
+/// White (α = 2) or flicker (α = 1) angle noise by R(n) = Mod σ²/σ² at averaging factor n = m (Riley, Handbook
+/// of Frequency Stability Analysis, NIST SP 1065 §5.6): 1/n for white, 3.37/(1.038 + 3 ln(πn)) for flicker
+/// (bandwidth 1/(2τ0)); the boundary is their geometric mean. `None` with missing samples or too few of them.
+fn identify_angle_noise(rate: &[f64], m: usize) -> Option<i32> {
+    if rate.iter().any(|w| w.is_nan()) || rate.len() < 3 * m + 1 {
+        return None;
+    }
+    // Phase x[k] = Σ_{j<k} w[j] (τ0 cancels in the ratio), its second differences over m, and their sums over
+    // m consecutive starts for the modified variance (NIST SP 1065 eq. 14).
+    let mut x = Vec::with_capacity(rate.len() + 1);
+    x.push(0.0);
+    for w in rate {
+        x.push(x.last().unwrap() + w);
+    }
+    let d: Vec<f64> = (0..x.len() - 2 * m)
+        .map(|i| x[i + 2 * m] - 2.0 * x[i + m] + x[i])
+        .collect();
+    let avar = d.iter().map(|v| v * v).sum::<f64>() / d.len() as f64;
+    let mut window: f64 = d[..m].iter().sum();
+    let mut mod_sum = window * window;
+    for i in m..d.len() {
+        window += d[i] - d[i - m];
+        mod_sum += window * window;
+    }
+    let mvar = mod_sum / (d.len() - m + 1) as f64 / (m * m) as f64;
+    if !(avar > 0.0) {
+        return None;
+    }
+    let n = m as f64;
+    let (white, flicker) = (
+        1.0 / n,
+        3.37 / (1.038 + 3.0 * (std::f64::consts::PI * n).ln()),
+    );
+    Some(if mvar / avar < (white * flicker).sqrt() {
+        2
+    } else {
+        1
+    })
 }
 
 /// Means of the consecutive blocks of `m` samples that have no missing sample.
@@ -171,24 +259,32 @@ fn identify_noise_acf(blocks: &[f64]) -> Option<i32> {
     }
 }
 
-/// α where too few blocks remain for the autocorrelation: the B1 ratio (Barnes), the variance of the `n` block
-/// means over the AVAR at m, against its value for each power law (NIST SP 1065 §5.6; white and flicker angle
-/// noise share μ = −2 and are told apart by neither, so μ = −2 gives α = 2). `None` below 4 blocks.
-fn identify_noise_b1(blocks: &[f64], avar: f64) -> Option<i32> {
+/// α where too few blocks remain for the autocorrelation: the B1 ratio (Barnes), the sample variance of the
+/// `n` block means over their own (non-overlapping) Allan variance, against B1(n, μ) = n(1 − n^μ)/(2(n−1)(1 − 2^μ))
+/// for each power law AVAR ∝ τ^μ (NIST SP 1065 §5.6), the nearest in log. White and flicker angle noise share
+/// μ = −2 and come out as α = 2 here. `None` below 4 blocks.
+fn identify_noise_b1(blocks: &[f64]) -> Option<i32> {
     let n = blocks.len() as f64;
-    if blocks.len() < 4 || !(avar > 0.0 && avar.is_finite()) {
+    if blocks.len() < 4 {
         return None;
     }
     let mean = blocks.iter().sum::<f64>() / n;
-    let b1 = blocks.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0) / avar;
-    // B1 for N samples of power-law noise with AVAR ∝ τ^μ.
+    let variance = blocks.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    let avar = blocks
+        .windows(2)
+        .map(|p| (p[1] - p[0]).powi(2))
+        .sum::<f64>()
+        / (2.0 * (n - 1.0));
+    if !(avar > 0.0 && avar.is_finite()) {
+        return None;
+    }
+    let b1 = variance / avar;
     let theory = |mu: i32| -> f64 {
-        match mu {
-            2 => n * (n + 1.0) / 6.0,
-            1 => n / 2.0,
-            0 => n * n.ln() / (2.0 * (n - 1.0) * 2f64.ln()),
-            -1 => 1.0,
-            _ => (n * n - 1.0) / (1.5 * n * (n - 1.0)),
+        if mu == 0 {
+            n * n.ln() / (2.0 * (n - 1.0) * 2f64.ln())
+        } else {
+            let mu = mu as f64;
+            n * (1.0 - n.powf(mu)) / (2.0 * (n - 1.0) * (1.0 - 2f64.powf(mu)))
         }
     };
     // (α, μ = −α − 1, with μ = −2 for both angle noises).
@@ -410,20 +506,31 @@ mod tests {
             None,
             "20 blocks are too few"
         );
-        // B1 for the few-block cases: white rate noise and a rate random walk at m = 1000 (20 blocks).
-        let avar = |x: &[f64], m: usize| {
-            crate::stats::allan(
-                x,
-                &crate::stats::AllanOptions {
-                    taus: crate::stats::TauGrid::Explicit(vec![m as u32]),
-                    ..crate::stats::AllanOptions::new(1.0)
-                },
-            )
-            .unwrap()
-            .avar[0]
+        // B1 for the few-block cases (20 blocks), over 40 records each: white rate
+        // noise, a rate random walk, and white angle noise told from flicker by R(n). With 20 blocks B1 is a
+        // noisy statistic: most, not all, records are typed right.
+        let share = |make: &dyn Fn(u64) -> Vec<f64>, m: usize, alpha: i32| {
+            (0..40)
+                .filter(|&s| identify_noise(&make(s), m) == Some(alpha))
+                .count()
         };
-        assert_eq!(identify_noise(&white, 1000, avar(&white, 1000)), Some(0));
-        assert_eq!(identify_noise(&walk, 1000, avar(&walk, 1000)), Some(-2));
+        let white_of = |s: u64| simulate::white(20_000, 1.0, 300 + s);
+        let walk_of = |s: u64| {
+            white_of(s)
+                .iter()
+                .scan(0.0, |acc, v| {
+                    *acc += v;
+                    Some(*acc)
+                })
+                .collect()
+        };
+        let angle_of = |s: u64| {
+            let x = simulate::white(200_001, 1.0, 400 + s);
+            x.windows(2).map(|p| p[1] - p[0]).collect()
+        };
+        assert!(share(&white_of, 1000, 0) >= 28, "white");
+        assert!(share(&walk_of, 1000, -2) >= 28, "walk");
+        assert!(share(&angle_of, 10_000, 2) >= 28, "white angle noise");
     }
 
     #[test]

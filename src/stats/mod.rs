@@ -6,6 +6,7 @@ pub mod correlation;
 pub mod davar;
 pub mod edf;
 pub mod events;
+pub mod input;
 mod integrated;
 pub mod noise_fit;
 mod prefix;
@@ -15,7 +16,8 @@ mod summation;
 pub mod taus;
 pub mod units;
 
-pub use avar::{allan, AllanOptions, AllanResult, GapPolicy};
+pub use avar::{allan, AllanOptions, AllanResult, CiModel, GapPolicy};
 pub use davar::{Algorithm, Davar, DavarConfig, DavarWindows};
+pub use input::InputKind;
 pub use stream::AllanStream;
 pub use taus::TauGrid;

@@ -120,6 +120,7 @@ impl AllanStream {
         let intervals = Intervals {
             enabled: ci,
             confidence: CONFIDENCE,
+            model: super::edf::CiModel::Exact,
         };
         // Without the data at hand, the noise type comes from the curve's slopes.
         allan_from_sums(

@@ -13,9 +13,51 @@ pub struct GyroUnits {
     pub r_deg_per_h2: f64,
 }
 
-/// `coefficients` = [Q, N, B, K, R] fitted to a rate in °/h over τ in seconds.
-pub fn gyro_units(coefficients: [f64; 5]) -> GyroUnits {
-    let [q, n, b, k, r] = coefficients;
+/// The unit of a gyro's rate samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RateUnit {
+    #[default]
+    DegPerHour,
+    DegPerSecond,
+    RadPerSecond,
+    MilliradPerSecond,
+    MicroradPerSecond,
+}
+
+impl RateUnit {
+    pub fn from_name(name: &str) -> Result<Self, crate::OptionError> {
+        match name {
+            "deg/h" => Ok(Self::DegPerHour),
+            "deg/s" => Ok(Self::DegPerSecond),
+            "rad/s" => Ok(Self::RadPerSecond),
+            "mrad/s" => Ok(Self::MilliradPerSecond),
+            "urad/s" => Ok(Self::MicroradPerSecond),
+            other => Err(crate::OptionError::new(
+                "unit",
+                format!(
+                    "unknown rate unit \"{other}\"; expected deg/h, deg/s, rad/s, mrad/s or urad/s"
+                ),
+            )),
+        }
+    }
+
+    /// One of this unit in °/h.
+    pub fn in_deg_per_hour(self) -> f64 {
+        let deg_per_rad = 180.0 / std::f64::consts::PI;
+        match self {
+            Self::DegPerHour => 1.0,
+            Self::DegPerSecond => 3600.0,
+            Self::RadPerSecond => deg_per_rad * 3600.0,
+            Self::MilliradPerSecond => deg_per_rad * 3.6,
+            Self::MicroradPerSecond => deg_per_rad * 3.6e-3,
+        }
+    }
+}
+
+/// `coefficients` = [Q, N, B, K, R] fitted to a rate in `unit` over τ in seconds. Every coefficient is linear in
+/// the rate, so a rate unit scales them all alike before the hour conversions.
+pub fn gyro_units(coefficients: [f64; 5], unit: RateUnit) -> GyroUnits {
+    let [q, n, b, k, r] = coefficients.map(|c| c * unit.in_deg_per_hour());
     GyroUnits {
         q_arcsec: q,
         q_microrad: q / 3600.0 * std::f64::consts::PI / 180.0 * 1e6,
@@ -33,7 +75,7 @@ mod tests {
     #[test]
     fn conversions_follow_the_hour() {
         // White rate noise σ = 1 °/h sampled at 100 Hz: N = σ·√τ0 = 0.1 (°/h)·√s = 0.1/60 °/√h.
-        let u = gyro_units([3600.0, 0.1, 0.5, 1.0, 1.0]);
+        let u = gyro_units([3600.0, 0.1, 0.5, 1.0, 1.0], RateUnit::DegPerHour);
         assert_eq!(u.q_arcsec, 3600.0);
         assert!(
             (u.q_microrad - 17453.292520).abs() < 1e-5,
@@ -43,5 +85,11 @@ mod tests {
         assert_eq!(u.b_deg_per_h, 0.5);
         assert_eq!(u.k_deg_per_h_per_sqrt_h, 60.0);
         assert_eq!(u.r_deg_per_h2, 3600.0);
+        // A rate in °/s: the ADIS16405's N ≈ 0.039 (°/s)·√s is 2.3 °/√h.
+        let s = gyro_units([0.0, 0.039, 0.0, 0.0, 0.0], RateUnit::DegPerSecond);
+        assert!((s.n_deg_per_sqrt_h - 0.039 * 60.0).abs() < 1e-12);
+        let r = gyro_units([0.0, 1.0, 0.0, 0.0, 0.0], RateUnit::RadPerSecond);
+        assert!((r.n_deg_per_sqrt_h - 180.0 / std::f64::consts::PI * 60.0).abs() < 1e-9);
+        assert_eq!(RateUnit::from_name("knots").unwrap_err().option, "unit");
     }
 }

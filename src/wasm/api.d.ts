@@ -18,7 +18,13 @@ export interface AllanOptions {
   ci?: boolean;
   /** Probability of the interval (default 0.683). */
   confidence?: number;
+  /** What the samples are (default "rate"); "frequency" = "rate", "phase" = "angle". */
+  input?: InputKind;
+  /** EDF variant: "exact" (default) or "stable32" (F = m, reproduces Stable32's printed bounds). */
+  ciModel?: "exact" | "stable32";
 }
+
+export type InputKind = "rate" | "angle" | "increment" | "frequency" | "phase";
 
 export interface AllanResult {
   m: Uint32Array;
@@ -45,6 +51,8 @@ export interface DavarOptions {
   algorithm?: "fast" | "classical";
   gaps?: GapPolicy;
   minCoverage?: number;
+  /** What the samples are; window, step and m count rate samples. */
+  input?: InputKind;
 }
 
 export interface DavarWindows {
@@ -110,6 +118,8 @@ export interface FitOptions {
   edf?: Float64Array | number[];
   /** Terms to fit (default all five). */
   terms?: NoiseTerm[];
+  /** The τ (s) the fit may use, [low, high] inclusive. */
+  tauRange?: [number, number];
 }
 
 /** IEEE-952 coefficients: Q unit·s, N unit·√s, B unit, K unit/√s, R unit/s. */
@@ -126,6 +136,13 @@ export interface NoiseFit extends NoiseCoefficients {
   err: NoiseCoefficients;
   /** The model's AVAR at each τ. */
   fitted: Float64Array;
+  /** The τ span (inside tauRange) the model describes, within ±10 % of the measured ADEV; NaN where none. */
+  tauLo: number;
+  tauHi: number;
+  /** Weighted squared relative residual per degree of freedom over the points fitted (≈ 1 when the model holds). */
+  reducedChi2: number;
+  /** Largest |model ADEV / measured ADEV − 1| over the points fitted. */
+  worstDeviation: number;
 }
 
 export interface WindowFits {
@@ -156,6 +173,22 @@ export interface LineReadings {
   /** The ADEV's flat minimum divided by √(2 ln 2 / π), and the τ where it lies. */
   biasInstability: number;
   biasTau: number;
+  /** IEEE-952 Annex C graphical readings of each term. */
+  Q: GraphicalReading;
+  N: GraphicalReading;
+  B: GraphicalReading;
+  K: GraphicalReading;
+  R: GraphicalReading;
+}
+
+export interface GraphicalReading {
+  /** The coefficient read on the term's line (NaN where not identifiable). */
+  value: number;
+  /** τ (s) and local slope where it was read. */
+  tau: number;
+  slope: number;
+  /** Why it could not be read ("not identifiable from this record: …"), else null. */
+  reason: string | null;
 }
 
 export interface GyroUnits {

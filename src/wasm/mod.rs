@@ -146,7 +146,12 @@ pub fn fit_noise(
     #[wasm_bindgen(unchecked_optional_param_type = "FitOptions")] opts: JsValue,
 ) -> Result<JsValue, JsError> {
     let o = options::fit_options(opts).map_err(error)?;
-    let fit = stats::noise_fit::fit_noise(tau, avar, o.edf.as_deref(), o.terms).map_err(error)?;
+    let settings = stats::noise_fit::FitSettings {
+        enabled: o.terms,
+        tau_range: o.tau_range,
+        find_span: true,
+    };
+    let fit = stats::noise_fit::fit_noise(tau, avar, o.edf.as_deref(), settings).map_err(error)?;
     let per_term = |values: [f64; 5]| {
         object(
             stats::noise_fit::TERMS
@@ -163,6 +168,10 @@ pub fn fit_noise(
         .collect();
     entries.push(("err", per_term(fit.errors)));
     entries.push(("fitted", f64s(&fit.fitted)));
+    entries.push(("tauLo", fit.tau_lo.into()));
+    entries.push(("tauHi", fit.tau_hi.into()));
+    entries.push(("reducedChi2", fit.reduced_chi2.into()));
+    entries.push(("worstDeviation", fit.worst_deviation.into()));
     Ok(object(entries))
 }
 
@@ -287,35 +296,65 @@ pub fn davar_intervals(
     ]))
 }
 
-/// The datasheet readings off an ADEV curve: `{ arw, biasInstability, biasTau }` (see `noise_fit::line_readings`).
+/// The datasheet readings off an ADEV curve: `{ arw, biasInstability, biasTau }` (see `readings::line_readings`)
+/// and each term's IEEE-952 Annex C graphical reading, `Q`…`R`: `{ value, tau, slope, reason }` (reason null
+/// where read; `edf`, when given, leaves out the points too uncertain to read).
 #[wasm_bindgen(js_name = lineReadings, unchecked_return_type = "LineReadings")]
-pub fn line_readings(tau: &[f64], adev: &[f64]) -> Result<JsValue, JsError> {
-    if tau.len() != adev.len() {
+pub fn line_readings(tau: &[f64], adev: &[f64], edf: Option<Vec<f64>>) -> Result<JsValue, JsError> {
+    if tau.len() != adev.len() || edf.as_ref().is_some_and(|e| e.len() != tau.len()) {
         return Err(error(
-            "lineReadings: tau and adev must have the same length",
+            "lineReadings: tau and adev (and edf) must have the same length",
         ));
     }
     let r = stats::readings::line_readings(tau, adev);
-    Ok(object(vec![
+    let graphical = stats::readings::annex_c_readings(tau, adev, edf.as_deref());
+    let mut entries = vec![
         ("arw", r.arw.into()),
         ("biasInstability", r.bias_instability.into()),
         ("biasTau", r.bias_tau.into()),
-    ]))
+    ];
+    for (name, reading) in stats::noise_fit::TERMS.iter().zip(graphical) {
+        entries.push((
+            name,
+            object(vec![
+                ("value", reading.value.into()),
+                ("tau", reading.tau.into()),
+                ("slope", reading.slope.into()),
+                ("reason", reading.reason.map_or(JsValue::NULL, |r| r.into())),
+            ]),
+        ));
+    }
+    Ok(object(entries))
 }
 
-/// Q…R fitted to a rate in °/h (τ in s) in datasheet units: Q in arcsec and µrad, N in °/√h, B in °/h,
-/// K in °/h/√h, R in °/h².
+/// Q…R fitted to a rate in `unit` (default "deg/h"; τ in s) in datasheet units: Q in arcsec and µrad, N in
+/// °/√h, B in °/h, K in °/h/√h, R in °/h².
 #[wasm_bindgen(js_name = gyroUnits, unchecked_return_type = "GyroUnits")]
-pub fn gyro_units(q: f64, n: f64, b: f64, k: f64, r: f64) -> JsValue {
-    let u = stats::units::gyro_units([q, n, b, k, r]);
-    object(vec![
+pub fn gyro_units(
+    q: f64,
+    n: f64,
+    b: f64,
+    k: f64,
+    r: f64,
+    #[wasm_bindgen(
+        unchecked_param_type = "\"deg/h\" | \"deg/s\" | \"rad/s\" | \"mrad/s\" | \"urad/s\""
+    )]
+    unit: Option<String>,
+) -> Result<JsValue, JsError> {
+    let unit = unit
+        .map_or(Ok(stats::units::RateUnit::DegPerHour), |u| {
+            stats::units::RateUnit::from_name(&u)
+        })
+        .map_err(error)?;
+    let u = stats::units::gyro_units([q, n, b, k, r], unit);
+    Ok(object(vec![
         ("Q_arcsec", u.q_arcsec.into()),
         ("Q_urad", u.q_microrad.into()),
         ("N_deg_per_sqrt_h", u.n_deg_per_sqrt_h.into()),
         ("B_deg_per_h", u.b_deg_per_h.into()),
         ("K_deg_per_h_per_sqrt_h", u.k_deg_per_h_per_sqrt_h.into()),
         ("R_deg_per_h2", u.r_deg_per_h2.into()),
-    ])
+    ]))
 }
 
 /// Streaming dynamic Allan variance.

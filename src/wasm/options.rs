@@ -6,7 +6,7 @@ use wasm_bindgen::{JsCast, JsValue};
 
 use crate::ingest::{ColumnSelector, Format, ReaderOptions};
 use crate::stats::avar::Coverage;
-use crate::stats::{Algorithm, AllanOptions, DavarConfig, GapPolicy, TauGrid};
+use crate::stats::{Algorithm, AllanOptions, CiModel, DavarConfig, GapPolicy, InputKind, TauGrid};
 use crate::OptionError;
 
 /// Reads a plain JS object into `T`; a wrong type or an unknown key is reported with the option's name.
@@ -166,13 +166,30 @@ struct AllanJs {
     min_coverage: Option<f64>,
     ci: Option<bool>,
     confidence: Option<f64>,
+    input: Option<String>,
+    ci_model: Option<String>,
+}
+
+fn input(name: Option<String>) -> Result<InputKind, String> {
+    name.map_or(Ok(InputKind::Rate), |n| {
+        InputKind::from_name(&n).map_err(option_error)
+    })
 }
 
 pub fn allan_options(value: JsValue) -> Result<AllanOptions, String> {
     let o: AllanJs = parse(
         value,
         "allan options",
-        &["tau0", "taus", "gaps", "minCoverage", "ci", "confidence"],
+        &[
+            "tau0",
+            "taus",
+            "gaps",
+            "minCoverage",
+            "ci",
+            "confidence",
+            "input",
+            "ciModel",
+        ],
     )?;
     Ok(AllanOptions {
         tau0: o.tau0,
@@ -181,6 +198,11 @@ pub fn allan_options(value: JsValue) -> Result<AllanOptions, String> {
         min_coverage: o.min_coverage.unwrap_or(Coverage::DEFAULT_MIN_COVERAGE),
         ci: o.ci.unwrap_or(true),
         confidence: o.confidence.unwrap_or(crate::stats::edf::CONFIDENCE),
+        input: input(o.input)?,
+        ci_model: o
+            .ci_model
+            .map_or(Ok(CiModel::Exact), |n| CiModel::from_name(&n))
+            .map_err(option_error)?,
     })
 }
 
@@ -194,6 +216,7 @@ struct DavarJs {
     algorithm: Option<String>,
     gaps: Option<String>,
     min_coverage: Option<f64>,
+    input: Option<String>,
 }
 
 pub fn davar_config(value: JsValue) -> Result<DavarConfig, String> {
@@ -208,9 +231,11 @@ pub fn davar_config(value: JsValue) -> Result<DavarConfig, String> {
             "algorithm",
             "gaps",
             "minCoverage",
+            "input",
         ],
     )?;
     Ok(DavarConfig {
+        input: input(o.input)?,
         taus: o.taus.map_or(TauGrid::Octave, |t| t.0),
         algorithm: o
             .algorithm
@@ -298,15 +323,17 @@ pub fn reader_options(value: JsValue) -> Result<ReaderOptions, String> {
 struct FitJs {
     edf: Option<Vec<f64>>,
     terms: Option<Vec<String>>,
+    tau_range: Option<(f64, f64)>,
 }
 
 pub struct FitOptions {
     pub edf: Option<Vec<f64>>,
     pub terms: [bool; 5],
+    pub tau_range: Option<(f64, f64)>,
 }
 
 pub fn fit_options(value: JsValue) -> Result<FitOptions, String> {
-    let o: FitJs = parse(value, "fitNoise options", &["edf", "terms"])?;
+    let o: FitJs = parse(value, "fitNoise options", &["edf", "terms", "tauRange"])?;
     let terms = match o.terms {
         None => [true; 5],
         Some(names) => {
@@ -323,7 +350,11 @@ pub fn fit_options(value: JsValue) -> Result<FitOptions, String> {
             on
         }
     };
-    Ok(FitOptions { edf: o.edf, terms })
+    Ok(FitOptions {
+        edf: o.edf,
+        terms,
+        tau_range: o.tau_range,
+    })
 }
 
 #[derive(Deserialize)]

@@ -8,6 +8,7 @@ mod classical;
 mod fast;
 
 use super::avar::{check_samples, max_m, sample_message, validate_tau0, Coverage, GapPolicy};
+use super::input::{InputKind, ToRate};
 use super::taus::TauGrid;
 use crate::OptionError;
 
@@ -40,6 +41,8 @@ pub struct DavarConfig {
     pub algorithm: Algorithm,
     pub gaps: GapPolicy,
     pub min_coverage: f64,
+    /// What the samples are; window, step and m count rate samples.
+    pub input: InputKind,
 }
 
 impl DavarConfig {
@@ -52,6 +55,7 @@ impl DavarConfig {
             algorithm: Algorithm::Fast,
             gaps: GapPolicy::Omit,
             min_coverage: Coverage::DEFAULT_MIN_COVERAGE,
+            input: InputKind::Rate,
         }
     }
 }
@@ -167,6 +171,7 @@ impl std::error::Error for PushError {}
 pub struct Davar {
     plan: Plan,
     engine: Box<dyn WindowEngine + Send>,
+    to_rate: ToRate,
     pending: DavarWindows,
     completed: u64,
     /// Samples accepted so far (for the place named in errors).
@@ -182,6 +187,7 @@ impl Davar {
             Algorithm::Fast => Box::new(fast::FastDavar::new(&plan)),
         };
         Ok(Self {
+            to_rate: ToRate::new(cfg.input, cfg.tau0),
             plan,
             engine,
             pending: DavarWindows::default(),
@@ -204,11 +210,17 @@ impl Davar {
             .collect()
     }
 
-    /// Feeds samples (any chunk size); returns the number of windows completed so far.
-    pub fn push(&mut self, rate: &[f64]) -> Result<u64, PushError> {
+    /// Feeds samples of the configured input kind (any chunk size); returns the number of windows completed.
+    pub fn push(&mut self, samples: &[f64]) -> Result<u64, PushError> {
         if self.finished {
             return Err(PushError::Finished);
         }
+        check_samples(samples).map_err(|(i, value)| PushError::Sample {
+            index: self.samples + i as u64,
+            value,
+        })?;
+        let rate = self.to_rate.convert(samples);
+        let rate = &rate[..];
         check_samples(rate).map_err(|(i, value)| PushError::Sample {
             index: self.samples + i as u64,
             value,
