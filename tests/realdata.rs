@@ -1,4 +1,5 @@
 //! Validation on measured recordings (../shared/realdata); skipped where ../shared is absent.
+#![cfg(not(target_arch = "wasm32"))]
 
 mod common;
 use common::shared::{csv_columns, read_text, shared_file};
@@ -26,31 +27,28 @@ fn adis16405_whole_record_fit() {
             )
             .unwrap();
             let fit = fit_noise(&a.tau, &a.avar, Some(&a.edf), FitSettings::default()).unwrap();
-            let ratios: Vec<f64> = fit
-                .fitted
-                .iter()
-                .zip(&a.avar)
-                .map(|(f, m)| (f / m).sqrt())
+            let readings = annex_c_readings(&a.tau, &a.adev, Some(&a.edf));
+            let inside: Vec<f64> = (0..a.tau.len())
+                .filter(|&i| a.tau[i] >= fit.tau_lo && a.tau[i] <= fit.tau_hi)
+                .map(|i| (fit.fitted[i] / a.avar[i]).sqrt())
                 .collect();
-            let lr = annex_c_readings(&a.tau, &a.adev, Some(&a.edf));
+            let worst = inside.iter().map(|r| (r - 1.0).abs()).fold(0.0, f64::max);
+            let decades = (fit.tau_hi / fit.tau_lo).log10();
             eprintln!(
-                "  span {} .. {} chi2 {} worst {} err {:?}",
-                fit.tau_lo, fit.tau_hi, fit.reduced_chi2, fit.worst_deviation, fit.errors
-            );
-            eprintln!(
-                "run {run} {}: coef {:?}\n  ratios {:?}\n  readings {:#?}",
+                "ADIS16405 run {run} {}: span {:.2}–{:.0} s ({decades:.1} decades), worst fitted/measured − 1 = {worst:.3}, \
+                 χ²/dof {:.1}; N fit {:.1} vs −½ reading {:.1} °/h·√s; B fit {:.1} vs reading {:.1} °/h",
                 header[axis],
-                fit.coefficients,
-                ratios
-                    .iter()
-                    .map(|r| (r * 100.0).round() / 100.0)
-                    .collect::<Vec<_>>(),
-                lr
+                fit.tau_lo,
+                fit.tau_hi,
+                fit.reduced_chi2,
+                fit.coefficients[1],
+                readings[1].value,
+                fit.coefficients[2],
+                readings[2].value
             );
-            eprintln!(
-                "  adev {:?}",
-                a.adev.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>()
-            );
+            assert!(decades >= 3.0, "span {} .. {}", fit.tau_lo, fit.tau_hi);
+            assert!(worst <= 0.15, "fit misses the data by {worst}");
+            assert!((fit.coefficients[1] / readings[1].value - 1.0).abs() <= 0.10);
         }
     }
 }

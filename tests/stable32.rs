@@ -1,4 +1,5 @@
 //! Stable32's printed OADEV tables for real clock records (../shared/peer/allantools); skipped where absent.
+#![cfg(not(target_arch = "wasm32"))]
 
 mod common;
 use common::shared::{read_text, shared_file};
