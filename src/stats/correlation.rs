@@ -6,7 +6,7 @@
 //! filters, and over many terms `Cov(σ̂²_a, σ̂²_b) ∝ Σ_ℓ c_ab(ℓ)²`. Octave-spaced estimates share much of their
 //! data (ρ ≈ 0.6 between m and 2m); a fit that took them as independent would claim more than the data hold.
 
-/// Samples `[start, start + len)` shared by the box `[s1, s1 + a)` and the box `[s2, s2 + b)` shifted by `lag`.
+/// How many samples the boxes `[s1, s1 + a)` and `[s2, s2 + b)` share.
 fn overlap(s1: i64, a: i64, s2: i64, b: i64) -> i64 {
     ((s1 + a).min(s2 + b) - s1.max(s2)).max(0)
 }
@@ -52,7 +52,7 @@ mod tests {
 
     #[test]
     fn filters_cross_correlate_as_written_out() {
-        // h_1 = (−1, 1), h_2 = (−1, −1, 1, 1): c(0) = 1 − 1 = 0 ... by brute force.
+        // The box form against the filters written out, h_m = (−1 ×m, +1 ×m), multiplied lag by lag.
         for (a, b) in [(1, 1), (1, 2), (2, 4), (3, 5)] {
             let h =
                 |m: i64| -> Vec<i64> { (0..2 * m).map(|j| if j < m { -1 } else { 1 }).collect() };
