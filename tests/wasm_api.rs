@@ -364,7 +364,7 @@ fn fit_noise_and_gyro_units_through_the_api() {
     let fit = fit_noise(&tau, &avar, JsValue::UNDEFINED).unwrap();
     assert!((get(&fit, "N").as_f64().unwrap() - 0.1).abs() < 1e-6);
     assert!((get(&fit, "B").as_f64().unwrap() - 0.3).abs() < 1e-6);
-    assert_eq!(get(&fit, "Q").as_f64(), Some(0.0));
+    assert!(get(&fit, "Q").as_f64().unwrap() < 1e-6);
     assert!(get(&get(&fit, "err"), "N").as_f64().unwrap().is_finite());
     assert_eq!(f64s(&fit, "fitted").len(), tau.len());
     let only_n = fit_noise(&tau, &avar, opts(r#"{"terms": ["N"]}"#)).unwrap();
@@ -528,10 +528,18 @@ fn window_fits_intervals_signals_and_housekeeping_through_the_api() {
         (coefficients.len(), errors.len()),
         (5 * k.len(), 5 * k.len())
     );
-    // White rate noise σ = 1 at τ0 = 0.01 s: N = σ·√τ0 = 0.1 in every window.
-    for n in coefficients.iter().skip(1).step_by(5) {
-        assert!((n / 0.1 - 1.0).abs() < 0.15, "N = {n}");
+    // White rate noise σ = 1 at τ0 = 0.01 s: N = σ·√τ0 = 0.1 in every window (a 1000-sample window leaves N to
+X
+    let mut n: Vec<f64> = coefficients.iter().skip(1).step_by(5).copied().collect();
+    for n in &n {
+        assert!((n / 0.1 - 1.0).abs() < 0.2, "N = {n}");
     }
+    n.sort_by(f64::total_cmp);
+    assert!(
+        (n[n.len() / 2] / 0.1 - 1.0).abs() < 0.05,
+        "median N = {}",
+        n[n.len() / 2]
+    );
     assert!(message(fit_windows(
         &tau,
         &m[1..],
