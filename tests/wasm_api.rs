@@ -529,14 +529,14 @@ fn window_fits_intervals_signals_and_housekeeping_through_the_api() {
         (5 * k.len(), 5 * k.len())
     );
     // White rate noise σ = 1 at τ0 = 0.01 s: N = σ·√τ0 = 0.1 in every window (a 1000-sample window leaves N to
-X
+    // within 20 %, the windows' median to within 10 %: short windows let B take a share of the flat end).
     let mut n: Vec<f64> = coefficients.iter().skip(1).step_by(5).copied().collect();
     for n in &n {
         assert!((n / 0.1 - 1.0).abs() < 0.2, "N = {n}");
     }
     n.sort_by(f64::total_cmp);
     assert!(
-        (n[n.len() / 2] / 0.1 - 1.0).abs() < 0.05,
+        (n[n.len() / 2] / 0.1 - 1.0).abs() < 0.1,
         "median N = {}",
         n[n.len() / 2]
     );
