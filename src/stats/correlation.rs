@@ -29,7 +29,6 @@ fn lag_sum(a: u32, b: u32) -> f64 {
 /// `terms` second differences each, for white rate noise; the smaller term count bounds the shared pairs.
 pub fn white_rate_correlation(m: &[u32], terms: &[u64]) -> Vec<f64> {
     let n = m.len();
-    let own: Vec<f64> = m.iter().map(|&m| lag_sum(m, m)).collect();
     let mut rho = vec![0.0; n * n];
     for i in 0..n {
         rho[i * n + i] = 1.0;
