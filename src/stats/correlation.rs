@@ -34,8 +34,12 @@ pub fn white_rate_correlation(m: &[u32], terms: &[u64]) -> Vec<f64> {
         rho[i * n + i] = 1.0;
         for j in 0..i {
             let (ci, cj) = (terms[i].max(1) as f64, terms[j].max(1) as f64);
-            let r =
-                lag_sum(m[i], m[j]) / (own[i] * own[j]).sqrt() * (ci.min(cj) / ci.max(cj)).sqrt();
+            // ρ depends on m only through the ratio once m is large (the filters are boxes): beyond 64 both
+            // factors are scaled down together, so the cost does not grow with the window.
+            let scale = (m[i].min(m[j]) / 64).max(1);
+            let (a, b) = (m[i] / scale, m[j] / scale);
+            let r = lag_sum(a, b) / (lag_sum(a, a) * lag_sum(b, b)).sqrt()
+                * (ci.min(cj) / ci.max(cj)).sqrt();
             rho[i * n + j] = r;
             rho[j * n + i] = r;
         }
