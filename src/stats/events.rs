@@ -202,10 +202,14 @@ pub fn variance_events(t_centre: &[f64], short: &Column) -> Vec<Event> {
 
 /// Drift episodes: louder at the long-τ column while the shortest τ is quiet.
 pub fn drift_events(t_centre: &[f64], short: &Column, long: &Column) -> Vec<Event> {
-    let quiet = flags(short);
+    drifts_beside(t_centre, &flags(short), long)
+}
+
+/// Drift episodes given the shortest τ's flags (which the variance test has already computed).
+fn drifts_beside(t_centre: &[f64], short_flags: &[Option<f64>], long: &Column) -> Vec<Event> {
     let drifting: Vec<Option<f64>> = flags(long)
         .into_iter()
-        .zip(&quiet)
+        .zip(short_flags)
         .map(|(l, q)| l.filter(|r| *r > 1.0 && q.is_none()))
         .collect();
     episodes(t_centre, &drifting, EventKind::Drift)
@@ -234,13 +238,13 @@ pub fn find_events(
     valid: &[u32],
     window: usize,
 ) -> Vec<Event> {
-    let short = Column::of(m, avar, valid, 0);
-    let mut events = variance_events(t_centre, &short);
+    let short_flags = flags(&Column::of(m, avar, valid, 0));
+    let mut events = episodes(t_centre, &short_flags, EventKind::Variance);
     let long_j = drift_column(m, window);
     if long_j > 0 {
-        events.extend(drift_events(
+        events.extend(drifts_beside(
             t_centre,
-            &short,
+            &short_flags,
             &Column::of(m, avar, valid, long_j),
         ));
     }
