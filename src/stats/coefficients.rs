@@ -2,7 +2,7 @@
 
 use super::correlation::white_rate_correlation;
 use super::edf::edf_white_rate;
-use super::noise_fit::{fit_noise_from, FitSettings, NoiseFit};
+use super::noise_fit::{fit_noise_from, thin_log_spaced, FitSettings, NoiseFit, MAX_FIT_POINTS};
 use crate::OptionError;
 
 /// Per window: the five coefficients and their one-sigma uncertainties (NaN where the window's curve
@@ -48,19 +48,25 @@ pub fn fit_windows(
 }
 
 /// What every window's fit shares.
-struct WindowFitter<'a> {
-    tau: &'a [f64],
-    m: &'a [u32],
+struct WindowFitter {
+    /// The τ the fits use: at most `MAX_FIT_POINTS`, log-spaced (an all-m grid of a long window has thousands
+    /// of nearly equal estimates, and their correlation matrix would not fit in memory).
+    kept: Vec<usize>,
+    tau: Vec<f64>,
+    m: Vec<u32>,
     correlation: Vec<f64>,
     settings: FitSettings,
 }
 
-impl<'a> WindowFitter<'a> {
-    fn new(tau: &'a [f64], m: &'a [u32], terms_valid: &[u32], enabled: [bool; 5]) -> Self {
+impl WindowFitter {
+    fn new(tau: &[f64], m: &[u32], terms_valid: &[u32], enabled: [bool; 5]) -> Self {
+        let all: Vec<usize> = (0..tau.len()).collect();
+        let kept = thin_log_spaced(tau, &all, MAX_FIT_POINTS);
         // The correlation between τ depends on m and the term counts, nearly the same in every window: the
         // most terms any window has at each τ stands for all.
-        let most_terms: Vec<u64> = (0..m.len())
-            .map(|j| {
+        let most_terms: Vec<u64> = kept
+            .iter()
+            .map(|&j| {
                 terms_valid
                     .iter()
                     .skip(j)
@@ -70,10 +76,12 @@ impl<'a> WindowFitter<'a> {
                     .unwrap_or(0) as u64
             })
             .collect();
+        let m: Vec<u32> = kept.iter().map(|&j| m[j]).collect();
         Self {
-            tau,
+            tau: kept.iter().map(|&j| tau[j]).collect(),
+            correlation: white_rate_correlation(&m, &most_terms),
             m,
-            correlation: white_rate_correlation(m, &most_terms),
+            kept,
             settings: FitSettings {
                 enabled,
                 tau_range: None,
@@ -88,15 +96,16 @@ impl<'a> WindowFitter<'a> {
         valid: &[u32],
         hint: Option<&[usize]>,
     ) -> Result<(NoiseFit, Vec<usize>), OptionError> {
+        let row: Vec<f64> = self.kept.iter().map(|&j| row[j]).collect();
         let edf: Vec<f64> = self
-            .m
+            .kept
             .iter()
-            .zip(valid)
-            .map(|(&m, &v)| edf_white_rate(m, v as u64))
+            .zip(&self.m)
+            .map(|(&j, &m)| edf_white_rate(m, valid[j] as u64))
             .collect();
         fit_noise_from(
-            self.tau,
-            row,
+            &self.tau,
+            &row,
             Some(&edf),
             Some(&self.correlation),
             self.settings,

@@ -288,7 +288,7 @@ pub const SPAN_TOLERANCE: f64 = 0.10;
 
 /// The span search looks at no more than this many points, log-spaced in τ: on an all-τ grid neighbouring
 /// estimates are nearly the same number, and a grid dense at long τ would otherwise outweigh the short τ.
-const MAX_FIT_POINTS: usize = 64;
+pub(crate) const MAX_FIT_POINTS: usize = 64;
 
 /// Fits the enabled terms to `avar` at `tau` (points with a non-finite or non-positive τ, AVAR or EDF are left
 /// out), on relative residuals `(model − σ̂²)/σ̂²`, each weighted by its inverse variance `edf/2` (χ² statistics:
@@ -410,7 +410,7 @@ pub(crate) fn fit_noise_from(
 }
 
 /// At most `limit` of `points` (indices into `tau`, ascending τ), one per equal step of log τ.
-fn thin_log_spaced(tau: &[f64], points: &[usize], limit: usize) -> Vec<usize> {
+pub(crate) fn thin_log_spaced(tau: &[f64], points: &[usize], limit: usize) -> Vec<usize> {
     if points.len() <= limit {
         return points.to_vec();
     }

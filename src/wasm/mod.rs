@@ -336,9 +336,6 @@ pub fn gyro_units(
     b: f64,
     k: f64,
     r: f64,
-    #[wasm_bindgen(
-        unchecked_param_type = "\"deg/h\" | \"deg/s\" | \"rad/s\" | \"mrad/s\" | \"urad/s\""
-    )]
     unit: Option<String>,
 ) -> Result<JsValue, JsError> {
     let unit = unit
