@@ -124,16 +124,15 @@ export class DavarSurface extends HTMLElement {
     const w = this.windows();
     const none = new Float64Array(0);
     const o = w.overall;
-    let fit = none;
+    let fit = null;
     if (o && o.tau.length > 0) {
       try {
-        const f = api.fitNoise(o.tau, o.avar, { edf: o.edf });
-        fit = Float64Array.of(f.Q, f.N, f.B, f.K, f.R);
+        fit = api.fitNoise(o.tau, o.avar, { edf: o.edf });
       } catch {
         // Too few points for a fit yet: the curve is drawn alone.
       }
     }
-    api.drawAdev(this.ui.adev, o ? o.tau : none, o ? o.adev : none, o ? o.adevLo : none, o ? o.adevHi : none, 'σ(τ)', fit);
+    api.drawAdev(this.ui.adev, o ? [{ tau: o.tau, adev: o.adev, adevLo: o.adevLo, adevHi: o.adevHi, fit }] : [], 'σ(τ)', none);
     api.drawHeatmap(this.ui.surface, w.tCentre, w.tau || none, w.avar.map(Math.sqrt), none, none, 'ADEV');
     api.drawCoefficients(this.ui.coefficients, w.tCentre, w.coefficients, w.errors, none, none);
   }

@@ -3,11 +3,11 @@
 /** The analysis core's options from the helper's (a single `column` or a list; defaults as on the page). */
 export function normalise(options) {
   if (!options || typeof options !== 'object') throw new TypeError('analyse: options must be an object');
-  const { column = 0, timeColumn = null, format = 'auto', channels = 1, taus = 'octave', gaps = 'omit', ...rest } = options;
+  const { column = 0, timeColumn = null, format = 'auto', channels = 1, taus = 'octave', gaps = 'omit', input = 'rate', ...rest } = options;
   const known = ['tau0', 'window', 'step'];
   const unknown = Object.keys(rest).filter((k) => !known.includes(k));
   if (unknown.length) throw new TypeError(`analyse: unknown option \`${unknown[0]}\``);
-  return { ...rest, taus, gaps, format, channels, timeColumn, columns: Array.isArray(column) ? column : [column] };
+  return { ...rest, taus, gaps, format, channels, timeColumn, input, columns: Array.isArray(column) ? column : [column] };
 }
 
 export function abortError() {

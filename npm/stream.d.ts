@@ -1,5 +1,5 @@
 // Types of the streaming helper (`davar/stream`): the browser build (stream.js) and the Node build (stream-node.js).
-import type { AllanResult, ColumnRef, Events, GapPolicy, ReaderFormat, ReadReport, TauGrid } from './bundler/davar.js';
+import type { AllanResult, ColumnRef, Events, GapPolicy, InputKind, ReaderFormat, ReadReport, TauGrid } from './bundler/davar.js';
 
 export interface AnalysisOptions {
   /** Sample interval (s); replaced by the time column's when `timeColumn` is given. */
@@ -16,6 +16,8 @@ export interface AnalysisOptions {
   format?: ReaderFormat;
   /** Interleaved channels of a binary file (default 1). */
   channels?: number;
+  /** What the samples are (default "rate"): window, step and m count rate samples either way. */
+  input?: InputKind;
 }
 
 export interface MetaEvent {

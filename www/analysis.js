@@ -58,6 +58,8 @@ async function analyseRecording(api, source, options, emit, pause) {
     const maxM = Math.max(1, Math.min(OVERALL_MAX_M, Math.floor(source.size / 4 / width)));
     engines = options.columns.map(() => ({
       tau0,
+      // Angle or increment samples become rates once, before every engine.
+      toRate: new api.RateConverter(options.input || 'rate', tau0),
       davar: windowsPart ? new api.Davar(settings) : null,
       overall: overallPart ? new api.AllanStream({ tau0, maxM, gaps: options.gaps }) : null,
       gaps: overallPart ? new api.GapFinder() : null,
@@ -95,7 +97,7 @@ async function analyseRecording(api, source, options, emit, pause) {
       at += slice.length;
       samples += slice.length / width;
       engines.forEach((e, channel) => {
-        const rate = channelOf(slice, width, channel);
+        const rate = e.toRate.push(channelOf(slice, width, channel));
         if (windowsPart) {
           e.davar.push(rate);
           sendWindows(channel, e.davar.take());
@@ -138,7 +140,7 @@ async function analyseRecording(api, source, options, emit, pause) {
   const wasmBytes = api.wasmMemoryBytes();
   // After an error the objects are left to the FinalizationRegistry (or to the worker's end).
   reader.free();
-  engines.forEach((e) => [e.davar, e.overall, e.gaps].forEach((o) => o?.free()));
+  engines.forEach((e) => [e.toRate, e.davar, e.overall, e.gaps].forEach((o) => o?.free()));
   emit(MSG.DONE, { parts, report, samples, lost, wasmBytes });
 }
 

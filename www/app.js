@@ -5,6 +5,7 @@ const $ = (id) => document.getElementById(id);
 const ui = {
   file: $('file-input'), tau0: $('opt-tau0'), window: $('opt-window'), step: $('opt-step'), taus: $('opt-taus'), mList: $('opt-m-list'),
   gaps: $('opt-gaps'), format: $('opt-format'), channels: $('opt-channels'), column: $('opt-column'), timeColumn: $('opt-time-column'), channel: $('opt-channel'),
+  input: $('opt-input'), unit: $('opt-unit'), fitLo: $('opt-fit-lo'), fitHi: $('opt-fit-hi'), fitRangeReset: $('fit-range-reset'), fitUnits: $('fit-units'), exportOverall: $('export-overall'),
   run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'), exportEvents: $('export-events'), example: $('example'),
   exportCi: $('export-ci'), exportCoeffs: $('export-coeffs'), simulate: $('simulate'), surface: $('opt-surface'),
   events: $('events'),
@@ -30,6 +31,7 @@ function setState(state, text) {
   ui.exportCoeffs.disabled = ui.exportCsv.disabled;
   ui.exportEvents.disabled = !(run && state === 'done');
   ui.exportJson.disabled = ui.exportEvents.disabled;
+  ui.exportOverall.disabled = ui.exportEvents.disabled;
   for (const b of document.querySelectorAll('button.example, button.png[data-canvas]')) b.disabled = b.classList.contains('example') ? running : !run;
 }
 
@@ -44,6 +46,7 @@ function fail(message) {
 const FIELD_OF_OPTION = {
   'τ0': 'tau0', tau0: 'tau0', window: 'window', step: 'step', taus: 'mList', 'm list': 'mList', gaps: 'gaps',
   column: 'column', timeColumn: 'timeColumn', format: 'format', channels: 'channels', scale: 'channels',
+  input: 'input', unit: 'unit', tauRange: 'fitLo', 'fit τ range': 'fitLo',
 };
 
 function markField(message) {
@@ -121,7 +124,23 @@ function readOptions() {
     timeColumn: ui.timeColumn.value.trim() === '' ? null : columnRef(ui.timeColumn.value),
     format: ui.format.value,
     channels: number(ui.channels, 'channels', true),
+    input: ui.input.value,
   };
+}
+
+/** The fit's τ range from its two fields: null for every τ; an empty field leaves that end open. */
+function fitRange() {
+  const end = (input, open) => {
+    const text = input.value.trim();
+    if (text === '') return open;
+    const v = Number(text);
+    if (!Number.isFinite(v) || v <= 0) throw new Error(`option fit τ range: "${text}" is not a positive number of seconds`);
+    return v;
+  };
+  const [lo, hi] = [end(ui.fitLo, Number.MIN_VALUE), end(ui.fitHi, Infinity)];
+  if (lo === Number.MIN_VALUE && hi === Infinity) return null;
+  if (lo > hi) throw new Error(`option fit τ range: from ${lo} s to ${hi} s is empty (the first must not exceed the second)`);
+  return [lo, hi];
 }
 
 /** Results of one run, grown as windows arrive: one entry per analysed column. */
@@ -359,53 +378,124 @@ function scheduleDraw(current) {
   }, wait);
 }
 
-/** The IEEE-952 fit of a channel's whole-record curve, or null while there are too few points. */
-function noiseFit(overall) {
-  if (!overall || overall.tau.length === 0) return null;
+/**
+ * The IEEE-952 fit of a channel's whole-record curve in `range` (null: every τ) and its Annex C readings, or
+ * null while there are too few points; computed once per curve and range.
+ */
+function noiseFit(channel, range) {
+  const o = channel.overall;
+  if (!o || o.tau.length === 0) return null;
+  const key = range ? range.join(',') : 'all';
+  if (channel.fit && channel.fit.of === o && channel.fit.key === key) return channel.fit;
+  let fit = null;
   try {
-    return wasm_bindgen.fitNoise(overall.tau, overall.avar, { edf: overall.edf });
+    fit = wasm_bindgen.fitNoise(o.tau, o.avar, range ? { edf: o.edf, tauRange: range } : { edf: o.edf });
   } catch (e) {
-    return null;
+    fit = { failed: e.message };
   }
+  channel.fit = { of: o, key, fit, readings: wasm_bindgen.lineReadings(o.tau, o.adev, o.edf) };
+  return channel.fit;
 }
 
-const FIT_ROWS = [
-  ['Q', 'quantization', 'Q_arcsec', 'arcsec'],
-  ['N', 'angle random walk', 'N_deg_per_sqrt_h', '°/√h'],
-  ['B', 'bias instability', 'B_deg_per_h', '°/h'],
-  ['K', 'rate random walk', 'K_deg_per_h_per_sqrt_h', '°/h/√h'],
-  ['R', 'rate ramp', 'R_deg_per_h2', '°/h²'],
-];
+const FIT_TERMS = [['Q', 'quantization'], ['N', 'angle random walk'], ['B', 'bias instability'], ['K', 'rate random walk'], ['R', 'rate ramp']];
 
-/** The datasheet readings off the curve itself: ARW at τ = 1 s and the flat minimum / 0.664. */
-function showReadings(overall) {
-  if (!overall || overall.tau.length === 0) {
-    ui.readings.textContent = '';
-    return;
-  }
-  const r = wasm_bindgen.lineReadings(overall.tau, overall.adev);
-  const u = wasm_bindgen.gyroUnits(0, r.arw, r.biasInstability, 0, 0);
-  const arw = Number.isFinite(u.N_deg_per_sqrt_h) ? `${u.N_deg_per_sqrt_h.toPrecision(3)} °/√h` : 'τ = 1 s not covered';
-  const bias = Number.isFinite(u.B_deg_per_h) ? `${u.B_deg_per_h.toPrecision(3)} °/h at τ = ${r.biasTau.toPrecision(3)} s` : '—';
-  ui.readings.textContent = `Read off the curve: angle random walk at τ = 1 s ${arw}; bias instability (minimum / 0.664) ${bias}.`;
+const precise = (v) => (Number.isFinite(v) ? v.toPrecision(3) : '—');
+
+/** Q…R of a fit (or readings) in the chosen rate unit's datasheet units. */
+function datasheet(terms) {
+  return wasm_bindgen.datasheetTerms(...terms, ui.unit.value);
 }
 
-function showFit(fit) {
-  const body = ui.fitTable.tBodies[0];
-  if (!fit) {
-    body.replaceChildren();
+/**
+ * The fit table: per channel side by side the fitted value, its ±1σ and the Annex C reading off the curve; a term
+ * not more than 2σ above zero is marked absent. Below, each fit's τ span and how closely it follows the curve.
+ */
+function showFit(channels, fits) {
+  const table = ui.fitTable;
+  const units = datasheet([0, 0, 0, 0, 0]);
+  ui.fitUnits.textContent = `(rate in ${units.rateUnit}, τ in s; ±1σ; “read” = IEEE-952 Annex C reading off the curve)`;
+  const cell = (tag, text, attrs = {}) => Object.assign(document.createElement(tag), { textContent: text }, attrs);
+  const shownChannels = channels.map((c, i) => ({ c, f: fits[i] })).filter((x) => x.f);
+  if (shownChannels.length === 0) {
+    table.tHead.replaceChildren();
+    table.tBodies[0].replaceChildren();
+    table.tFoot.replaceChildren();
     return;
   }
-  const value = wasm_bindgen.gyroUnits(fit.Q, fit.N, fit.B, fit.K, fit.R);
-  const error = wasm_bindgen.gyroUnits(fit.err.Q, fit.err.N, fit.err.B, fit.err.K, fit.err.R);
-  const cell = (text) => Object.assign(document.createElement('td'), { textContent: text });
-  const number = (v) => (Number.isFinite(v) ? v.toPrecision(3) : '—');
-  body.replaceChildren(...FIT_ROWS.map(([term, name, key, unit]) => {
+  const many = shownChannels.length > 1;
+  const head = [];
+  if (many) {
+    const names = document.createElement('tr');
+    names.append(cell('th', 'term', { rowSpan: 2 }), ...shownChannels.map((x) => cell('th', x.c.name, { colSpan: 3 })), cell('th', 'unit', { rowSpan: 2 }));
+    const columns = document.createElement('tr');
+    for (let k = 0; k < shownChannels.length; k++) columns.append(cell('th', 'fit'), cell('th', '±1σ'), cell('th', 'read'));
+    head.push(names, columns);
+  } else {
+    const row = document.createElement('tr');
+    row.append(...['term', 'value', '±1σ', 'read', 'unit'].map((t) => cell('th', t)));
+    head.push(row);
+  }
+  table.tHead.replaceChildren(...head);
+  const per = shownChannels.map(({ f }) => {
+    const fit = f.fit && !f.fit.failed ? f.fit : null;
+    const r = f.readings;
+    return {
+      fit,
+      value: fit ? datasheet([fit.Q, fit.N, fit.B, fit.K, fit.R]).values : null,
+      error: fit ? datasheet([fit.err.Q, fit.err.N, fit.err.B, fit.err.K, fit.err.R]).values : null,
+      read: datasheet(FIT_TERMS.map(([t]) => r[t].value)).values,
+      reasons: FIT_TERMS.map(([t]) => r[t].reason),
+    };
+  });
+  table.tBodies[0].replaceChildren(...FIT_TERMS.map(([term, name], j) => {
     const row = document.createElement('tr');
     row.dataset.term = term;
-    row.append(cell(`${term} (${name})`), cell(number(value[key])), cell(number(error[key])), cell(unit));
+    row.append(cell('td', `${term} (${name})`));
+    for (const p of per) {
+      const present = p.fit && p.value[j] > 2 * p.error[j];
+      const absent = { className: present ? '' : 'absent', title: present ? '' : 'not more than 2σ above zero: not present in this record' };
+      row.append(cell('td', p.fit ? precise(p.value[j]) : '—', absent), cell('td', p.fit ? precise(p.error[j]) : '—', absent),
+        cell('td', precise(p.read[j]), p.reasons[j] ? { title: p.reasons[j] } : {}));
+    }
+    row.append(cell('td', units.units[j]));
     return row;
   }));
+  const footer = (label, key, text) => {
+    const row = document.createElement('tr');
+    row.dataset.row = key;
+    row.append(cell('td', label), ...per.map((p) => cell('td', text(p), { colSpan: 3 })), cell('td', ''));
+    return row;
+  };
+  const span = (p) => (p.fit && Number.isFinite(p.fit.tauLo) ? `${p.fit.tauLo.toPrecision(3)}–${p.fit.tauHi.toPrecision(3)} s (${Math.log10(p.fit.tauHi / p.fit.tauLo).toFixed(1)} decades)` : 'describes no τ span');
+  table.tFoot.replaceChildren(
+    footer('fit span', 'span', span),
+    footer('worst |fit/measured − 1| in it', 'worst', (p) => (p.fit && Number.isFinite(p.fit.worstDeviation) ? `${(100 * p.fit.worstDeviation).toFixed(1)} %` : '—')),
+    footer('reduced χ²', 'chi2', (p) => (p.fit ? precise(p.fit.reducedChi2) : '—')),
+  );
+}
+
+// Where IEEE-952 Annex C reads each term on its line, and the line's slope.
+const ANNEX_C_TAU = { Q: '√3', N: '1', K: '3', R: '√2' };
+const ANNEX_C_LINE = { Q: '−1', N: '−½', K: '+½', R: '+1' };
+
+/** The Annex C readings in words: where each term was read, or why it could not be. */
+function showReadings(channels, fits) {
+  const units = datasheet([0, 0, 0, 0, 0]).units;
+  const lines = channels.map((c, i) => {
+    const f = fits[i];
+    if (!f) return null;
+    const r = f.readings;
+    const values = datasheet(FIT_TERMS.map(([t]) => r[t].value)).values;
+    const parts = FIT_TERMS.map(([t, name], j) => {
+      if (r[t].reason) return `${name} ${r[t].reason}`;
+      const at = (tau) => `τ = ${Number(tau.toPrecision(3))} s`;
+      if (t === 'B') return `${name} (flat bottom / 0.664) at ${at(r.B.tau)} ${values[j].toPrecision(3)} ${units[j]}`;
+      return `${name} at τ = ${ANNEX_C_TAU[t]} s ${values[j].toPrecision(3)} ${units[j]} (on the ${ANNEX_C_LINE[t]} line through the curve at ${at(r[t].tau)}, slope ${r[t].slope.toFixed(2)})`;
+    });
+    if (f.fit && f.fit.failed) parts.push(`no fit: ${f.fit.failed}`);
+    return `${channels.length > 1 ? `${c.name}: ` : ''}Read off the curve: ${parts.join('; ')}.`;
+  });
+  ui.readings.textContent = lines.filter(Boolean).join('\n');
 }
 
 const nextTask = () => new Promise((resolve) => setTimeout(resolve, 0));
@@ -434,6 +524,8 @@ function inView(current, w) {
 
 // The surface as last drawn, for the hover readout: its frame on the canvas and the values under it.
 let surfaceShown = null;
+// The ADEV plot's frame as last drawn, for dragging the fit's τ range.
+let adevShown = null;
 
 /** The point under a mouse event in the plot's own (CSS-pixel) coordinates, `scale` device pixels each. */
 function canvasPoint(canvas, event, scale) {
@@ -523,13 +615,27 @@ async function drawAll(current) {
     await nextTask();
     if (superseded()) return;
     const c = shown(current) || newChannel('');
-    const o = c.overall;
     const none = new Float64Array(0);
-    const fit = noiseFit(o);
-    showFit(fit);
-    showReadings(o);
-    wasm_bindgen.drawAdev(ui.adev, o ? o.tau : none, o ? o.adev : none, o ? o.adevLo : none, o ? o.adevHi : none,
-      c.name ? `σ(τ) of ${c.name}` : 'σ(τ)', fit ? Float64Array.of(fit.Q, fit.N, fit.B, fit.K, fit.R) : none);
+    let range = null;
+    try {
+      range = fitRange();
+      if (ui.error.textContent.startsWith('option fit τ range')) ui.error.textContent = '';
+    } catch (e) {
+      ui.error.textContent = e.message;
+      markField(e.message);
+    }
+    // Every channel's curve and fit on one plot; the table side by side.
+    const fits = current.channels.map((ch) => noiseFit(ch, range));
+    showFit(current.channels, fits);
+    showReadings(current.channels, fits);
+    const curves = current.channels.filter((ch) => ch.overall).map((ch) => {
+      const f = fits[current.channels.indexOf(ch)];
+      const o = ch.overall;
+      return { name: current.channels.length > 1 ? ch.name : '', tau: o.tau, adev: o.adev, adevLo: o.adevLo, adevHi: o.adevHi, fit: f && f.fit && !f.fit.failed ? f.fit : null };
+    });
+    const rateUnit = datasheet([0, 0, 0, 0, 0]).rateUnit;
+    const yLabel = `σ(τ)${rateUnit === 'dimensionless' ? '' : ` (${rateUnit})`}`;
+    adevShown = wasm_bindgen.drawAdev(ui.adev, curves, yLabel, range ? Float64Array.from(range, (v) => Math.min(Math.max(v, 1e-300), 1e300)) : none);
     await nextTask();
     if (superseded()) return;
     showEvents(c);
@@ -551,7 +657,7 @@ async function drawAll(current) {
     await nextTask();
     if (superseded()) return;
     const latest = inView(current, windowsOf(c));
-    wasm_bindgen.drawCoefficients(ui.coeffs, latest.tCentre, latest.coefficients, latest.errors, ...bands(current, c));
+    wasm_bindgen.drawCoefficients(ui.coeffs, latest.tCentre, latest.coefficients, latest.errors, ...bands(current, c), ui.unit.value);
   } catch (e) {
     fail(`Drawing failed: ${e.message}`);
   }
@@ -599,14 +705,14 @@ function download(name, data, type = 'text/csv') {
   setTimeout(() => URL.revokeObjectURL(url), 60_000);
 }
 
-/** The shown channel's name part for export file names. */
-function exportName(kind, extension = 'csv') {
+/** An export's file name; the shown channel's name is part of it unless the export holds every channel. */
+function exportName(kind, extension = 'csv', everyChannel = false) {
   const base = run.file.name.replace(/\.[^.]*$/, '');
-  return run.channels.length > 1 ? `${base}-${shown(run).name}-${kind}.${extension}` : `${base}-${kind}.${extension}`;
+  return run.channels.length > 1 && !everyChannel ? `${base}-${shown(run).name}-${kind}.${extension}` : `${base}-${kind}.${extension}`;
 }
 
 // The option controls, as "Export settings" saves them and "Load settings" restores them.
-const SETTINGS = ['format', 'column', 'timeColumn', 'channels', 'tau0', 'window', 'step', 'taus', 'mList', 'gaps'];
+const SETTINGS = ['format', 'column', 'timeColumn', 'channels', 'input', 'unit', 'tau0', 'window', 'step', 'taus', 'mList', 'gaps', 'fitLo', 'fitHi'];
 const SETTINGS_VERSION = 1;
 
 /** The option controls' values, by setting name. */
@@ -647,54 +753,115 @@ function applySettings(settings) {
   ui.mList.disabled = ui.taus.value !== 'list';
 }
 
-/** Every result of the run as JSON: per channel the DAVAR windows, their fits, the whole-record curve, events. */
+/** A result as plain JSON data: typed arrays become arrays. */
+function plain(value) {
+  if (ArrayBuffer.isView(value)) return Array.from(value);
+  if (Array.isArray(value)) return value.map(plain);
+  if (value && typeof value === 'object') return Object.fromEntries(Object.entries(value).map(([k, v]) => [k, plain(v)]));
+  return value;
+}
+
+/** A channel's whole-record fit for exports: the fit in the engine's units and in the chosen datasheet units. */
+function exportedFit(c) {
+  const f = noiseFit(c, safeFitRange());
+  if (!f) return null;
+  const fit = f.fit && !f.fit.failed ? f.fit : null;
+  const units = datasheet([0, 0, 0, 0, 0]);
+  const sheet = (terms) => Object.fromEntries(FIT_TERMS.map(([t], j) => [t, datasheet(terms).values[j]]));
+  return {
+    fit: plain(fit), failed: f.fit && f.fit.failed, readings: plain(f.readings), rateUnit: units.rateUnit,
+    datasheet: fit && { units: Object.fromEntries(FIT_TERMS.map(([t], j) => [t, units.units[j]])), value: sheet([fit.Q, fit.N, fit.B, fit.K, fit.R]), err: sheet([fit.err.Q, fit.err.N, fit.err.B, fit.err.K, fit.err.R]) },
+  };
+}
+
+/** The fit range, or every τ when its fields do not make one (the page says why). */
+function safeFitRange() {
+  try {
+    return fitRange();
+  } catch (e) {
+    return null;
+  }
+}
+
+/** Every result of the run as JSON: per channel the DAVAR windows, their fits, the whole-record curve and fit, events. */
 function exportJson() {
   if (!run) return;
-  const array = (a) => (a ? Array.from(a) : null);
   const channels = run.channels.map((c) => {
     const w = windowsOf(c);
-    const o = c.overall;
-    return {
-      name: c.name,
-      windows: { k: array(w.k), tCentre: array(w.tCentre), avar: array(w.avar), termsValid: array(w.termsValid), coefficients: array(w.coefficients), errors: array(w.errors) },
-      overall: o && Object.fromEntries(Object.entries(o).map(([k, v]) => [k, array(v)])),
-      events: c.events,
-    };
+    return { name: c.name, windows: plain(w), overall: plain(c.overall), fit: exportedFit(c), events: c.events };
   });
+  const array = (a) => (a ? Array.from(a) : null);
   const result = { file: run.file.name, settings: currentSettings(), tau0: run.tau0, m: array(run.m), tau: array(run.tau), terms: ['Q', 'N', 'B', 'K', 'R'], channels, report: run.report };
   // NaN has no JSON form: written as null.
-  download(exportName('results', 'json'), JSON.stringify(result, (k, v) => (typeof v === 'number' && !Number.isFinite(v) ? null : v)), 'application/json');
+  download(exportName('results', 'json', true), JSON.stringify(result, (k, v) => (typeof v === 'number' && !Number.isFinite(v) ? null : v)), 'application/json');
 }
 
 function exportPng(canvas) {
   canvas.toBlob((blob) => download(exportName(canvas.id.replace(/^plot-/, ''), 'png'), blob));
 }
 
-async function exportCi() {
-  const channel = run && shown(run);
-  if (!channel || channel.count === 0) return;
-  const w = windowsOf(channel);
-  const { m, tau } = run;
-  const name = exportName('davar-confidence');
-  const ci = wasm_bindgen.davarIntervals(m, w.avar, w.termsValid);
-  download(name, await csvBlob('window,t_centre_s,m,tau_s,adev,adev_lo,adev_hi,edf', w.k.length, m.length, (i, j) => {
-    const cell = i * m.length + j;
-    return `${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${Math.sqrt(w.avar[cell])},${ci.adevLo[cell]},${ci.adevHi[cell]},${ci.edf[cell]}`;
-  }));
+/** Rows of every channel's windows: `row(channel, w, i, j)` for window i and row j of `perWindow`. */
+function everyChannel(perWindow, row) {
+  const channels = run.channels.filter((c) => c.count > 0).map((c) => ({ c, w: windowsOf(c) }));
+  const starts = [];
+  let total = 0;
+  for (const x of channels) {
+    starts.push(total);
+    total += x.w.k.length;
+  }
+  // Window i of the whole export → its channel and its index there.
+  return [total, (i, j) => {
+    let k = starts.length - 1;
+    while (starts[k] > i) k--;
+    return row(channels[k].c, channels[k].w, i - starts[k], j);
+  }];
 }
 
-/** Coefficients per window in the fit's own units for a rate in u: Q u·s, N u·√s, B u, K u/√s, R u/s. */
-async function exportCoefficients() {
-  const channel = run && shown(run);
-  if (!channel || channel.count === 0) return;
-  const w = windowsOf(channel);
-  const terms = ['Q', 'N', 'B', 'K', 'R'];
-  const name = exportName('coefficients');
-  download(name, await csvBlob(`window,t_centre_s,${terms.join(',')},${terms.map((t) => `${t}_err`).join(',')}`, w.k.length, 1, (i) => {
-    const row = Array.from(w.coefficients.subarray(5 * i, 5 * i + 5));
-    const err = Array.from(w.errors.subarray(5 * i, 5 * i + 5));
-    return `${w.k[i]},${w.tCentre[i]},${row.join(',')},${err.join(',')}`;
+/** Per window and τ of every channel: the ADEV with its 68.3 % interval and EDF. */
+async function exportCi() {
+  if (!run || run.channels.every((c) => c.count === 0)) return;
+  const { m, tau } = run;
+  const intervals = new Map(run.channels.filter((c) => c.count > 0).map((c) => {
+    const w = windowsOf(c);
+    return [c, wasm_bindgen.davarIntervals(m, w.avar, w.termsValid)];
   }));
+  const [count, row] = everyChannel(m.length, (c, w, i, j) => {
+    const cell = i * m.length + j;
+    const ci = intervals.get(c);
+    return `${c.name},${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${Math.sqrt(w.avar[cell])},${ci.adevLo[cell]},${ci.adevHi[cell]},${ci.edf[cell]}`;
+  });
+  download(exportName('davar-confidence', 'csv', true), await csvBlob('channel,window,t_centre_s,m,tau_s,adev,adev_lo,adev_hi,edf', count, m.length, row));
+}
+
+/** Coefficients per window of every channel in the fit's own units for a rate in u: Q u·s, N u·√s, B u, K u/√s, R u/s. */
+async function exportCoefficients() {
+  if (!run || run.channels.every((c) => c.count === 0)) return;
+  const terms = ['Q', 'N', 'B', 'K', 'R'];
+  const [count, row] = everyChannel(1, (c, w, i) => {
+    const values = Array.from(w.coefficients.subarray(5 * i, 5 * i + 5));
+    const err = Array.from(w.errors.subarray(5 * i, 5 * i + 5));
+    return `${c.name},${w.k[i]},${w.tCentre[i]},${values.join(',')},${err.join(',')}`;
+  });
+  download(exportName('coefficients', 'csv', true), await csvBlob(`channel,window,t_centre_s,${terms.join(',')},${terms.map((t) => `${t}_err`).join(',')}`, count, 1, row));
+}
+
+/** Every channel's whole-record curve with its interval, EDF and noise type, and its fit's model at each τ. */
+function exportOverall() {
+  if (!run) return;
+  const lines = ['channel,m,tau_s,avar,adev,adev_lo,adev_hi,edf,alpha,fit_adev,in_fit_span'];
+  const range = safeFitRange();
+  for (const c of run.channels) {
+    const o = c.overall;
+    if (!o) continue;
+    const f = noiseFit(c, range);
+    const fit = f && f.fit && !f.fit.failed ? f.fit : null;
+    o.tau.forEach((tau, i) => {
+      const model = fit ? Math.sqrt(fit.fitted[i]) : NaN;
+      const inSpan = fit && tau >= fit.tauLo && tau <= fit.tauHi ? 1 : 0;
+      lines.push(`${c.name},${o.m[i]},${tau},${o.avar[i]},${o.adev[i]},${o.adevLo[i]},${o.adevHi[i]},${o.edf[i]},${o.alpha ? o.alpha[i] : ''},${model},${inSpan}`);
+    });
+  }
+  download(exportName('whole-record', 'csv', true), `${lines.join('\n')}\n`);
 }
 
 async function exportCsv() {
@@ -708,10 +875,13 @@ async function exportCsv() {
  *  B 0.05 °/h, K 0.002 (°/h)/√s = 0.12 °/h/√h, Q 0.01 (°/h)·s = 0.01 arcsec. */
 const SIMULATED = { samples: 720_000, tau0: 0.01, Q: 0.01, N: 0.3, B: 0.05, K: 0.002, R: 0, seed: 7 };
 
+// The bundled and simulated recordings: rates in °/h, fitted over every τ.
+const GYRO_IN_DEG_H = { input: 'rate', unit: 'deg/h', fitLo: '', fitHi: '' };
+
 function runSimulation() {
   const rate = wasm_bindgen.simulateGyro(SIMULATED);
   const text = `# simulated gyro, °/h at 100 Hz: ${JSON.stringify(SIMULATED)}\nrate_deg_h\n${Array.from(rate, (v) => v.toFixed(6)).join('\n')}\n`;
-  applySettings({ format: 'auto', column: 'rate_deg_h', timeColumn: '', tau0: String(SIMULATED.tau0), window: '36000', step: '3600' });
+  applySettings({ ...GYRO_IN_DEG_H, format: 'auto', column: 'rate_deg_h', timeColumn: '', tau0: String(SIMULATED.tau0), window: '36000', step: '3600' });
   start(new File([text], 'simulated-gyro.csv', { type: 'text/csv' }));
 }
 
@@ -766,13 +936,13 @@ const PAPER = { x1: { window: 1000, step: 30 }, x2: { window: 2000, step: 300 },
 function runPaperExample(signal) {
   const rate = wasm_bindgen.paperSignal(signal, 1);
   const text = `# Wang et al. (2016) signal ${signal}, deg/h at 100 Hz; NaN = lost data\nrate_deg_h\n${Array.from(rate, (v) => (Number.isNaN(v) ? 'NaN' : v.toFixed(6))).join('\n')}\n`;
-  applySettings({ format: 'auto', column: 'rate_deg_h', timeColumn: '', channels: '1', tau0: '0.01', window: String(PAPER[signal].window), step: String(PAPER[signal].step), taus: 'octave', gaps: 'omit' });
+  applySettings({ ...GYRO_IN_DEG_H, format: 'auto', column: 'rate_deg_h', timeColumn: '', channels: '1', tau0: '0.01', window: String(PAPER[signal].window), step: String(PAPER[signal].step), taus: 'octave', gaps: 'omit' });
   start(new File([text], `paper-${signal}.txt`, { type: 'text/plain' }));
 }
 
 function runExample() {
   if (!exampleFile) exampleFile = new File([wasm_bindgen.fogExample(1)], 'fog-example-400hz.csv', { type: 'text/csv' });
-  applySettings({ format: 'auto', column: 'gx,gy,gz', timeColumn: 't_s', window: '40000', step: '4000' });
+  applySettings({ ...GYRO_IN_DEG_H, format: 'auto', column: 'gx,gy,gz', timeColumn: 't_s', window: '40000', step: '4000' });
   start(exampleFile);
 }
 
@@ -787,6 +957,43 @@ ui.exportCsv.addEventListener('click', exportCsv);
 ui.exportEvents.addEventListener('click', exportEvents);
 ui.exportCi.addEventListener('click', exportCi);
 ui.exportCoeffs.addEventListener('click', exportCoefficients);
+ui.exportOverall.addEventListener('click', exportOverall);
+// The unit and the fit range change only what is shown: redrawn, not recomputed.
+for (const field of [ui.unit, ui.fitLo, ui.fitHi]) {
+  field.addEventListener('change', () => {
+    clearFieldMarks();
+    if (run) drawAll(run);
+  });
+}
+ui.fitRangeReset.addEventListener('click', () => {
+  ui.fitLo.value = '';
+  ui.fitHi.value = '';
+  clearFieldMarks();
+  if (run) drawAll(run);
+});
+// Dragging across the ADEV plot sets the fit's τ range.
+function adevTauAt(event) {
+  const f = adevShown;
+  if (!f) return null;
+  const [px] = canvasPoint(ui.adev, event, f.scale);
+  if (px < f.x || px > f.x + f.width) return null;
+  return Math.exp(Math.log(f.tauLo) + ((px - f.x) / f.width) * (Math.log(f.tauHi) - Math.log(f.tauLo)));
+}
+let fitDragFrom = null;
+ui.adev.addEventListener('mousedown', (e) => {
+  fitDragFrom = adevTauAt(e);
+});
+ui.adev.addEventListener('mouseup', (e) => {
+  const to = adevTauAt(e);
+  // A click is not a range: at least 2 % of the axis.
+  if (run && fitDragFrom && to && Math.abs(Math.log(to / fitDragFrom)) > 0.02 * Math.log(adevShown.tauHi / adevShown.tauLo)) {
+    ui.fitLo.value = Math.min(fitDragFrom, to).toPrecision(3);
+    ui.fitHi.value = Math.max(fitDragFrom, to).toPrecision(3);
+    clearFieldMarks();
+    drawAll(run);
+  }
+  fitDragFrom = null;
+});
 ui.exportJson.addEventListener('click', exportJson);
 ui.exportSettings.addEventListener('click', exportSettings);
 ui.settingsInput.addEventListener('change', async () => {
@@ -891,11 +1098,12 @@ function warmUpDrawing() {
   const canvas = Object.assign(document.createElement('canvas'), { width: 320, height: 200 });
   const [t, tau, none] = [Float64Array.of(1, 2, 3), Float64Array.of(0.01, 0.02), new Float64Array(0)];
   const cells = Float64Array.of(1, 0.7, 1.1, 0.8, 0.9, 0.6);
-  wasm_bindgen.drawAdev(canvas, tau, Float64Array.of(1, 0.7), Float64Array.of(0.9, 0.6), Float64Array.of(1.1, 0.8), 'σ', Float64Array.of(0, 0.1, 0, 0, 0));
+  const fit = { Q: 0, N: 0.1, B: 0, K: 0, R: 0, tauLo: 0.01, tauHi: 0.02 };
+  wasm_bindgen.drawAdev(canvas, [{ tau, adev: Float64Array.of(1, 0.7), adevLo: Float64Array.of(0.9, 0.6), adevHi: Float64Array.of(1.1, 0.8), fit }], 'σ', none);
   wasm_bindgen.drawHeatmap(canvas, t, tau, cells, Float64Array.of(1), Float64Array.of(2), 'ADEV');
   wasm_bindgen.drawSurface3d(canvas, t, tau, cells, 'ADEV', 0.6, 0.35);
   const terms = Float64Array.from({ length: 15 }, (_, i) => 0.01 * (1 + (i % 5)));
-  wasm_bindgen.drawCoefficients(canvas, t, terms, terms.map((v) => v / 10), none, none);
+  wasm_bindgen.drawCoefficients(canvas, t, terms, terms.map((v) => v / 10), none, none, 'deg/h');
 }
 
 engine.ready = loadEngine().then(

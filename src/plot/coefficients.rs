@@ -1,11 +1,12 @@
-//! IEEE-952 coefficients over time, one panel per term present, each with its ±1σ band, in datasheet units
-//! (the rate taken as °/h).
+//! IEEE-952 coefficients over time, one panel per term present, each with its ±1σ band, in datasheet units for
+//! the rate's unit (or the fit's own units for a dimensionless rate).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{log_range, placeholder, plot_error, PlotResult};
-use crate::stats::units::{gyro_units, RateUnit};
+use crate::stats::noise_fit::TERMS;
+use crate::stats::units::{datasheet_labels, datasheet_values, RateUnit};
 
 pub struct CoefficientTraces<'a> {
     /// Window centre times (s).
@@ -15,34 +16,14 @@ pub struct CoefficientTraces<'a> {
     pub errors: &'a [f64],
     /// Episodes to mark, as (start, end) in seconds.
     pub events: &'a [(f64, f64)],
+    /// The rate's unit; None for a dimensionless rate (fractional frequency).
+    pub unit: Option<RateUnit>,
 }
 
-const LABELS: [&str; 5] = [
-    "Q (arcsec)",
-    "N (°/√h)",
-    "B (°/h)",
-    "K (°/h/√h)",
-    "R (°/h²)",
-];
 const LINE: RGBColor = RGBColor(44, 110, 73);
 /// Windows drawn at most (thinned evenly beyond).
 const MAX_POINTS: usize = 1500;
 const EVENT: RGBColor = RGBColor(230, 40, 40);
-
-/// Row `[Q, N, B, K, R]` in datasheet units.
-fn datasheet(row: &[f64]) -> [f64; 5] {
-    let u = gyro_units(
-        [row[0], row[1], row[2], row[3], row[4]],
-        RateUnit::DegPerHour,
-    );
-    [
-        u.q_arcsec,
-        u.n_deg_per_sqrt_h,
-        u.b_deg_per_h,
-        u.k_deg_per_h_per_sqrt_h,
-        u.r_deg_per_h2,
-    ]
-}
 
 pub fn draw_coefficients<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -71,6 +52,7 @@ pub fn draw_coefficients<DB: DrawingBackend>(
                 coefficients: &coefficients,
                 errors: &errors,
                 events: traces.events,
+                unit: traces.unit,
             },
         );
     }
@@ -81,8 +63,11 @@ pub fn draw_coefficients<DB: DrawingBackend>(
     {
         return placeholder(area, "Noise coefficients over time: no windows yet");
     }
+    let datasheet =
+        |row: &[f64]| datasheet_values([row[0], row[1], row[2], row[3], row[4]], traces.unit);
     let values: Vec<[f64; 5]> = traces.coefficients.chunks_exact(5).map(datasheet).collect();
     let errors: Vec<[f64; 5]> = traces.errors.chunks_exact(5).map(datasheet).collect();
+    let units = datasheet_labels(traces.unit);
     // A term is drawn where it is significant (more than 2σ from zero), and gets a panel when it is in at
     // least a tenth of the windows: short windows leave the minor terms to chance.
     let significant =
@@ -97,9 +82,12 @@ pub fn draw_coefficients<DB: DrawingBackend>(
         );
     }
     let (title, rest) = area.split_vertically(24);
+    let unit_name = traces.unit.map_or("dimensionless", |u| u.label());
     title
         .draw(&Text::new(
-            "IEEE-952 coefficients per window where significant (±1σ, rate taken as °/h)",
+            format!(
+                "IEEE-952 coefficients per window where significant (±1σ, rate in {unit_name})"
+            ),
             (10, 4),
             ("sans-serif", 15),
         ))
@@ -138,7 +126,7 @@ pub fn draw_coefficients<DB: DrawingBackend>(
         chart
             .configure_mesh()
             .disable_mesh()
-            .y_desc(LABELS[j])
+            .y_desc(format!("{} ({})", TERMS[j], units[j]))
             .y_labels(3)
             .y_label_formatter(&|v| format!("{v:.1e}"))
             .x_desc("window centre (s)")

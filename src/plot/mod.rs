@@ -5,7 +5,7 @@ mod coefficients;
 mod heatmap;
 mod surface3d;
 
-pub use adev::{draw_adev, AdevCurve};
+pub use adev::{draw_adev, AdevCurve, AdevPlot, FitLine};
 pub use coefficients::{draw_coefficients, CoefficientTraces};
 pub use heatmap::{draw_heatmap, Heatmap};
 pub use surface3d::{draw_surface_3d, Surface3d};

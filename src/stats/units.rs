@@ -41,6 +41,17 @@ impl RateUnit {
         }
     }
 
+    /// The unit as printed.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::DegPerHour => "°/h",
+            Self::DegPerSecond => "°/s",
+            Self::RadPerSecond => "rad/s",
+            Self::MilliradPerSecond => "mrad/s",
+            Self::MicroradPerSecond => "µrad/s",
+        }
+    }
+
     /// One of this unit in °/h.
     pub fn in_deg_per_hour(self) -> f64 {
         let deg_per_rad = 180.0 / std::f64::consts::PI;
@@ -68,6 +79,41 @@ pub fn gyro_units(coefficients: [f64; 5], unit: RateUnit) -> GyroUnits {
     }
 }
 
+/// A rate unit by name, or `None` for "none": a dimensionless rate such as fractional frequency, whose terms are
+/// shown in the fit's own units.
+pub fn display_unit(name: &str) -> Result<Option<RateUnit>, crate::OptionError> {
+    if name == "none" {
+        Ok(None)
+    } else {
+        RateUnit::from_name(name).map(Some)
+    }
+}
+
+/// [Q, N, B, K, R] as a datasheet prints them (see `gyro_units`), or unchanged for a dimensionless rate.
+pub fn datasheet_values(coefficients: [f64; 5], unit: Option<RateUnit>) -> [f64; 5] {
+    match unit {
+        None => coefficients,
+        Some(unit) => {
+            let u = gyro_units(coefficients, unit);
+            [
+                u.q_arcsec,
+                u.n_deg_per_sqrt_h,
+                u.b_deg_per_h,
+                u.k_deg_per_h_per_sqrt_h,
+                u.r_deg_per_h2,
+            ]
+        }
+    }
+}
+
+/// The units of `datasheet_values`.
+pub fn datasheet_labels(unit: Option<RateUnit>) -> [&'static str; 5] {
+    match unit {
+        None => ["s", "√s", "1", "1/√s", "1/s"],
+        Some(_) => ["arcsec", "°/√h", "°/h", "°/h/√h", "°/h²"],
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -91,5 +137,12 @@ mod tests {
         let r = gyro_units([0.0, 1.0, 0.0, 0.0, 0.0], RateUnit::RadPerSecond);
         assert!((r.n_deg_per_sqrt_h - 180.0 / std::f64::consts::PI * 60.0).abs() < 1e-9);
         assert_eq!(RateUnit::from_name("knots").unwrap_err().option, "unit");
+        // Fractional frequency keeps the fit's own units; a rate unit gives the datasheet's.
+        let c = [1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(datasheet_values(c, display_unit("none").unwrap()), c);
+        let deg_s = datasheet_values(c, display_unit("deg/s").unwrap());
+        assert!((deg_s[1] - 2.0 * 60.0).abs() < 1e-12 && (deg_s[2] - 3.0 * 3600.0).abs() < 1e-9);
+        assert_eq!(datasheet_labels(None)[0], "s");
+        assert_eq!(display_unit("furlong").unwrap_err().option, "unit");
     }
 }

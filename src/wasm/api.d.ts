@@ -200,6 +200,36 @@ export interface GyroUnits {
   R_deg_per_h2: number;
 }
 
+/** Coefficients as a datasheet prints them (datasheetTerms), Q…R, with their units. */
+export interface DatasheetTerms {
+  values: Float64Array;
+  units: string[];
+  /** The rate's unit as printed ("°/h", …), or "dimensionless". */
+  rateUnit: string;
+}
+
+/** One channel's curve for drawAdev; `fit` may be fitNoise's result as it is. */
+export interface AdevCurveInput {
+  name?: string;
+  tau: Float64Array;
+  adev: Float64Array;
+  adevLo: Float64Array;
+  adevHi: Float64Array;
+  fit?: { Q: number; N: number; B: number; K: number; R: number; tauLo?: number; tauHi?: number } | null;
+}
+
+/** The plotting area of a drawn ADEV plot on its canvas (CSS pixels) and the τ (s) it spans (log axis). */
+export interface AdevFrame {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+  tauLo: number;
+  tauHi: number;
+  /** Device pixels per CSS pixel. */
+  scale: number;
+}
+
 export interface GyroOptions extends Partial<NoiseCoefficients> {
   /** 1 … 50,000,000. */
   samples: number;

@@ -9,7 +9,7 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 use crate::ingest;
-use crate::plot::{self, AdevCurve, CoefficientTraces, Heatmap};
+use crate::plot::{self, AdevCurve, AdevPlot, CoefficientTraces, FitLine, Heatmap};
 use crate::stats::{self, AllanResult, DavarWindows};
 
 #[wasm_bindgen(typescript_custom_section)]
@@ -354,6 +354,71 @@ pub fn gyro_units(
     ]))
 }
 
+/// A rate unit by name ("none": dimensionless); absent means °/h.
+fn display_unit(
+    what: &str,
+    unit: Option<String>,
+) -> Result<Option<stats::units::RateUnit>, JsError> {
+    unit.map_or(Ok(Some(stats::units::RateUnit::DegPerHour)), |u| {
+        stats::units::display_unit(&u).map_err(|e| error(format!("{what}: {e}")))
+    })
+}
+
+/// Q…R fitted to a rate in `unit` as a datasheet prints them, with their units: gyroUnits' for a rate unit, the
+/// fit's own (s, √s, 1, 1/√s, 1/s) for "none" (fractional frequency).
+#[wasm_bindgen(js_name = datasheetTerms, unchecked_return_type = "DatasheetTerms")]
+pub fn datasheet_terms(
+    q: f64,
+    n: f64,
+    b: f64,
+    k: f64,
+    r: f64,
+    unit: Option<String>,
+) -> Result<JsValue, JsError> {
+    let unit = display_unit("datasheetTerms", unit)?;
+    let values = stats::units::datasheet_values([q, n, b, k, r], unit);
+    let units = js_sys::Array::new();
+    for label in stats::units::datasheet_labels(unit) {
+        units.push(&label.into());
+    }
+    Ok(object(vec![
+        ("values", f64s(&values)),
+        ("units", units.into()),
+        (
+            "rateUnit",
+            unit.map_or("dimensionless", |u| u.label()).into(),
+        ),
+    ]))
+}
+
+/// Samples of one input kind ("rate", "angle", "increment", "frequency", "phase") to rate samples, chunk by
+/// chunk: the same rates for any chunking.
+#[wasm_bindgen]
+pub struct RateConverter {
+    inner: stats::input::ToRate,
+}
+
+#[wasm_bindgen]
+impl RateConverter {
+    #[wasm_bindgen(constructor)]
+    pub fn new(input: &str, tau0: f64) -> Result<RateConverter, JsError> {
+        let kind = stats::InputKind::from_name(input).map_err(|e| error(e.to_string()))?;
+        if !(tau0.is_finite() && tau0 > 0.0) {
+            return Err(error(format!(
+                "option `tau0`: must be a positive number of seconds (got {tau0})"
+            )));
+        }
+        Ok(RateConverter {
+            inner: stats::input::ToRate::new(kind, tau0),
+        })
+    }
+
+    /// The rates these samples complete (an angle record gives one fewer than it has samples, overall).
+    pub fn push(&mut self, samples: &[f64]) -> Vec<f64> {
+        self.inner.convert(samples).into_owned()
+    }
+}
+
 /// Streaming dynamic Allan variance.
 #[wasm_bindgen(js_name = Davar)]
 pub struct DavarJs {
@@ -525,45 +590,62 @@ fn check_grid(what: &str, t_centre: &[f64], tau: &[f64], adev: &[f64]) -> Result
     }
 }
 
-/// Draws the overall ADEV with its confidence interval and, given Q, N, B, K, R, the IEEE-952 fit with each
-/// term's asymptote, on a canvas.
-#[wasm_bindgen(js_name = drawAdev)]
+/// Draws the Allan deviation of one or more channels (`curves`: `{ name?, tau, adev, adevLo, adevHi, fit? }`,
+/// `fit` as `fitNoise` returns it), `tauRange` ([lo, hi] s, or empty) shaded; returns where the plotting area is
+/// on the canvas and the τ and σ it spans, or null while there is nothing to draw.
+#[wasm_bindgen(js_name = drawAdev, unchecked_return_type = "AdevFrame | null")]
 pub fn draw_adev(
     canvas: HtmlCanvasElement,
-    tau: &[f64],
-    adev: &[f64],
-    #[wasm_bindgen(js_name = adevLo)] adev_lo: &[f64],
-    #[wasm_bindgen(js_name = adevHi)] adev_hi: &[f64],
+    #[wasm_bindgen(unchecked_param_type = "AdevCurveInput[]")] curves: JsValue,
     #[wasm_bindgen(js_name = yLabel)] y_label: &str,
-    fit: &[f64],
-) -> Result<(), JsError> {
-    if adev.len() != tau.len() || adev_lo.len() != tau.len() || adev_hi.len() != tau.len() {
-        return Err(error(
-            "drawAdev: tau, adev, adevLo and adevHi must have the same length",
-        ));
-    }
-    let fit: Option<[f64; 5]> = match fit.len() {
-        0 => None,
-        5 => Some([fit[0], fit[1], fit[2], fit[3], fit[4]]),
-        _ => {
-            return Err(error(
-                "drawAdev: fit must be empty or the five coefficients Q, N, B, K, R",
-            ))
-        }
+    #[wasm_bindgen(js_name = tauRange)] tau_range: &[f64],
+) -> Result<JsValue, JsError> {
+    let curves = options::adev_curves(curves).map_err(|e| error(format!("drawAdev: {e}")))?;
+    let tau_range = match tau_range {
+        [] => None,
+        &[lo, hi] => Some((lo, hi)),
+        _ => return Err(error("drawAdev: tauRange must be empty or [lo, hi]")),
     };
-    on_canvas(canvas, "drawAdev", |area, _, _| {
-        plot::draw_adev(
+    let curves: Vec<AdevCurve> = curves
+        .iter()
+        .map(|c| AdevCurve {
+            name: &c.name,
+            tau: &c.tau,
+            adev: &c.adev,
+            adev_lo: &c.adev_lo,
+            adev_hi: &c.adev_hi,
+            fit: c.fit.as_ref().map(|f| FitLine {
+                coefficients: [f.q, f.n, f.b, f.k, f.r],
+                tau_lo: f.tau_lo,
+                tau_hi: f.tau_hi,
+            }),
+        })
+        .collect();
+    let mut frame = None;
+    let mut shown_scale = 1.0;
+    on_canvas(canvas, "drawAdev", |area, _, scale| {
+        shown_scale = scale;
+        frame = plot::draw_adev(
             area,
-            &AdevCurve {
-                tau,
-                adev,
-                adev_lo,
-                adev_hi,
+            &AdevPlot {
+                curves: &curves,
                 y_label,
-                fit,
+                tau_range,
             },
-        )
-    })
+        )?;
+        Ok(())
+    })?;
+    Ok(frame.map_or(JsValue::NULL, |f| {
+        object(vec![
+            ("x", f.x.into()),
+            ("y", f.y.into()),
+            ("width", f.width.into()),
+            ("height", f.height.into()),
+            ("tauLo", f.x_range.0.into()),
+            ("tauHi", f.x_range.1.into()),
+            ("scale", shown_scale.into()),
+        ])
+    }))
 }
 
 /// Draws a DAVAR surface (`adev` row-major `[window][tau]`, described by `quantity`) with event bands
@@ -657,7 +739,8 @@ pub fn draw_surface_3d(
 }
 
 /// Draws the IEEE-952 coefficients over time (rows of Q, N, B, K, R per window, as `fitWindows` gives them),
-/// with event bands `[eventStart, eventEnd]` (s).
+/// with event bands `[eventStart, eventEnd]` (s), in datasheet units for a rate in `unit` (default "deg/h";
+/// "none": a dimensionless rate, drawn in the fit's own units).
 #[wasm_bindgen(js_name = drawCoefficients)]
 pub fn draw_coefficients(
     canvas: HtmlCanvasElement,
@@ -666,8 +749,10 @@ pub fn draw_coefficients(
     errors: &[f64],
     #[wasm_bindgen(js_name = eventStart)] event_start: &[f64],
     #[wasm_bindgen(js_name = eventEnd)] event_end: &[f64],
+    unit: Option<String>,
 ) -> Result<(), JsError> {
     let events = spans("drawCoefficients", event_start, event_end)?;
+    let unit = display_unit("drawCoefficients", unit)?;
     if coefficients.len() != 5 * t_centre.len() || errors.len() != coefficients.len() {
         return Err(error(
             "drawCoefficients: coefficients and errors must hold 5 values per window",
@@ -681,6 +766,7 @@ pub fn draw_coefficients(
                 coefficients,
                 errors,
                 events: &events,
+                unit,
             },
         )
     })

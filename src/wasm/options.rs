@@ -415,3 +415,64 @@ pub fn gyro_options(
         o.seed.unwrap_or(1) as u64,
     ))
 }
+
+/// One curve of `drawAdev`; `fit` may be `fitNoise`'s result as it is.
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct AdevCurveJs {
+    #[serde(default)]
+    pub name: String,
+    pub tau: Vec<f64>,
+    pub adev: Vec<f64>,
+    pub adev_lo: Vec<f64>,
+    pub adev_hi: Vec<f64>,
+    #[serde(default)]
+    pub fit: Option<FitLineJs>,
+}
+
+#[derive(Deserialize)]
+pub struct FitLineJs {
+    #[serde(rename = "Q")]
+    pub q: f64,
+    #[serde(rename = "N")]
+    pub n: f64,
+    #[serde(rename = "B")]
+    pub b: f64,
+    #[serde(rename = "K")]
+    pub k: f64,
+    #[serde(rename = "R")]
+    pub r: f64,
+    #[serde(rename = "tauLo", default = "not_a_number")]
+    pub tau_lo: f64,
+    #[serde(rename = "tauHi", default = "not_a_number")]
+    pub tau_hi: f64,
+}
+
+fn not_a_number() -> f64 {
+    f64::NAN
+}
+
+/// `drawAdev`'s curves: an array of `{ name?, tau, adev, adevLo, adevHi, fit? }`.
+pub fn adev_curves(value: JsValue) -> Result<Vec<AdevCurveJs>, String> {
+    if !js_sys::Array::is_array(&value) {
+        return Err("curves must be an array of { name, tau, adev, adevLo, adevHi, fit }".into());
+    }
+    let curves: Vec<AdevCurveJs> = serde_path_to_error::deserialize(
+        serde_wasm_bindgen::Deserializer::from(value),
+    )
+    .map_err(|e| match e.path().to_string().as_str() {
+        "." => format!("curves: {}", e.inner()),
+        path => format!("curves{path}: {}", e.inner()),
+    })?;
+    for (i, c) in curves.iter().enumerate() {
+        if c.adev.len() != c.tau.len()
+            || c.adev_lo.len() != c.tau.len()
+            || c.adev_hi.len() != c.tau.len()
+        {
+            return Err(format!(
+                "curves[{i}]: tau, adev, adevLo and adevHi must have the same length"
+            ));
+        }
+    }
+    Ok(curves)
+}

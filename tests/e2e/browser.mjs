@@ -38,7 +38,7 @@ export async function analyse(page, file, options, timeout = 120_000) {
   await page.setInputFiles('[data-testid=file-input]', file);
   for (const [key, value] of Object.entries(options)) {
     const sel = `[data-testid=opt-${key}]`;
-    if (['taus', 'gaps', 'format'].includes(key)) await page.selectOption(sel, String(value));
+    if (['taus', 'gaps', 'format', 'input', 'unit'].includes(key)) await page.selectOption(sel, String(value));
     else await page.fill(sel, String(value));
   }
   await page.click('[data-testid=run]');

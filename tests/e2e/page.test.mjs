@@ -81,14 +81,15 @@ test('analyse a recording from file://, draw, export the CSV, run again, with no
   await page.selectOption('[data-testid=opt-surface]', 'adev');
   // The confidence surfaces bracket every finite ADEV; the coefficients have a row per window.
   const ciRows = (await download(page, 'export-ci')).text.trim().split('\n');
-  assert.equal(ciRows[0], 'window,t_centre_s,m,tau_s,adev,adev_lo,adev_hi,edf');
+  assert.equal(ciRows[0], 'channel,window,t_centre_s,m,tau_s,adev,adev_lo,adev_hi,edf');
   for (const row of ciRows.slice(1)) {
-    const [, , , , adev, lo, hi] = row.split(',').map(Number);
+    assert.equal(row.split(',')[0], 'gyro_x');
+    const [, , , , , adev, lo, hi] = row.split(',').map(Number);
     if (Number.isFinite(adev)) assert.ok(lo <= adev && adev <= hi, row);
   }
   const coeffRows = (await download(page, 'export-coeffs')).text.trim().split('\n');
-  assert.equal(coeffRows[0], 'window,t_centre_s,Q,N,B,K,R,Q_err,N_err,B_err,K_err,R_err');
-  assert.equal(coeffRows.length - 1, new Set(ciRows.slice(1).map((r) => r.split(',')[0])).size);
+  assert.equal(coeffRows[0], 'channel,window,t_centre_s,Q,N,B,K,R,Q_err,N_err,B_err,K_err,R_err');
+  assert.equal(coeffRows.length - 1, new Set(ciRows.slice(1).map((r) => r.split(',')[1])).size);
   assert.ok(nan > 0, 'windows inside the lost stretch are NaN under "omit"');
 
   // A second run in the same page, other options.
@@ -160,7 +161,7 @@ test('the fit table reads the angle random walk of white noise off the whole-rec
   assert.deepEqual(rows.map((r) => r[0]), ['Q', 'N', 'B', 'K', 'R']);
   const n = Number(rows[1][2]);
   assert.ok(Math.abs(n / (0.1 / 60) - 1) < 0.05, `N = ${n} °/√h`);
-  assert.equal(rows[1][4], '°/√h');
+  assert.equal(rows[1].at(-1), '°/√h');
   // Read at τ = 1 s the curve gives the same ARW.
   const readings = await page.textContent('[data-testid=line-readings]');
   const read = Number(readings.match(/angle random walk at τ = 1 s ([0-9.e-]+) °\/√h/)[1]);
