@@ -20,7 +20,7 @@ const TEMPLATE = `
 <canvas part="coefficients" width="900" height="420" aria-label="Noise coefficients over time"></canvas>`;
 
 export class DavarSurface extends HTMLElement {
-  static observedAttributes = ['tau0', 'window', 'step', 'taus', 'gaps', 'column', 'time-column', 'format', 'channels'];
+  static observedAttributes = ['tau0', 'window', 'step', 'taus', 'gaps', 'column', 'time-column', 'format', 'channels', 'input'];
 
   constructor() {
     super();
@@ -54,6 +54,7 @@ export class DavarSurface extends HTMLElement {
       column: (this.getAttribute('column') ?? '0').split(',').map(ref),
       format: this.getAttribute('format') ?? 'auto',
       channels: number('channels', 1),
+      input: this.getAttribute('input') ?? 'rate',
     };
     const time = this.getAttribute('time-column');
     if (time !== null) options.timeColumn = ref(time);

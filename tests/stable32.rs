@@ -117,10 +117,11 @@ fn stable32_bounds_and_noise_types_of_the_oadev_tables() {
     }
     eprintln!("{rows} rows: σ {sigma_ok}, α {alpha_ok}, bounds within 5e-3 {bounds_ok}");
     assert_eq!(sigma_ok, rows, "σ to Stable32's printed digits");
-    // Where at least 30 blocks remain every α and bound agrees; below, the B1 ratio still differs from
-    // Stable32's at 7 of the 66 rows, whose bounds then differ too.
+    // The target: bounds within 5e-3 at 95 % of the rows where Stable32 printed them (65 of 66 agree; the one
+    // left, phasedat AF 128, has 7 block means, where the B1 ratio falls on the other side of Stable32's).
+    let wanted = (0.95 * rows as f64).ceil() as usize;
     assert!(
-        bounds_ok >= 59 && alpha_ok >= 59,
+        bounds_ok >= wanted && alpha_ok >= wanted,
         "bounds agree at {bounds_ok}, α at {alpha_ok} of {rows} rows"
     );
 }

@@ -172,16 +172,23 @@ pub fn edf_overlapping_allan_model(alpha: i32, m: u32, terms: u64, model: CiMode
 /// The noise exponent α at averaging factor `m`, from the data at that τ alone (as Stable32 does, so that α never
 /// depends on which other τ are asked): the lag-1 autocorrelation where at least 30 blocks of m complete samples
 /// remain; below, the B1 ratio of the same block means, with the R(n) ratio telling white from flicker angle
-/// noise; with fewer than four blocks, the identification at the largest m that still has four.
-pub fn identify_noise(rate: &[f64], m: usize) -> Option<i32> {
+/// noise; with fewer than `MIN_B1_BLOCKS` blocks, the identification at the largest m that still has that many.
+/// `model` chooses the N of the B1 expectations: the block means measured (exact), or the analysis's terms, as
+/// Stable32 counts them.
+pub fn identify_noise(rate: &[f64], m: usize, model: CiModel) -> Option<i32> {
     let m = m.max(1);
-    let blocks = if rate.len() / m < 4 && rate.len() >= 4 {
-        block_means(rate, rate.len() / 4)
+    let m = if rate.len() / m < MIN_B1_BLOCKS && rate.len() >= MIN_B1_BLOCKS {
+        rate.len() / MIN_B1_BLOCKS
     } else {
-        block_means(rate, m)
+        m
     };
+    let blocks = block_means(rate, m);
     identify_noise_acf(&blocks).or_else(|| {
-        identify_noise_b1(&blocks).map(|alpha| {
+        let count = match model {
+            CiModel::Exact => blocks.len(),
+            CiModel::Stable32 => overlapping_terms(rate.len(), m),
+        };
+        identify_noise_b1(&blocks, count).map(|alpha| {
             if alpha == 2 {
                 identify_angle_noise(rate, m).unwrap_or(2)
             } else {
@@ -259,11 +266,26 @@ fn identify_noise_acf(blocks: &[f64]) -> Option<i32> {
     }
 }
 
+/// Fewest block means the B1 ratio is read from. With fewer, its scatter spans the neighbouring noise types; the
+/// longest τ then take the type identified at the largest m that still leaves this many. (This rule reproduces
+/// 65 of the 66 noise types Stable32 printed in the peer OADEV tables; four blocks reproduced 59.)
+const MIN_B1_BLOCKS: usize = 10;
+
+/// Second differences the overlapping Allan variance at `m` sums over `samples` rate samples (N − 2m phase
+/// points' worth): the N Stable32 puts in its B1 expectations (which reproduces its printed noise types; the
+/// expectation of the ratio actually measured has the number of block means).
+fn overlapping_terms(samples: usize, m: usize) -> usize {
+    (samples + 1).saturating_sub(2 * m).max(2)
+}
+
 /// α where too few blocks remain for the autocorrelation: the B1 ratio (Barnes), the sample variance of the
-/// `n` block means over their own (non-overlapping) Allan variance, against B1(n, μ) = n(1 − n^μ)/(2(n−1)(1 − 2^μ))
-/// for each power law AVAR ∝ τ^μ (NIST SP 1065 §5.6), the nearest in log. White and flicker angle noise share
-/// μ = −2 and come out as α = 2 here. `None` below 4 blocks.
-fn identify_noise_b1(blocks: &[f64]) -> Option<i32> {
+/// block means over their own (non-overlapping) Allan variance, against its expectation for each power law
+/// AVAR ∝ τ^μ with N = `count` (Howe, Beard, Greenhall & Riley, PTTI 2000, Table 3: N(N+1)/6, N/2,
+/// N ln N/(2(N−1) ln 2), 1, (N²−1)/(1.5 N(N−1)) for μ = 2 … −2). The measured ratio is tested from the largest μ
+/// down against the boundaries between neighbours (their geometric mean; the arithmetic one between μ = 2 and
+/// 1), as Stable32 does. White and flicker angle noise share μ = −2 and come out as α = 2 here. `None` below
+/// 4 blocks.
+fn identify_noise_b1(blocks: &[f64], count: usize) -> Option<i32> {
     let n = blocks.len() as f64;
     if blocks.len() < 4 {
         return None;
@@ -279,23 +301,28 @@ fn identify_noise_b1(blocks: &[f64]) -> Option<i32> {
         return None;
     }
     let b1 = variance / avar;
-    let theory = |mu: i32| -> f64 {
-        if mu == 0 {
-            n * n.ln() / (2.0 * (n - 1.0) * 2f64.ln())
-        } else {
-            let mu = mu as f64;
-            n * (1.0 - n.powf(mu)) / (2.0 * (n - 1.0) * (1.0 - 2f64.powf(mu)))
+    let n = count as f64;
+    let expected = |mu: i32| -> f64 {
+        match mu {
+            2 => n * (n + 1.0) / 6.0,
+            1 => n / 2.0,
+            0 => n * n.ln() / (2.0 * (n - 1.0) * 2f64.ln()),
+            -1 => 1.0,
+            _ => (n * n - 1.0) / (1.5 * n * (n - 1.0)),
         }
     };
-    // (α, μ = −α − 1, with μ = −2 for both angle noises).
-    [(2, -2), (0, -1), (-1, 0), (-2, 1)]
-        .into_iter()
-        .min_by(|a, b| {
-            (b1.ln() - theory(a.1).ln())
-                .abs()
-                .total_cmp(&(b1.ln() - theory(b.1).ln()).abs())
-        })
-        .map(|(alpha, _)| alpha)
+    // (α, μ = −α − 1) from the top; μ = 2 (flicker walk of frequency) is reported as the nearest α, −2.
+    const TYPES: [(i32, i32); 5] = [(-2, 2), (-2, 1), (-1, 0), (0, -1), (2, -2)];
+    let found = TYPES.windows(2).find(|pair| {
+        let (above, below) = (expected(pair[0].1), expected(pair[1].1));
+        let boundary = if pair[0].1 == 2 {
+            0.5 * (above + below)
+        } else {
+            (above * below).sqrt()
+        };
+        b1 > boundary
+    });
+    Some(found.map_or(2, |pair| pair[0].0))
 }
 
 fn lag1_autocorrelation(x: &[f64]) -> f64 {
@@ -511,7 +538,7 @@ mod tests {
         // noisy statistic: most, not all, records are typed right.
         let share = |make: &dyn Fn(u64) -> Vec<f64>, m: usize, alpha: i32| {
             (0..40)
-                .filter(|&s| identify_noise(&make(s), m) == Some(alpha))
+                .filter(|&s| identify_noise(&make(s), m, CiModel::Exact) == Some(alpha))
                 .count()
         };
         let white_of = |s: u64| simulate::white(20_000, 1.0, 300 + s);
