@@ -1,11 +1,58 @@
-//! Validation on measured recordings (../shared/realdata); skipped where ../shared is absent.
+//! Validation on measured recordings (../shared/realdata); skipped where ../shared is absent. Each test prints
+//! what a user reads off the page for the recording: the fit's span and how closely it follows the curve, N and
+//! B fitted and read off the curve, in datasheet units.
 #![cfg(not(target_arch = "wasm32"))]
 
 mod common;
 use common::shared::{csv_columns, read_text, shared_file};
-use davar::stats::noise_fit::{fit_noise, FitSettings};
-use davar::stats::readings::annex_c_readings;
-use davar::stats::{allan, AllanOptions, TauGrid};
+use davar::ingest::{ColumnSelector, Reader, ReaderOptions};
+use davar::stats::noise_fit::{fit_noise, FitSettings, NoiseFit};
+use davar::stats::readings::{annex_c_readings, Reading};
+use davar::stats::units::{datasheet_values, RateUnit};
+use davar::stats::{allan, AllanOptions, AllanResult, InputKind, TauGrid};
+
+/// The whole-record curve of a rate record on the octave grid, its fit and its Annex C readings.
+fn analyse(samples: &[f64], tau0: f64, input: InputKind) -> (AllanResult, NoiseFit, [Reading; 5]) {
+    let a = allan(
+        samples,
+        &AllanOptions {
+            taus: TauGrid::Octave,
+            input,
+            ..AllanOptions::new(tau0)
+        },
+    )
+    .unwrap();
+    let fit = fit_noise(&a.tau, &a.avar, Some(&a.edf), FitSettings::default()).unwrap();
+    let readings = annex_c_readings(&a.tau, &a.adev, Some(&a.edf));
+    (a, fit, readings)
+}
+
+/// The largest |fitted/measured ADEV − 1| over the fit's span.
+fn worst_inside(a: &AllanResult, fit: &NoiseFit) -> f64 {
+    (0..a.tau.len())
+        .filter(|&i| a.tau[i] >= fit.tau_lo && a.tau[i] <= fit.tau_hi)
+        .map(|i| ((fit.fitted[i] / a.avar[i]).sqrt() - 1.0).abs())
+        .fold(0.0, f64::max)
+}
+
+/// One line of what the page shows for a channel.
+fn report(name: &str, a: &AllanResult, fit: &NoiseFit, readings: &[Reading; 5], unit: RateUnit) {
+    let fitted = datasheet_values(fit.coefficients, Some(unit));
+    let read = datasheet_values(readings.clone().map(|r| r.value), Some(unit));
+    eprintln!(
+        "{name}: span {:.3}–{:.1} s ({:.1} decades), worst |fitted/measured − 1| {:.3}, χ²/dof {:.1}; \
+         N fit {:.3} vs −½ reading {:.3} °/√h; B fit {:.2} vs flat bottom / 0.664 {:.2} °/h",
+        fit.tau_lo,
+        fit.tau_hi,
+        (fit.tau_hi / fit.tau_lo).log10(),
+        worst_inside(a, fit),
+        fit.reduced_chi2,
+        fitted[1],
+        read[1],
+        fitted[2],
+        read[2]
+    );
+}
 
 #[test]
 fn adis16405_whole_record_fit() {
@@ -17,38 +64,88 @@ fn adis16405_whole_record_fit() {
         };
         let (header, columns) = csv_columns(&read_text(&path));
         for axis in 0..3 {
-            let rate: Vec<f64> = columns[axis].iter().map(|v| v * 3600.0).collect();
-            let a = allan(
-                &rate,
-                &AllanOptions {
-                    taus: TauGrid::Octave,
-                    ..AllanOptions::new(0.01)
-                },
-            )
-            .unwrap();
-            let fit = fit_noise(&a.tau, &a.avar, Some(&a.edf), FitSettings::default()).unwrap();
-            let readings = annex_c_readings(&a.tau, &a.adev, Some(&a.edf));
-            let inside: Vec<f64> = (0..a.tau.len())
-                .filter(|&i| a.tau[i] >= fit.tau_lo && a.tau[i] <= fit.tau_hi)
-                .map(|i| (fit.fitted[i] / a.avar[i]).sqrt())
-                .collect();
-            let worst = inside.iter().map(|r| (r - 1.0).abs()).fold(0.0, f64::max);
-            let decades = (fit.tau_hi / fit.tau_lo).log10();
-            eprintln!(
-                "ADIS16405 run {run} {}: span {:.2}–{:.0} s ({decades:.1} decades), worst fitted/measured − 1 = {worst:.3}, \
-                 χ²/dof {:.1}; N fit {:.1} vs −½ reading {:.1} °/h·√s; B fit {:.1} vs reading {:.1} °/h",
-                header[axis],
-                fit.tau_lo,
-                fit.tau_hi,
-                fit.reduced_chi2,
-                fit.coefficients[1],
-                readings[1].value,
-                fit.coefficients[2],
-                readings[2].value
+            // The gyros log °/s: the fit's terms are in (°/s)·s^k, printed in datasheet units.
+            let (a, fit, readings) = analyse(&columns[axis], 0.01, InputKind::Rate);
+            report(
+                &format!("ADIS16405 run {run} {}", header[axis]),
+                &a,
+                &fit,
+                &readings,
+                RateUnit::DegPerSecond,
             );
+            let decades = (fit.tau_hi / fit.tau_lo).log10();
             assert!(decades >= 3.0, "span {} .. {}", fit.tau_lo, fit.tau_hi);
+            let worst = worst_inside(&a, &fit);
             assert!(worst <= 0.15, "fit misses the data by {worst}");
             assert!((fit.coefficients[1] / readings[1].value - 1.0).abs() <= 0.10);
+            // The datasheet's ARW is 3 °/√h (noise density 0.05 °/s/√Hz); units must land near it, not 3600× off.
+            let n = datasheet_values(fit.coefficients, Some(RateUnit::DegPerSecond))[1];
+            assert!((1.0..6.0).contains(&n), "N = {n} °/√h");
         }
     }
+}
+
+/// An outlier-contaminated record (XSens MTi-G): the fit still describes a span of the curve, and every number a
+/// user sees is finite or reasoned.
+#[test]
+fn mtig_contaminated_record_is_fitted_or_explained() {
+    let Some(path) = shared_file("realdata/mtig_cont_imu1/cont_imu1.csv.gz") else {
+        return;
+    };
+    let (_, columns) = csv_columns(&read_text(&path));
+    let (a, fit, readings) = analyse(&columns[0], 0.01, InputKind::Rate);
+    report("MTi-G gyro X", &a, &fit, &readings, RateUnit::RadPerSecond);
+    assert!(fit.tau_lo.is_finite() && fit.tau_hi > fit.tau_lo);
+    assert!(worst_inside(&a, &fit) <= 0.10 + 1e-12);
+    for r in &readings {
+        assert!(r.value.is_finite() != r.reason.is_some(), "{r:?}");
+    }
+}
+
+/// The KVH 1750 logs write per-sample angle increments beside their running sum: read both with the product's
+/// own reader, the same motion gives the same ADEV as increments and as angles.
+#[test]
+fn kvh1750_increments_and_angles_give_the_same_adev() {
+    let Some(path) = shared_file("realdata/kvh1750_rotation/kvh_direct_ext_rate.log.gz") else {
+        return;
+    };
+    let text = read_text(&path);
+    // `<a> <b> <n> <status> rate (rad): <x> <y> <z> angle (deg): <X> <Y> <Z>`: x is field 6, X field 11.
+    let mut reader = Reader::new(ReaderOptions {
+        columns: vec![ColumnSelector::Index(6), ColumnSelector::Index(11)],
+        ..ReaderOptions::default()
+    })
+    .unwrap();
+    let mut frames = reader.push(text.as_bytes()).unwrap();
+    frames.extend(reader.finish().unwrap());
+    // The first row carries "unknown" as its status, whose fields the reader may take as missing: skip it.
+    let frames = &frames[2..];
+    let increments: Vec<f64> = frames.iter().step_by(2).copied().collect();
+    let angles: Vec<f64> = frames.iter().skip(1).step_by(2).copied().collect();
+    assert!(increments.len() > 20_000 && increments.iter().all(|v| v.is_finite()));
+    let tau0 = 1e-3;
+    let from_increments = analyse(&increments, tau0, InputKind::Increment).0;
+    // An angle record gives one rate fewer: its first rate is that of the second increment.
+    let from_angles = analyse(&angles, tau0, InputKind::Angle).0;
+    let rates: Vec<f64> = increments[1..].iter().map(|d| d / tau0).collect();
+    let from_rates = analyse(&rates, tau0, InputKind::Rate).0;
+    for i in 0..from_angles.tau.len() {
+        // Both are printed to 1e-6 °, so the angle's rounding differs from the sum of rounded increments by at
+        // most a few 1e-6 ° at any point: negligible once m samples are averaged.
+        let m = from_angles.m[i] as f64;
+        let (a, r) = (from_angles.adev[i], from_rates.adev[i]);
+        assert!(
+            (a / r - 1.0).abs() < 0.02 + 2e-3 / m.sqrt(),
+            "m {m}: angle {a} vs rate {r}"
+        );
+    }
+    // Increments are exact rates (× 1/τ0): identical up to the one leading sample.
+    let (i, r) = (from_increments.adev[0], from_rates.adev[0]);
+    assert!((i / r - 1.0).abs() < 1e-3, "{i} vs {r}");
+    eprintln!(
+        "KVH 1750 X, {} increments: ADEV(1 ms) {:.4} °/s from increments, {:.4} from angles",
+        increments.len(),
+        from_increments.adev[0],
+        from_angles.adev[0]
+    );
 }

@@ -258,6 +258,10 @@ mod honesty {
                     let s = present_shares(&rate, 0.01, window, step);
                     (0..5).for_each(|j| share[j] += s[j] / 8.0);
                 }
+                eprintln!(
+                    "{label}, {samples} samples, W = {window}: Q N B K R present in {:.1?} % of windows",
+                    share.map(|s| s * 100.0)
+                );
                 for j in 0..5 {
                     if truth[j] == 0.0 {
                         assert!(

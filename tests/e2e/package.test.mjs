@@ -63,6 +63,34 @@ test('a readable stream gives the same analysis as the path it reads', () => {
   assert.deepEqual(out, { same: true, samples: 2_000_000, windows: 397 * 14 });
 });
 
+test('the streaming helper takes angle and increment records: the same analysis as their rates', () => {
+  const rate = davar.simulateGyro({ samples: 200_000, tau0: 0.01, N: 0.3, K: 0.01, seed: 8 });
+  const increments = rate.map((w) => w * 0.01);
+  const angle = new Float64Array(rate.length + 1);
+  increments.forEach((d, j) => { angle[j + 1] = angle[j] + d; });
+  for (const [name, values] of [['rate', rate], ['increment', increments], ['angle', angle]]) {
+    writeFileSync(join(project, `${name}.f64`), new Uint8Array(Float64Array.from(values).buffer));
+  }
+  const script = `
+    import { analyse } from 'davar/stream';
+    const collect = async (path, input) => {
+      const out = { windows: [], overall: null };
+      for await (const e of analyse(path, { tau0: 0.01, window: 20000, step: 5000, format: 'f64le', input })) {
+        if (e.type === 'windows') out.windows.push(...e.avar);
+        if (e.type === 'overall') out.overall = Array.from(e.result.adev);
+      }
+      return out;
+    };
+    const rate = await collect('rate.f64', 'rate');
+    const worst = (other) => Math.max(...[...rate.windows.map((v, i) => v / other.windows[i]), ...rate.overall.map((v, i) => v / other.overall[i])].map((r) => Math.abs(r - 1)));
+    const increment = await collect('increment.f64', 'increment');
+    const angle = await collect('angle.f64', 'angle');
+    console.log(JSON.stringify({ windows: [rate.windows.length, increment.windows.length, angle.windows.length], worst: Math.max(worst(increment), worst(angle)) }));`;
+  const out = JSON.parse(execFileSync('node', ['--input-type=module', '-e', script], { cwd: project, encoding: 'utf8' }));
+  assert.deepEqual(out.windows, [37 * 14, 37 * 14, 37 * 14]);
+  assert.ok(out.worst < 1e-6, `worst relative difference ${out.worst}`);
+});
+
 test('the examples and the types type-check with strict TypeScript', () => {
   mkdirSync(join(project, 'node_modules', '@types'), { recursive: true });
   symlinkSync(join(root, 'node_modules', '@types', 'node'), join(project, 'node_modules', '@types', 'node'));
