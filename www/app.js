@@ -633,6 +633,8 @@ async function drawAll(current) {
       const o = ch.overall;
       return { name: current.channels.length > 1 ? ch.name : '', tau: o.tau, adev: o.adev, adevLo: o.adevLo, adevHi: o.adevHi, fit: f && f.fit && !f.fit.failed ? f.fit : null };
     });
+    await nextTask();
+    if (superseded()) return;
     const rateUnit = datasheet([0, 0, 0, 0, 0]).rateUnit;
     const yLabel = `σ(τ)${rateUnit === 'dimensionless' ? '' : ` (${rateUnit})`}`;
     adevShown = wasm_bindgen.drawAdev(ui.adev, curves, yLabel, range ? Float64Array.from(range, (v) => Math.min(Math.max(v, 1e-300), 1e300)) : none);
@@ -1098,8 +1100,11 @@ function warmUpDrawing() {
   const canvas = Object.assign(document.createElement('canvas'), { width: 320, height: 200 });
   const [t, tau, none] = [Float64Array.of(1, 2, 3), Float64Array.of(0.01, 0.02), new Float64Array(0)];
   const cells = Float64Array.of(1, 0.7, 1.1, 0.8, 0.9, 0.6);
-  const fit = { Q: 0, N: 0.1, B: 0, K: 0, R: 0, tauLo: 0.01, tauHi: 0.02 };
-  wasm_bindgen.drawAdev(canvas, [{ tau, adev: Float64Array.of(1, 0.7), adevLo: Float64Array.of(0.9, 0.6), adevHi: Float64Array.of(1.1, 0.8), fit }], 'σ', none);
+  // A curve of the usual length with a fit over part of it, as a run draws it.
+  const octaves = Float64Array.from({ length: 20 }, (_, i) => 0.01 * 2 ** i);
+  const sigma = octaves.map((t) => 0.1 / Math.sqrt(t));
+  const fit = { Q: 0, N: 0.1, B: 0, K: 0, R: 0, tauLo: 0.04, tauHi: 100 };
+  wasm_bindgen.drawAdev(canvas, [{ name: 'x', tau: octaves, adev: sigma, adevLo: sigma.map((v) => 0.9 * v), adevHi: sigma.map((v) => 1.1 * v), fit }], 'σ(τ) (°/h)', Float64Array.of(0.1, 10));
   wasm_bindgen.drawHeatmap(canvas, t, tau, cells, Float64Array.of(1), Float64Array.of(2), 'ADEV');
   wasm_bindgen.drawSurface3d(canvas, t, tau, cells, 'ADEV', 0.6, 0.35);
   const terms = Float64Array.from({ length: 15 }, (_, i) => 0.01 * (1 + (i % 5)));
