@@ -2,6 +2,8 @@
 //! problem and where, or the samples, counts and warnings it must report), read whole and in 7-byte chunks.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+use common::archives::{gzip, las, zip, Way, DEFLATE};
 use davar::ingest::{BinaryFormat, ColumnSelector, Format, ReadReport, Reader, ReaderOptions};
 
 enum Outcome {
@@ -65,9 +67,125 @@ fn utf16le(s: &str) -> Vec<u8> {
     s.encode_utf16().flat_map(|u| u.to_le_bytes()).collect()
 }
 
+/// Containers and LAS logs, broken in the ways files break.
+fn field_formats() -> Vec<Case> {
+    let lines = "1\n2\n3\n4\n".repeat(500);
+    let packed = gzip(lines.as_bytes());
+    let mut corrupt = packed.clone();
+    corrupt[30] ^= 0xff;
+    corrupt[31] ^= 0x0f;
+    let mut bomb = zip(&[("a.txt", lines.as_bytes(), DEFLATE)]);
+    bomb[22..26].copy_from_slice(&u32::MAX.to_le_bytes());
+    let rows: Vec<Vec<Option<f64>>> = (0..50)
+        .map(|j| vec![Some(j as f64), Some(1.0), None])
+        .collect();
+    let log = las("S", &["GX", "GY"], &rows);
+    let gx = ReaderOptions {
+        columns: vec![ColumnSelector::Name("GX".into())],
+        ..Default::default()
+    };
+    let gy = ReaderOptions {
+        columns: vec![ColumnSelector::Name("GY".into())],
+        ..Default::default()
+    };
+    vec![
+        with(
+            "gzip of text",
+            packed.clone(),
+            ReaderOptions::default(),
+            Read {
+                samples: 2000,
+                unreadable: 0,
+                first_warning: "",
+            },
+        ),
+        with(
+            "truncated gzip",
+            packed[..packed.len() - 20].to_vec(),
+            ReaderOptions::default(),
+            Error("the gzip data ends early at compressed byte"),
+        ),
+        with(
+            "corrupt deflate",
+            corrupt,
+            ReaderOptions::default(),
+            Error("gzip member 1: corrupt deflate data"),
+        ),
+        with(
+            "zip bomb with a huge declared size",
+            bomb,
+            ReaderOptions::default(),
+            Error("fails its check (CRC-32 or size)"),
+        ),
+        with(
+            "zip with a stored entry",
+            zip(&[(
+                "a.txt",
+                lines.as_bytes(),
+                Way {
+                    method: 0,
+                    ..DEFLATE
+                },
+            )]),
+            ReaderOptions::default(),
+            Read {
+                samples: 2000,
+                unreadable: 0,
+                first_warning: "",
+            },
+        ),
+        with(
+            "LAS log, a curve",
+            log.clone(),
+            gx,
+            Read {
+                samples: 50,
+                unreadable: 0,
+                first_warning: "",
+            },
+        ),
+        with(
+            "LAS log, a curve of NULL values",
+            log.clone(),
+            gy.clone(),
+            Read {
+                samples: 50,
+                unreadable: 0,
+                first_warning: "50 value(s) equal to the LAS NULL value",
+            },
+        ),
+        with(
+            "LAS without ~V",
+            log.replace("~VERSION INFORMATION", "~XVERSION"),
+            ReaderOptions {
+                format: Format::Las,
+                ..gy.clone()
+            },
+            Error("~A before the ~V section declares VERS"),
+        ),
+        with(
+            "LAS with a wrong NULL",
+            log.replace("NULL.   -999.25", "NULL.   -999,25"),
+            gy.clone(),
+            Error("the NULL value \"-999,25\" is not a number"),
+        ),
+        with(
+            "LAS with ragged ~A lines",
+            log.replace("\n7   1   -999.25\n", "\n7   1\n"),
+            gy,
+            Read {
+                samples: 50,
+                unreadable: 1,
+                first_warning: "line 23: 2 field(s) where 3 were expected",
+            },
+        ),
+    ]
+}
+
 fn corpus() -> Vec<Case> {
     let html = "<img src=x onerror=alert(1)>";
-    vec![
+    let mut cases = field_formats();
+    cases.extend(vec![
         text(
             "empty file",
             "",
@@ -550,7 +668,8 @@ fn corpus() -> Vec<Case> {
             },
             Error("option `column`: choose between 1 and 16 columns"),
         ),
-    ]
+    ]);
+    cases
 }
 
 fn run(case: &Case, chunk: usize) -> Result<(usize, ReadReport), String> {

@@ -2,6 +2,8 @@
 //! engine must never panic and must keep the documented invariants.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+use common::archives::{gzip, zip, DEFLATE};
 use davar::ingest::{BinaryFormat, ColumnSelector, Format, Reader, ReaderOptions};
 use davar::stats::{allan, Algorithm, AllanOptions, Davar, DavarConfig, GapPolicy, TauGrid};
 use proptest::prelude::*;
@@ -10,6 +12,7 @@ fn format() -> impl Strategy<Value = Format> {
     prop_oneof![
         Just(Format::Auto),
         Just(Format::Text),
+        Just(Format::Las),
         Just(Format::Binary(BinaryFormat::F32Le)),
         Just(Format::Binary(BinaryFormat::F64Le)),
         Just(Format::Binary(BinaryFormat::I16Le)),
@@ -23,7 +26,61 @@ fn bytes() -> impl Strategy<Value = Vec<u8>> {
         prop::sample::select(b"0123456789.,;\t -+eE#\"nNaI\r\n\n\n".to_vec()),
         0..3000,
     );
-    prop_oneof![textish, prop::collection::vec(any::<u8>(), 0..3000)]
+    let raw = prop::collection::vec(any::<u8>(), 0..3000);
+    // Containers: whole, cut anywhere, or with bytes flipped; and random bytes behind their magic numbers.
+    let packed = (
+        textish.clone(),
+        any::<bool>(),
+        0usize..4000,
+        prop::collection::vec(any::<u8>(), 0..4),
+    )
+        .prop_map(|(text, as_zip, cut, flips)| {
+            let mut p = if as_zip {
+                zip(&[("a.csv", &text, DEFLATE)])
+            } else {
+                gzip(&text)
+            };
+            for (i, f) in flips.iter().enumerate() {
+                let at = (cut + 97 * i) % p.len().max(1);
+                if let Some(b) = p.get_mut(at) {
+                    *b ^= f | 1;
+                }
+            }
+            if cut % 3 == 0 {
+                p.truncate(cut % (p.len() + 1));
+            }
+            p
+        });
+    let behind_magic = (
+        prop::sample::select(vec![
+            &b"\x1f\x8b\x08"[..],
+            b"PK\x03\x04",
+            b"~VERSION\n VERS. 2.0 :\n",
+        ]),
+        raw.clone(),
+    )
+        .prop_map(|(magic, rest)| [magic, &rest].concat());
+    let las_like = prop::collection::vec(
+        prop::sample::select(vec![
+            "~V\n",
+            " VERS. 2.0 : v\n",
+            " WRAP. NO : w\n",
+            "~W\n",
+            " NULL. -999.25 : n\n",
+            "~C\n",
+            " TIME.S : t\n",
+            " GX.DEG/H : g\n",
+            " DEPT.M : d\n",
+            "~A\n",
+            "0 1\n",
+            "0.01 -999.25\n",
+            "0.02 2 3\n",
+            "x\n",
+        ]),
+        0..40,
+    )
+    .prop_map(|lines| lines.concat().into_bytes());
+    prop_oneof![3 => textish, 2 => raw, 2 => packed, 1 => behind_magic, 2 => las_like]
 }
 
 fn read(

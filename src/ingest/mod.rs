@@ -1,12 +1,16 @@
 //! Ingest: byte chunks of a recording in, rate samples out, with chunk boundaries anywhere.
 //!
-//! A missing or unreadable sample becomes `NaN` (never 0), and the reader says what it did in its report.
+//! A missing or unreadable sample becomes `NaN` (never 0), and the reader says what it did in its report. A gzip
+//! or zip container is unwrapped on the way (`container`); the plain bytes are text, LAS or binary.
 
 mod binary;
+mod container;
+mod las;
 mod text;
 mod timestamps;
 
 pub use binary::BinaryFormat;
+pub use container::zip_entries;
 
 use crate::OptionError;
 
@@ -23,6 +27,8 @@ pub enum Format {
     #[default]
     Auto,
     Text,
+    /// LAS 2.0 well-log text.
+    Las,
     Binary(BinaryFormat),
 }
 
@@ -31,6 +37,7 @@ impl Format {
         Ok(match name {
             "auto" => Self::Auto,
             "text" => Self::Text,
+            "las" => Self::Las,
             "f32le" => Self::Binary(BinaryFormat::F32Le),
             "f64le" => Self::Binary(BinaryFormat::F64Le),
             "i16le" => Self::Binary(BinaryFormat::I16Le),
@@ -39,7 +46,7 @@ impl Format {
                 return Err(OptionError::new(
                     "format",
                     format!(
-                    "unknown format \"{other}\"; expected auto, text, f32le, f64le, i16le or i32le"
+                    "unknown format \"{other}\"; expected auto, text, las, f32le, f64le, i16le or i32le"
                 ),
                 ))
             }
@@ -57,6 +64,8 @@ pub struct ReaderOptions {
     pub scale: f64,
     /// Bytes to skip at the start of a binary file (an acquisition system's header).
     pub header_bytes: usize,
+    /// The entry of a zip to read (by its name in the archive); needed when it holds several files.
+    pub entry: Option<String>,
 }
 
 impl Default for ReaderOptions {
@@ -68,6 +77,7 @@ impl Default for ReaderOptions {
             channels: 1,
             scale: 1.0,
             header_bytes: 0,
+            entry: None,
         }
     }
 }
@@ -91,6 +101,11 @@ pub struct ReadReport {
     /// Repeated, backward or implausible timestamps.
     pub time_errors: u64,
     pub columns: Option<Vec<String>>,
+    /// The unit of each header column, where the file names them (LAS).
+    pub units: Option<Vec<String>>,
+    /// "gzip" or "zip" when the recording came in one, and a zip's file entries.
+    pub container: Option<String>,
+    pub entries: Option<Vec<String>>,
     /// The first few findings, each with its line or byte.
     pub warnings: Vec<String>,
     /// Findings beyond those kept in `warnings`.
@@ -122,16 +137,27 @@ fn warn(report: &mut ReadReport, message: String) {
 
 /// Bytes `format: "auto"` looks at before choosing (fewer only when the file is shorter).
 const SNIFF_BYTES: usize = 1024;
+/// Bytes that tell a container (gzip, zip) and the known formats that are not recordings.
+const MAGIC_BYTES: usize = 16;
+/// Compressed bytes inflated at a time: deflate expands at most 1032-fold, so one step's plain bytes stay within
+/// 16 MiB whatever the archive declares.
+const INFLATE_STEP: usize = 16 << 10;
 
 enum Decoder {
     /// `auto`, until SNIFF_BYTES have arrived.
     Undecided(Vec<u8>),
     Text(text::TextDecoder),
+    Las(Box<las::LasDecoder>),
     Binary(binary::BinaryDecoder),
 }
 
 pub struct Reader {
     options: ReaderOptions,
+    /// `None` until the first MAGIC_BYTES have arrived (kept in `head`).
+    container: Option<container::Container>,
+    head: Vec<u8>,
+    /// Plain bytes of the last inflate step.
+    plain: Vec<u8>,
     decoder: Decoder,
     report: ReadReport,
 }
@@ -157,6 +183,7 @@ impl Reader {
         let decoder = match options.format {
             Format::Auto => Decoder::Undecided(Vec::new()),
             Format::Text => Decoder::Text(text::TextDecoder::new(&options)),
+            Format::Las => Decoder::Las(Box::new(las::LasDecoder::new(&options))),
             Format::Binary(format) => {
                 Decoder::Binary(binary::BinaryDecoder::new(format, &options)?)
             }
@@ -164,10 +191,14 @@ impl Reader {
         report.format = match options.format {
             Format::Auto => String::new(),
             Format::Text => "text".into(),
+            Format::Las => "las".into(),
             Format::Binary(format) => format.name().into(),
         };
         Ok(Self {
             options,
+            container: None,
+            head: Vec::new(),
+            plain: Vec::new(),
             decoder,
             report,
         })
@@ -176,24 +207,75 @@ impl Reader {
     /// Decodes a chunk; returns the samples it completed.
     pub fn push(&mut self, bytes: &[u8]) -> Result<Vec<f64>, ReadError> {
         let mut out = Vec::new();
-        if let Decoder::Undecided(sniffed) = &mut self.decoder {
-            sniffed.extend_from_slice(bytes);
-            if sniffed.len() < SNIFF_BYTES {
-                return Ok(out);
-            }
-            let sniffed = std::mem::take(sniffed);
-            self.decoder = self.choose(&sniffed)?;
-            self.decode(&sniffed, &mut out)?;
+        if self.container.is_some() {
+            self.unwrap(bytes, &mut out)?;
         } else {
-            self.decode(bytes, &mut out)?;
+            self.head.extend_from_slice(bytes);
+            if self.head.len() >= MAGIC_BYTES {
+                let head = std::mem::take(&mut self.head);
+                self.open_container(&head)?;
+                self.unwrap(&head, &mut out)?;
+            }
         }
         self.report.samples += (out.len() / self.options.columns.len()) as u64;
         Ok(out)
     }
 
+    /// The container the first bytes announce; a known format that is not a recording is refused by name.
+    fn open_container(&mut self, head: &[u8]) -> Result<(), ReadError> {
+        let reads_anything = !matches!(self.options.format, Format::Binary(_));
+        if reads_anything {
+            if let Some(what) = container::known_non_recording(head) {
+                return Err(ReadError(format!("the file is {what}")));
+            }
+        }
+        let c = container::Container::detect(head, self.options.entry.clone());
+        self.report.container = c.name().map(String::from);
+        self.container = Some(c);
+        Ok(())
+    }
+
+    /// Container bytes → plain bytes → samples, a bounded step at a time.
+    fn unwrap(&mut self, bytes: &[u8], out: &mut Vec<f64>) -> Result<(), ReadError> {
+        let container = self.container.as_mut().expect("opened before unwrapping");
+        if matches!(container, container::Container::Plain) {
+            return self.decode_plain(bytes, out);
+        }
+        for step in bytes.chunks(INFLATE_STEP) {
+            let mut plain = std::mem::take(&mut self.plain);
+            plain.clear();
+            let container = self.container.as_mut().expect("opened before unwrapping");
+            let pushed = container.push(step, &mut plain);
+            self.report.entries = container.entries().map(<[String]>::to_vec);
+            // What was unwrapped before a container error is decoded first, so that the error a file gives
+            // never depends on how it was chunked.
+            let decoded = self.decode_plain(&plain, out);
+            self.plain = plain;
+            decoded?;
+            pushed?;
+        }
+        Ok(())
+    }
+
+    /// Plain bytes of the recording: the format is chosen from the first SNIFF_BYTES under `auto`.
+    fn decode_plain(&mut self, bytes: &[u8], out: &mut Vec<f64>) -> Result<(), ReadError> {
+        if let Decoder::Undecided(sniffed) = &mut self.decoder {
+            sniffed.extend_from_slice(bytes);
+            if sniffed.len() < SNIFF_BYTES {
+                return Ok(());
+            }
+            let sniffed = std::mem::take(sniffed);
+            self.decoder = self.choose(&sniffed)?;
+            self.decode(&sniffed, out)
+        } else {
+            self.decode(bytes, out)
+        }
+    }
+
     fn decode(&mut self, bytes: &[u8], out: &mut Vec<f64>) -> Result<(), ReadError> {
         match &mut self.decoder {
             Decoder::Text(d) => d.push(bytes, out, &mut self.report),
+            Decoder::Las(d) => d.push(bytes, out, &mut self.report),
             Decoder::Binary(d) => {
                 d.push(bytes, out, &mut self.report);
                 Ok(())
@@ -202,8 +284,17 @@ impl Reader {
         }
     }
 
-    /// `format: "auto"`: text unless the first bytes are binary; then the likeliest binary type.
+    /// `format: "auto"`: LAS when it opens with `~V`, text unless the first bytes are binary; then the likeliest
+    /// binary type.
     fn choose(&mut self, first: &[u8]) -> Result<Decoder, ReadError> {
+        if self.report.container.is_some() {
+            if let Some(what) = container::known_non_recording(first) {
+                return Err(ReadError(format!(
+                    "the {} holds {what}",
+                    self.report.container.as_deref().unwrap_or("")
+                )));
+            }
+        }
         if first.starts_with(&[0xFF, 0xFE])
             || first.starts_with(&[0xFE, 0xFF])
             || looks_utf16(first)
@@ -212,6 +303,10 @@ impl Reader {
                 "the file is UTF-16 text (byte 0 onwards); save it as UTF-8 and read it again"
                     .into(),
             ));
+        }
+        if looks_las(first) {
+            self.report.format = "las".into();
+            return Ok(Decoder::Las(Box::new(las::LasDecoder::new(&self.options))));
         }
         if !looks_binary(first) {
             self.report.format = "text".into();
@@ -228,19 +323,31 @@ impl Reader {
             .map_err(|e| ReadError(e.to_string()))
     }
 
-    /// Decodes what is left (a last line without newline, or reports a truncated binary frame).
+    /// Decodes what is left (a last line without newline, or reports a truncated binary frame or container).
     pub fn finish(&mut self) -> Result<Vec<f64>, ReadError> {
         let mut out = Vec::new();
+        if self.container.is_none() {
+            let head = std::mem::take(&mut self.head);
+            if head.is_empty() {
+                return Ok(out);
+            }
+            self.open_container(&head)?;
+            self.unwrap(&head, &mut out)?;
+        }
+        if let Some(container) = self.container.as_mut() {
+            container.finish()?;
+        }
         if let Decoder::Undecided(sniffed) = &mut self.decoder {
+            let sniffed = std::mem::take(sniffed);
             if sniffed.is_empty() {
                 return Ok(out);
             }
-            let sniffed = std::mem::take(sniffed);
             self.decoder = self.choose(&sniffed)?;
             self.decode(&sniffed, &mut out)?;
         }
         match &mut self.decoder {
             Decoder::Text(d) => d.finish(&mut out, &mut self.report)?,
+            Decoder::Las(d) => d.finish(&mut out, &mut self.report)?,
             Decoder::Binary(d) => d.finish(&mut self.report),
             Decoder::Undecided(_) => {}
         }
@@ -251,6 +358,20 @@ impl Reader {
     pub fn report(&self) -> &ReadReport {
         &self.report
     }
+}
+
+/// A LAS file opens with its `~V` (version) section, after blank or `#` comment lines.
+fn looks_las(bytes: &[u8]) -> bool {
+    let text = String::from_utf8_lossy(&bytes[..bytes.len().min(SNIFF_BYTES)]);
+    text.trim_start_matches('\u{feff}')
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty() && !l.starts_with('#'))
+        .is_some_and(|l| {
+            l.as_bytes()
+                .get(..2)
+                .is_some_and(|b| b.eq_ignore_ascii_case(b"~v"))
+        })
 }
 
 /// NUL or other control bytes (besides tab, CR, LF) in the first KiB mean binary.

@@ -25,6 +25,10 @@ pub(super) struct TextDecoder {
     record: Vec<f64>,
     /// For each field of a line, its position in the record if it is a selected column.
     column_slots: Vec<Option<usize>>,
+    /// LAS: the value that means "missing", the values found equal to it, and the time column's unit in s.
+    null: Option<f64>,
+    nulls: u64,
+    time_scale: f64,
 }
 
 #[derive(Clone, Copy)]
@@ -114,7 +118,26 @@ impl TextDecoder {
             scratch: String::new(),
             record: Vec::new(),
             column_slots: Vec::new(),
+            null: None,
+            nulls: 0,
+            time_scale: 1.0,
         }
+    }
+
+    /// A LAS log's data: `null` is a missing sample, and the time column is in units of `time_scale` s.
+    pub fn las_values(&mut self, null: Option<f64>, time_scale: f64) {
+        self.null = null;
+        self.time_scale = time_scale;
+    }
+
+    /// Numbers the next line `line + 1` (data that starts inside a file).
+    pub fn start_at_line(&mut self, line: u64) {
+        self.line = line;
+    }
+
+    /// Values equal to the LAS NULL value, delivered as missing.
+    pub fn nulls(&self) -> u64 {
+        self.nulls
     }
 
     pub fn push(
@@ -226,6 +249,10 @@ impl TextDecoder {
                 let field =
                     field.expect("every selected column exists when the field count matches");
                 let value = match parse_field(field, decimal_comma, &mut self.scratch) {
+                    Some(v) if Some(v) == self.null => {
+                        self.nulls += 1;
+                        f64::NAN
+                    }
                     Some(v) => v * self.scale,
                     None => {
                         report.unreadable += 1;
@@ -245,8 +272,10 @@ impl TextDecoder {
         }
         match &mut self.timeline {
             Some(timeline) => {
-                let time =
-                    time_field.and_then(|f| parse_field(f, decimal_comma, &mut self.scratch));
+                let time = time_field
+                    .and_then(|f| parse_field(f, decimal_comma, &mut self.scratch))
+                    .filter(|&t| Some(t) != self.null)
+                    .map(|t| t * self.time_scale);
                 timeline.push(time, &self.record, self.line, out, report);
             }
             None => out.extend_from_slice(&self.record),

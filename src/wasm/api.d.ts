@@ -75,7 +75,7 @@ export interface AllanStreamOptions {
 }
 
 export type ColumnRef = number | string;
-export type ReaderFormat = "auto" | "text" | "f32le" | "f64le" | "i16le" | "i32le";
+export type ReaderFormat = "auto" | "text" | "las" | "f32le" | "f64le" | "i16le" | "i32le";
 
 export interface ReaderOptions {
   format?: ReaderFormat;
@@ -89,6 +89,8 @@ export interface ReaderOptions {
   scale?: number;
   /** Binary: bytes skipped before the first frame. */
   headerBytes?: number;
+  /** Zip: the entry to read, by its name in the archive (needed when it holds several files). */
+  entry?: string;
 }
 
 export interface ReadReport {
@@ -109,8 +111,13 @@ export interface ReadReport {
   tau0?: number;
   /** Timestamp jitter (s, standard deviation of the intervals). */
   jitter?: number;
-  /** Header names, when the text has a header. */
+  /** Header names, when the text has a header (LAS: the curve mnemonics). */
   columns?: string[];
+  /** The unit of each header column, where the file names them (LAS). */
+  units?: string[];
+  /** The container the recording came in, and a zip's file entries. */
+  container?: "gzip" | "zip";
+  entries?: string[];
 }
 
 export interface FitOptions {

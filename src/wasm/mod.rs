@@ -354,6 +354,16 @@ pub fn gyro_units(
     ]))
 }
 
+/// The file entries of a zip, read from its central directory: `tail` is the file's last bytes (enough to hold
+/// the directory; the last 4 MiB suit any recording archive) and `tailStart` the byte they start at.
+#[wasm_bindgen(js_name = zipEntries)]
+pub fn zip_entries(
+    tail: &[u8],
+    #[wasm_bindgen(js_name = tailStart)] tail_start: f64,
+) -> Result<Vec<String>, JsError> {
+    ingest::zip_entries(tail, tail_start as u64).map_err(error)
+}
+
 /// A rate unit by name ("none": dimensionless); absent means °/h.
 fn display_unit(
     what: &str,
@@ -541,15 +551,23 @@ impl ReaderJs {
                 entries.push((key, JsValue::from(v)));
             }
         }
-        if let Some(columns) = &r.columns {
-            entries.push((
-                "columns",
-                columns
-                    .iter()
-                    .map(|c| JsValue::from_str(c))
-                    .collect::<js_sys::Array>()
-                    .into(),
-            ));
+        let strings = |v: &[String]| -> JsValue {
+            v.iter()
+                .map(|c| JsValue::from_str(c))
+                .collect::<js_sys::Array>()
+                .into()
+        };
+        for (key, value) in [
+            ("columns", &r.columns),
+            ("units", &r.units),
+            ("entries", &r.entries),
+        ] {
+            if let Some(v) = value {
+                entries.push((key, strings(v)));
+            }
+        }
+        if let Some(container) = &r.container {
+            entries.push(("container", JsValue::from_str(container)));
         }
         object(entries)
     }

@@ -289,6 +289,7 @@ struct ReaderJs {
     channels: Option<usize>,
     scale: Option<f64>,
     header_bytes: Option<usize>,
+    entry: Option<String>,
 }
 
 pub fn reader_options(value: JsValue) -> Result<ReaderOptions, String> {
@@ -302,6 +303,7 @@ pub fn reader_options(value: JsValue) -> Result<ReaderOptions, String> {
             "channels",
             "scale",
             "headerBytes",
+            "entry",
         ],
     )?;
     let defaults = ReaderOptions::default();
@@ -315,6 +317,7 @@ pub fn reader_options(value: JsValue) -> Result<ReaderOptions, String> {
         channels: o.channels.unwrap_or(defaults.channels),
         scale: o.scale.unwrap_or(defaults.scale),
         header_bytes: o.header_bytes.unwrap_or(defaults.header_bytes),
+        entry: o.entry,
     })
 }
 
