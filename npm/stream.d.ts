@@ -18,6 +18,8 @@ export interface AnalysisOptions {
   channels?: number;
   /** What the samples are (default "rate"): window, step and m count rate samples either way. */
   input?: InputKind;
+  /** The file to read in a zip that holds several. */
+  entry?: string;
 }
 
 export interface MetaEvent {

@@ -430,3 +430,23 @@ fn known_formats_that_are_not_recordings_are_refused_by_name() {
     };
     assert_eq!(read(&raw, &f32le, 100).unwrap().0.len(), 1000);
 }
+
+#[test]
+fn the_preview_sees_the_plain_lines_of_a_container() {
+    let text = csv(2000);
+    let head = |bytes: &[u8]| davar::ingest::plain_head(&bytes[..bytes.len().min(4096)], None, 64);
+    assert_eq!(head(&gzip(text.as_bytes())), text.as_bytes()[..64]);
+    assert_eq!(
+        head(&zip(&[("a.csv", text.as_bytes(), DEFLATE)])),
+        text.as_bytes()[..64]
+    );
+    assert_eq!(head(text.as_bytes()), text.as_bytes()[..64]);
+    let two = zip(&[
+        ("a.csv", b"first\n", STORED),
+        ("b.csv", b"second\n", STORED),
+    ]);
+    assert_eq!(
+        davar::ingest::plain_head(&two, Some("b.csv".into()), 64),
+        b"second\n"
+    );
+}

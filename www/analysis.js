@@ -3,9 +3,11 @@
 // the npm package's streaming helper (the same file, as an ES module), so both take the same code path.
 'use strict';
 
-// Files are read 4 MiB at a time and decoded 1 MiB at a time, which keeps the decoder's input and output in cache.
+// Files are read 4 MiB at a time and decoded 1 MiB at a time, which keeps the decoder's input and output in cache;
+// a compressed file 64 KiB at a time, since deflate may expand a thousandfold.
 const CHUNK_BYTES = 4 << 20;
 const DECODE_BYTES = 1 << 20;
+const DECODE_COMPRESSED_BYTES = 64 << 10;
 const SLICE_RECORDS = 1 << 16;
 const OVERALL_EVERY_MS = 300;
 // Largest m of the whole-record curve: it holds 2·m samples (about 16 MiB a channel here).
@@ -39,6 +41,7 @@ async function analyseRecording(api, source, options, emit, pause) {
   const width = options.columns.length;
   const readerOptions = { format: options.format, channels: options.channels, column: options.columns };
   if (options.timeColumn != null) readerOptions.timeColumn = options.timeColumn;
+  if (options.entry != null) readerOptions.entry = options.entry;
   const reader = new api.Reader(readerOptions);
   let engines = null;
   let samples = 0;
@@ -122,9 +125,11 @@ async function analyseRecording(api, source, options, emit, pause) {
   for (;;) {
     const bytes = await source.read(offset, Math.min(offset + CHUNK_BYTES, source.size));
     if (bytes.length === 0) break;
-    for (let at = 0; at < bytes.length; at += DECODE_BYTES) {
-      const part = bytes.subarray(at, at + DECODE_BYTES);
+    for (let at = 0; at < bytes.length;) {
+      const step = reader.report().container ? DECODE_COMPRESSED_BYTES : DECODE_BYTES;
+      const part = bytes.subarray(at, at + step);
       await feed(reader.push(part), offset + at, offset + at + part.length);
+      at += part.length;
     }
     offset += bytes.length;
   }
@@ -168,7 +173,18 @@ function pause() {
   });
 }
 
-/** A File or Blob as analyseRecording reads it. */
+/** A File or Blob as analyseRecording reads it; a file that changes or goes away while it is read says so. */
 function blobSource(file) {
-  return { name: file.name || 'the recording', size: file.size, read: async (start, end) => new Uint8Array(await file.slice(start, end).arrayBuffer()) };
+  const name = file.name || 'the recording';
+  return {
+    name,
+    size: file.size,
+    read: async (start, end) => {
+      try {
+        return new Uint8Array(await file.slice(start, end).arrayBuffer());
+      } catch (e) {
+        throw new Error(`${name} could not be read from byte ${start.toLocaleString('en')}: it changed, moved or went away while it was being read (${e.name || 'read error'}). What was computed up to there is kept.`);
+      }
+    },
+  };
 }

@@ -5,7 +5,7 @@ const $ = (id) => document.getElementById(id);
 const ui = {
   file: $('file-input'), tau0: $('opt-tau0'), window: $('opt-window'), step: $('opt-step'), taus: $('opt-taus'), mList: $('opt-m-list'),
   gaps: $('opt-gaps'), format: $('opt-format'), channels: $('opt-channels'), column: $('opt-column'), timeColumn: $('opt-time-column'), channel: $('opt-channel'),
-  input: $('opt-input'), unit: $('opt-unit'), fitLo: $('opt-fit-lo'), fitHi: $('opt-fit-hi'), fitRangeReset: $('fit-range-reset'), fitUnits: $('fit-units'), exportOverall: $('export-overall'),
+  input: $('opt-input'), unit: $('opt-unit'), entry: $('opt-entry'), entryBox: $('entry-box'), fitLo: $('opt-fit-lo'), fitHi: $('opt-fit-hi'), fitRangeReset: $('fit-range-reset'), fitUnits: $('fit-units'), exportOverall: $('export-overall'),
   run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'), exportEvents: $('export-events'), example: $('example'),
   exportCi: $('export-ci'), exportCoeffs: $('export-coeffs'), simulate: $('simulate'), surface: $('opt-surface'),
   events: $('events'),
@@ -125,6 +125,7 @@ function readOptions() {
     format: ui.format.value,
     channels: number(ui.channels, 'channels', true),
     input: ui.input.value,
+    entry: ui.entryBox.hidden ? null : ui.entry.value,
   };
 }
 
@@ -161,6 +162,7 @@ function start(file) {
   ui.error.textContent = '';
   clearFieldMarks();
   if (!file) return fail('Choose a recording file first.');
+  if (fileKey(file) !== previewed) ui.entryBox.hidden = true;
   let options;
   try {
     options = readOptions();
@@ -279,7 +281,7 @@ function onWorkerMessage(current, msg, worker) {
       worker.terminate();
       if (current.finished.length < current.workers.length) break;
       const part = (name) => current.finished.find((d) => d.parts.includes(name));
-      msg = { ...part('windows'), lost: part('overall').lost, wasmBytes: memoryOf(current) };
+      msg = { ...part('windows'), lost: part('overall').lost, wasmBytes: memoryOf(current), entry: current.options.entry };
       finishWorker(current);
       findEvents(current, msg.lost);
       ui.progress.value = 1;
@@ -303,6 +305,8 @@ function finishRun(current, msg) {
   const seconds = (performance.now() - current.started) / 1000;
   const notes = [`${msg.samples.toLocaleString()} samples in ${formatDuration(seconds)} (${formatRate(msg.samples / Math.max(seconds, 1e-3))} samples/s)`, `${(current.channels[0] || { count: 0 }).count.toLocaleString()} windows`];
   if (current.channels.length > 1) notes.push(`${current.channels.length} channels`);
+  if (r.container) notes.push(`read from a ${r.container}${msg.entry ? ` (${msg.entry})` : ''}`);
+  if (r.format === 'las') notes.push('LAS log');
   if (r.tau0 !== undefined) notes.push(`τ0 = ${r.tau0} s from the time column`);
   if (r.unreadable > 0) notes.push(`${r.unreadable.toLocaleString()} unreadable values (treated as missing)`);
   if (r.inserted > 0) notes.push(`${r.dropouts} dropouts filled with ${r.inserted.toLocaleString()} missing samples`);
@@ -896,40 +900,85 @@ const PREVIEW_LINES = 8;
  * first lines; when the header's first column looks like time stamps, offers to use it as the time column.
  */
 async function preview(file) {
+  previewed = fileKey(file);
   const bytes = new Uint8Array(await file.slice(0, PREVIEW_BYTES).arrayBuffer());
   const notes = [];
-  let lines;
+  let lines = [];
+  let reader = null;
+  let samples = new Float64Array(0);
   try {
-    const reader = new wasm_bindgen.Reader({ format: ui.format.value, channels: Number(ui.channels.value) || 1 });
-    const samples = reader.push(bytes);
-    const report = reader.report();
-    reader.free();
-    const names = report.columns;
-    const timeLike = names && names.length > 1 && /^(t|time)(\b|_)/i.test(names[0]);
-    ui.applyDetected.hidden = !timeLike;
-    if (timeLike) {
-      notes.push(`the first column looks like time stamps`);
-      ui.applyDetected.textContent = `Use "${names[0]}" as time column and "${names.slice(1).join(',')}" as data`;
-      ui.applyDetected.onclick = () => {
-        ui.timeColumn.value = names[0];
-        ui.column.value = names.slice(1).join(',');
-        ui.applyDetected.hidden = true;
-      };
-    }
-    notes.unshift(`${report.format}${names ? `, header: ${names.join(', ')}` : ''}`);
-    if (report.format === 'text') {
-      lines = new TextDecoder().decode(bytes).split(/\r?\n/).slice(0, PREVIEW_LINES).map((l) => (l.length > 200 ? `${l.slice(0, 200)}…` : l));
-    } else {
-      lines = Array.from(samples.subarray(0, PREVIEW_LINES), (v) => String(v));
-    }
-    if (report.unreadable > 0) notes.push(`${report.unreadable} unreadable value(s) in the first ${PREVIEW_BYTES / 1024} KiB`);
+    await listZipEntries(file, bytes);
   } catch (e) {
-    notes.unshift(`not readable with these options: ${e.message}`);
-    lines = [];
+    notes.push(`its zip directory is unreadable: ${e.message}`);
   }
+  const entry = ui.entryBox.hidden ? undefined : ui.entry.value;
+  try {
+    reader = new wasm_bindgen.Reader({ format: ui.format.value, channels: Number(ui.channels.value) || 1, ...(entry ? { entry } : {}) });
+    samples = reader.push(bytes);
+  } catch (e) {
+    notes.push(`not readable with these options: ${e.message}`);
+  }
+  const report = reader ? reader.report() : { format: ui.format.value, unreadable: 0 };
+  if (reader) reader.free();
+  const names = report.columns;
+  const las = report.format === 'las';
+  const timeLike = names && names.length > 1 && /^(t|time)(\b|_)/i.test(names[0]) && !las;
+  ui.applyDetected.hidden = !(timeLike || (las && names && names.length > 1));
+  if (timeLike) {
+    notes.push(`the first column looks like time stamps`);
+    ui.applyDetected.textContent = `Use "${names[0]}" as time column and "${names.slice(1).join(',')}" as data`;
+    ui.applyDetected.onclick = () => {
+      ui.timeColumn.value = names[0];
+      ui.column.value = names.slice(1).join(',');
+      ui.applyDetected.hidden = true;
+    };
+  } else if (!ui.applyDetected.hidden) {
+    // LAS: the first curve is the index (a time index is the time column); the others are the data.
+    ui.applyDetected.textContent = `Use the curves "${names.slice(1).join(',')}" as data`;
+    ui.applyDetected.onclick = () => {
+      ui.timeColumn.value = '';
+      ui.column.value = names.slice(1).join(',');
+      ui.applyDetected.hidden = true;
+      preview(file);
+    };
+  }
+  const header = names && names.map((n, i) => (report.units && report.units[i] ? `${n} (${report.units[i]})` : n));
+  const inside = report.container ? ` in a ${report.container}${entry ? ` (${entry})` : ''}` : '';
+  const kind = las ? 'LAS 2.0 log' : report.format || 'unknown format';
+  notes.unshift(`${kind}${inside}${header ? `, ${las ? 'curves' : 'header'}: ${header.join(', ')}` : ''}`);
+  if (['text', 'las', ''].includes(report.format)) {
+    const text = report.container ? wasm_bindgen.plainHead(bytes, entry, PREVIEW_BYTES) : bytes;
+    lines = new TextDecoder().decode(text).split(/\r?\n/).slice(0, PREVIEW_LINES).map((l) => (l.length > 200 ? `${l.slice(0, 200)}…` : l));
+  } else {
+    lines = Array.from(samples.subarray(0, PREVIEW_LINES), (v) => String(v));
+  }
+  if (report.unreadable > 0) notes.push(`${report.unreadable} unreadable value(s) in the first ${PREVIEW_BYTES / 1024} KiB`);
   ui.detected.textContent = `${file.name}: ${notes.join('; ')}`;
   ui.preview.textContent = lines.join('\n');
   ui.previewBox.hidden = false;
+}
+
+// The file last previewed: its zip entry choice applies to it alone.
+let previewed = null;
+const fileKey = (file) => `${file.name}\u0000${file.size}\u0000${file.lastModified}`;
+
+// The zip directory is at the end of the file: its last 4 MiB hold it for any archive of recordings.
+const ZIP_TAIL_BYTES = 4 << 20;
+
+/** A zip's files, listed from its central directory, to choose from (the first is preselected). */
+async function listZipEntries(file, head) {
+  const zip = head[0] === 0x50 && head[1] === 0x4b && head[2] === 3 && head[3] === 4;
+  if (!zip) {
+    ui.entryBox.hidden = true;
+    return;
+  }
+  const previous = ui.entry.value;
+  const start = Math.max(0, file.size - ZIP_TAIL_BYTES);
+  const tail = new Uint8Array(await file.slice(start).arrayBuffer());
+  const entries = wasm_bindgen.zipEntries(tail, start);
+  ui.entry.replaceChildren(...entries.map((name) => new Option(name, name)));
+  if (entries.includes(previous)) ui.entry.value = previous;
+  ui.entryBox.hidden = entries.length === 0;
 }
 
 /** The paper's signals (°/h at 100 Hz, simulated by the engine) with the windows the paper uses. */
@@ -948,9 +997,14 @@ function runExample() {
   start(exampleFile);
 }
 
-ui.run.addEventListener('click', () => engine.ready.then(() => start(ui.file.files[0])));
+// A run waits for the preview of its file: the zip entry to read is chosen there.
+let previewing = Promise.resolve();
+ui.run.addEventListener('click', () => engine.ready.then(() => previewing).then(() => start(ui.file.files[0])));
 ui.file.addEventListener('change', () => {
-  if (ui.file.files[0]) engine.ready.then(() => preview(ui.file.files[0]));
+  if (ui.file.files[0]) previewing = engine.ready.then(() => preview(ui.file.files[0])).catch(() => {});
+});
+ui.entry.addEventListener('change', () => {
+  if (ui.file.files[0]) previewing = preview(ui.file.files[0]).catch(() => {});
 });
 ui.example.addEventListener('click', () => engine.ready.then(runExample));
 ui.simulate.addEventListener('click', () => engine.ready.then(runSimulation));
@@ -1071,7 +1125,12 @@ document.addEventListener('drop', (e) => {
   e.preventDefault();
   document.body.classList.remove('dropping');
   const file = e.dataTransfer && e.dataTransfer.files[0];
-  if (file) engine.ready.then(() => start(file));
+  if (file) {
+    engine.ready.then(async () => {
+      await preview(file);
+      start(file);
+    });
+  }
 });
 ui.surface.addEventListener('change', () => {
   if (run) drawAll(run);

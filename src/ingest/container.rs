@@ -718,6 +718,21 @@ impl Zip {
     }
 }
 
+/// The first plain bytes (at most `limit`) of a file's first bytes `head`: unwrapped when it is a gzip or a zip
+/// (its `entry`, or its first file), as they are, otherwise; for a preview of what will be read.
+pub fn plain_head(head: &[u8], entry: Option<String>, limit: usize) -> Vec<u8> {
+    let mut container = Container::detect(head, entry);
+    let mut plain = Vec::new();
+    for step in head.chunks(4096) {
+        // A head cut inside the container, or a second zip entry, ends the preview, not the read.
+        if container.push(step, &mut plain).is_err() || plain.len() >= limit {
+            break;
+        }
+    }
+    plain.truncate(limit);
+    plain
+}
+
 /// The file entries of a zip from its end (the last bytes of the file, `tail`, starting at byte `tail_start`):
 /// the central directory, for a page that lists them before reading one.
 pub fn zip_entries(tail: &[u8], tail_start: u64) -> Result<Vec<String>, String> {

@@ -211,6 +211,9 @@ impl LasDecoder {
                  time; export a time-indexed log (TIME in s or ms)"
             )));
         }
+        // The curves are known whatever follows: a preview can show them even when the options must change.
+        report.columns = Some(self.curves.iter().map(|c| c.0.clone()).collect());
+        report.units = Some(self.curves.iter().map(|c| c.1.clone()).collect());
         let mut options = self.options.clone();
         // A time index is the time column unless the user chose one; it is never a data column.
         if time_scale.is_some() {
@@ -245,7 +248,6 @@ impl LasDecoder {
             &mut none,
             report,
         )?;
-        report.units = Some(self.curves.iter().map(|c| c.1.clone()).collect());
         self.data = Some(data);
         Ok(())
     }

@@ -10,7 +10,7 @@ mod text;
 mod timestamps;
 
 pub use binary::BinaryFormat;
-pub use container::zip_entries;
+pub use container::{plain_head, zip_entries};
 
 use crate::OptionError;
 

@@ -354,6 +354,13 @@ pub fn gyro_units(
     ]))
 }
 
+/// The first plain bytes (at most `limit`) of a file's first bytes, unwrapped from gzip or zip (the `entry`, or
+/// the first file), for a preview of what the reader will read.
+#[wasm_bindgen(js_name = plainHead)]
+pub fn plain_head(head: &[u8], entry: Option<String>, limit: usize) -> Vec<u8> {
+    ingest::plain_head(head, entry, limit)
+}
+
 /// The file entries of a zip, read from its central directory: `tail` is the file's last bytes (enough to hold
 /// the directory; the last 4 MiB suit any recording archive) and `tailStart` the byte they start at.
 #[wasm_bindgen(js_name = zipEntries)]
