@@ -2,6 +2,7 @@
 // feeds it (the same code runs there).
 // Prints one JSON line. Build first: wasm-pack build --release --target nodejs --out-dir pkg/node (make bench does).
 import { createRequire } from 'node:module';
+import { gzipSync } from 'node:zlib';
 const require = createRequire(import.meta.url);
 const davar = require('../pkg/node/davar.js');
 
@@ -17,24 +18,27 @@ for (let j = 0; size < 100 * 1024 * 1024; j++) {
 const text = new TextEncoder().encode(lines.join('\n') + '\n');
 const binary = new Uint8Array(new Float32Array(25 * 1024 * 1024).map(() => 15 + noise()).buffer);
 
+// MB/s of the plain bytes; a gzip is fed 64 KiB at a time as the page feeds it.
 const cases = [
-  ['text, 1 of 3 columns', text, { column: 1 }],
-  ['text, 2 columns + time', text, { column: [1, 2], timeColumn: 0 }],
-  ['binary f32le', binary, { format: 'f32le' }],
+  ['text, 1 of 3 columns', text, { column: 1 }, text.length],
+  ['text, 2 columns + time', text, { column: [1, 2], timeColumn: 0 }, text.length],
+  ['binary f32le', binary, { format: 'f32le' }, binary.length],
+  ['gzip text, 1 of 3 columns', gzipSync(text), { column: 1 }, text.length],
 ];
 const results = [];
-for (const [name, bytes, options] of cases) {
+for (const [name, bytes, options, plain] of cases) {
+  const chunk = name.startsWith('gzip') ? 64 << 10 : 1 << 20;
   let best = Infinity;
   for (let round = 0; round < 3; round++) {
     const t = performance.now();
     const reader = new davar.Reader(options);
     let n = 0;
-    for (let at = 0; at < bytes.length; at += 1 << 20) n += reader.push(bytes.subarray(at, at + (1 << 20))).length;
+    for (let at = 0; at < bytes.length; at += chunk) n += reader.push(bytes.subarray(at, at + chunk)).length;
     n += reader.finish().length;
     reader.free();
     if (n === 0) throw new Error('no samples decoded');
     best = Math.min(best, (performance.now() - t) / 1000);
   }
-  results.push({ name, mbPerSecond: bytes.length / 1e6 / best });
+  results.push({ name, mbPerSecond: plain / 1e6 / best, compressedMbPerSecond: bytes.length / 1e6 / best });
 }
 console.log(JSON.stringify({ reader: results }));

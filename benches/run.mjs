@@ -151,9 +151,17 @@ row('total', fmt(profileTotal, 3), '100 %');
 row('the windows worker (Reader + Davar + fits)', fmt(profile.read + profile.davar + profile.fits, 3), '');
 row('the overall worker (Reader + AllanStream + GapFinder)', fmt(profile.read + profile.overall + profile.gaps, 3), '');
 
-table(['reader, fed 1 MiB at a time', 'native MB/s', 'wasm MB/s', 'target (wasm)']);
+table(['reader, fed 1 MiB at a time (gzip 64 KiB), MB/s of plain bytes', 'native MB/s', 'wasm MB/s', 'target (wasm)']);
 for (const r of readerWasm.reader) {
   const n = native.reader.find((x) => x.name === r.name);
+  if (r.name.startsWith('gzip')) {
+    // Against the same content read plain, in the same run.
+    const plain = readerWasm.reader.find((x) => x.name === 'text, 1 of 3 columns');
+    // Inflating alone: the time the gzip adds over the plain file, per plain byte.
+    const inflate = 1 / (1 / r.mbPerSecond - 1 / plain.mbPerSecond);
+    row(r.name, fmt(n.mbPerSecond), fmt(r.mbPerSecond), `${fmt(r.mbPerSecond / plain.mbPerSecond, 2)}× the plain file's speed; ${fmt(r.compressedMbPerSecond)} MB/s compressed; inflate alone ${fmt(inflate)} MB/s`);
+    continue;
+  }
   const target = r.name.startsWith('text') ? 100 : 1000;
   row(r.name, fmt(n.mbPerSecond), fmt(r.mbPerSecond), `≥ ${target} MB/s: ${mark(r.mbPerSecond >= target)}`);
 }

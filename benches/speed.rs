@@ -196,7 +196,8 @@ fn drift_check(samples: usize) -> String {
     )
 }
 
-/// Decoding speed of the streaming reader fed 1 MiB at a time, as the page's worker feeds it.
+/// Decoding speed of the streaming reader fed 1 MiB at a time (a gzip 64 KiB at a time), as the page's worker
+/// feeds it; MB/s of the plain bytes, so that a gzip case compares with its plain one directly.
 fn reader_speed() -> String {
     let mut g = Gaussian::new(9);
     let mut text = Vec::with_capacity(110 << 20);
@@ -230,26 +231,35 @@ fn reader_speed() -> String {
         format: Format::Binary(BinaryFormat::F32Le),
         ..Default::default()
     };
+    let gzip = |bytes: &[u8]| {
+        use std::io::Write;
+        let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+        e.write_all(bytes).unwrap();
+        e.finish().unwrap()
+    };
+    let text_gz = gzip(&text);
     let cases = [
-        ("text, 1 of 3 columns", &text, text_one),
-        ("text, 2 columns + time", &text, text_two),
-        ("binary f32le", &binary, f32s),
+        ("text, 1 of 3 columns", &text, text_one.clone(), text.len()),
+        ("text, 2 columns + time", &text, text_two, text.len()),
+        ("binary f32le", &binary, f32s, binary.len()),
+        ("gzip text, 1 of 3 columns", &text_gz, text_one, text.len()),
     ];
     let mut json = Vec::new();
-    for (name, bytes, options) in cases {
+    for (name, bytes, options, plain) in cases {
+        let chunk = if name.starts_with("gzip") { 64 << 10 } else { 1 << 20 };
         let mut best = f64::INFINITY;
         for _ in 0..3 {
             let t = Instant::now();
             let mut reader = Reader::new(options.clone()).unwrap();
             let mut n = 0;
-            for chunk in bytes.chunks(1 << 20) {
-                n += reader.push(chunk).unwrap().len();
+            for part in bytes.chunks(chunk) {
+                n += reader.push(part).unwrap().len();
             }
             n += reader.finish().unwrap().len();
             assert!(n > 0);
             best = best.min(t.elapsed().as_secs_f64());
         }
-        let mb_per_s = bytes.len() as f64 / 1e6 / best;
+        let mb_per_s = plain as f64 / 1e6 / best;
         println!("reader (native) {name:<24} {mb_per_s:>8.0} MB/s");
         json.push(format!(r#"{{"name":"{name}","mbPerSecond":{mb_per_s}}}"#));
     }
