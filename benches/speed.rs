@@ -246,7 +246,11 @@ fn reader_speed() -> String {
     ];
     let mut json = Vec::new();
     for (name, bytes, options, plain) in cases {
-        let chunk = if name.starts_with("gzip") { 64 << 10 } else { 1 << 20 };
+        let chunk = if name.starts_with("gzip") {
+            64 << 10
+        } else {
+            1 << 20
+        };
         let mut best = f64::INFINITY;
         for _ in 0..3 {
             let t = Instant::now();

@@ -450,3 +450,30 @@ fn the_preview_sees_the_plain_lines_of_a_container() {
         b"second\n"
     );
 }
+
+#[test]
+fn a_gzip_that_inflates_to_2_gib_streams_in_bounded_steps() {
+    // 32 gzip members of 64 MiB of zeros each (gzip -c >> f, 32 times): 2 GiB of f32 zeros from about 2 MiB.
+    let member = gzip(&vec![0u8; 64 << 20]);
+    let f32le = ReaderOptions {
+        format: Format::Binary(BinaryFormat::F32Le),
+        ..Default::default()
+    };
+    let mut reader = Reader::new(f32le).unwrap();
+    let (mut samples, mut largest) = (0usize, 0usize);
+    for _ in 0..32 {
+        for part in member.chunks(64 << 10) {
+            let out = reader.push(part).unwrap();
+            largest = largest.max(out.len());
+            samples += out.len();
+        }
+    }
+    samples += reader.finish().unwrap().len();
+    assert_eq!(samples, 1 << 29);
+    assert_eq!(reader.report().samples, 1 << 29);
+    // One 64 KiB push holds at most 64 KiB × 1032 plain bytes: 16.5 M samples, never the whole 2 GiB.
+    assert!(
+        largest <= (64 << 10) * 1032 / 4,
+        "{largest} samples from one push"
+    );
+}
