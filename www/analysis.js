@@ -61,6 +61,7 @@ async function analyseRecording(api, source, options, emit, pause) {
     const maxM = Math.max(1, Math.min(OVERALL_MAX_M, Math.floor(source.size / 4 / width)));
     engines = options.columns.map(() => ({
       tau0,
+      fitter: null,
       // Angle or increment samples become rates once, before every engine.
       toRate: new api.RateConverter(options.input || 'rate', tau0),
       davar: windowsPart ? new api.Davar(settings) : null,
@@ -76,11 +77,13 @@ async function analyseRecording(api, source, options, emit, pause) {
     });
   };
 
-  // New windows go out with their IEEE-952 fit, computed here rather than on the page's thread.
+  // New windows go out with their IEEE-952 fit, computed here rather than on the page's thread, by one fitter per
+  // channel (its correlation between τ made once).
   const sendWindows = (channel, windows) => {
     if (windows.count === 0) return;
-    const { m, tau } = engines[channel].davar;
-    const fit = api.fitWindows(tau, m, windows.avar, windows.termsValid);
+    const e = engines[channel];
+    e.fitter ||= new api.WindowFitter(e.davar.tau, e.davar.m, options.window);
+    const fit = e.fitter.fit(windows.avar, windows.termsValid);
     emit(MSG.WINDOWS, { channel, ...windows, coefficients: fit.coefficients, errors: fit.errors });
   };
 
@@ -145,7 +148,7 @@ async function analyseRecording(api, source, options, emit, pause) {
   const wasmBytes = api.wasmMemoryBytes();
   // After an error the objects are left to the FinalizationRegistry (or to the worker's end).
   reader.free();
-  engines.forEach((e) => [e.toRate, e.davar, e.overall, e.gaps].forEach((o) => o?.free()));
+  engines.forEach((e) => [e.toRate, e.fitter, e.davar, e.overall, e.gaps].forEach((o) => o?.free()));
   emit(MSG.DONE, { parts, report, samples, lost, wasmBytes });
 }
 

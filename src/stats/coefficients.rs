@@ -23,35 +23,33 @@ pub fn fit_windows(
     terms_valid: &[u32],
     enabled: [bool; 5],
 ) -> WindowCoefficients {
-    let taus = tau.len();
-    let mut out = WindowCoefficients::default();
-    if taus == 0 {
-        return out;
+    if tau.is_empty() {
+        return WindowCoefficients::default();
     }
-    let fitter = WindowFitter::new(tau, m, terms_valid, enabled);
-    // Consecutive windows mostly keep the same terms: each fit tries the previous one's first.
-    let mut previous: Option<Vec<usize>> = None;
-    for (row, valid) in avar.chunks_exact(taus).zip(terms_valid.chunks_exact(taus)) {
-        match fitter.fit(row, valid, previous.as_deref()) {
-            Ok((fit, set)) => {
-                previous = Some(set);
-                out.coefficients.extend(fit.coefficients);
-                out.errors.extend(fit.errors);
-            }
-            Err(_) => {
-                out.coefficients.extend([f64::NAN; 5]);
-                out.errors.extend([f64::NAN; 5]);
-            }
-        }
-    }
-    out
+    // The correlation between τ depends on m and the term counts, nearly the same in every window: the most
+    // terms any window has at each τ stands for all.
+    let most_terms: Vec<u64> = (0..tau.len())
+        .map(|j| {
+            terms_valid
+                .iter()
+                .skip(j)
+                .step_by(m.len())
+                .copied()
+                .max()
+                .unwrap_or(0) as u64
+        })
+        .collect();
+    WindowFitter::new(tau, m, &most_terms, enabled).fit_rows(avar, terms_valid)
 }
 
-/// What every window's fit shares.
-struct WindowFitter {
+/// What every window's fit shares, made once for a DAVAR's τ grid: a stream of windows is fitted batch by batch
+/// with the same correlation (so the fits never depend on how the windows were batched).
+pub struct WindowFitter {
     /// The τ the fits use: at most `MAX_FIT_POINTS`, log-spaced (an all-m grid of a long window has thousands
     /// of nearly equal estimates, and their correlation matrix would not fit in memory).
     kept: Vec<usize>,
+    /// τ in the full grid (the length of a row).
+    grid: usize,
     tau: Vec<f64>,
     m: Vec<u32>,
     correlation: Vec<f64>,
@@ -59,27 +57,16 @@ struct WindowFitter {
 }
 
 impl WindowFitter {
-    fn new(tau: &[f64], m: &[u32], terms_valid: &[u32], enabled: [bool; 5]) -> Self {
+    /// `terms`: the number of terms a window holds at each τ (for a DAVAR with window W, W − 2m + 1).
+    pub fn new(tau: &[f64], m: &[u32], terms: &[u64], enabled: [bool; 5]) -> Self {
         let all: Vec<usize> = (0..tau.len()).collect();
         let kept = thin_log_spaced(tau, &all, MAX_FIT_POINTS);
-        // The correlation between τ depends on m and the term counts, nearly the same in every window: the
-        // most terms any window has at each τ stands for all.
-        let most_terms: Vec<u64> = kept
-            .iter()
-            .map(|&j| {
-                terms_valid
-                    .iter()
-                    .skip(j)
-                    .step_by(m.len())
-                    .copied()
-                    .max()
-                    .unwrap_or(0) as u64
-            })
-            .collect();
+        let kept_terms: Vec<u64> = kept.iter().map(|&j| terms[j]).collect();
         let m: Vec<u32> = kept.iter().map(|&j| m[j]).collect();
         Self {
+            grid: tau.len(),
             tau: kept.iter().map(|&j| tau[j]).collect(),
-            correlation: white_rate_correlation(&m, &most_terms),
+            correlation: white_rate_correlation(&m, &kept_terms),
             m,
             kept,
             settings: FitSettings {
@@ -88,6 +75,31 @@ impl WindowFitter {
                 find_span: false,
             },
         }
+    }
+
+    /// Fits each row of `avar` (with its `terms_valid`), rows of the fitter's τ grid.
+    pub fn fit_rows(&self, avar: &[f64], terms_valid: &[u32]) -> WindowCoefficients {
+        let width = self.grid.max(1);
+        let mut out = WindowCoefficients::default();
+        // Consecutive windows mostly keep the same terms: each fit tries the previous one's first.
+        let mut previous: Option<Vec<usize>> = None;
+        for (row, valid) in avar
+            .chunks_exact(width)
+            .zip(terms_valid.chunks_exact(width))
+        {
+            match self.fit(row, valid, previous.as_deref()) {
+                Ok((fit, set)) => {
+                    previous = Some(set);
+                    out.coefficients.extend(fit.coefficients);
+                    out.errors.extend(fit.errors);
+                }
+                Err(_) => {
+                    out.coefficients.extend([f64::NAN; 5]);
+                    out.errors.extend([f64::NAN; 5]);
+                }
+            }
+        }
+        out
     }
 
     fn fit(
@@ -140,7 +152,20 @@ mod tests {
         let w = Davar::run(&cfg, &rate).unwrap();
         let hinted = fit_windows(&tau, &m, &w.avar, &w.terms_valid, [true; 5]);
         let taus = tau.len();
-        let fitter = WindowFitter::new(&tau, &m, &w.terms_valid, [true; 5]);
+        let terms: Vec<u64> = m.iter().map(|&m| 20_000 - 2 * m as u64 + 1).collect();
+        let fitter = WindowFitter::new(&tau, &m, &terms, [true; 5]);
+        // Without gaps every window has all its terms: the fitter made for the grid gives the same fits, and
+        // batching the windows changes nothing.
+        let batched: Vec<f64> = (0..w.count())
+            .step_by(3)
+            .flat_map(|k| {
+                let cells = k * taus..((k + 3).min(w.count())) * taus;
+                fitter
+                    .fit_rows(&w.avar[cells.clone()], &w.terms_valid[cells])
+                    .coefficients
+            })
+            .collect();
+        assert_eq!(batched, hinted.coefficients);
         for k in 0..w.count() {
             let cells = k * taus..(k + 1) * taus;
             let (full, _) = fitter

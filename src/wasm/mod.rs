@@ -201,6 +201,52 @@ pub fn fit_windows(
     ]))
 }
 
+/// The noise fit of a DAVAR's windows as they stream, batch by batch: made once for the grid (`tau`, `m`) and
+/// the window length, so that the correlation between τ is computed once and the fits never depend on how the
+/// windows were batched.
+#[wasm_bindgen]
+pub struct WindowFitter {
+    inner: stats::coefficients::WindowFitter,
+}
+
+#[wasm_bindgen]
+impl WindowFitter {
+    #[wasm_bindgen(constructor)]
+    pub fn new(tau: &[f64], m: &[u32], window: u32) -> Result<WindowFitter, JsError> {
+        if m.len() != tau.len() || m.iter().any(|&m| 2 * m as u64 > window as u64) {
+            return Err(error(
+                "WindowFitter: m must match tau, and every m be at most half the window",
+            ));
+        }
+        let terms: Vec<u64> = m
+            .iter()
+            .map(|&m| window as u64 - 2 * m as u64 + 1)
+            .collect();
+        Ok(WindowFitter {
+            inner: stats::coefficients::WindowFitter::new(tau, m, &terms, [true; 5]),
+        })
+    }
+
+    /// `{ coefficients, errors }` of these windows (`avar`, `termsValid` row-major `[window][tau]`).
+    #[wasm_bindgen(unchecked_return_type = "WindowFits")]
+    pub fn fit(
+        &self,
+        avar: &[f64],
+        #[wasm_bindgen(js_name = termsValid)] terms_valid: &[u32],
+    ) -> Result<JsValue, JsError> {
+        if avar.len() != terms_valid.len() {
+            return Err(error(
+                "WindowFitter.fit: avar and termsValid must have the same length",
+            ));
+        }
+        let c = self.inner.fit_rows(avar, terms_valid);
+        Ok(object(vec![
+            ("coefficients", f64s(&c.coefficients)),
+            ("errors", f64s(&c.errors)),
+        ]))
+    }
+}
+
 fn events_object(events: &[stats::events::Event]) -> JsValue {
     let kinds: js_sys::Array = events
         .iter()
