@@ -2,7 +2,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use davar::simulate;
-use davar::wasm::{allan, AllanStreamJs, DavarJs, ReaderJs};
+use davar::wasm::{allan, stability, AllanStreamJs, DavarJs, ReaderJs};
 use js_sys::{Float64Array, Reflect, Uint32Array, JSON};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -564,4 +564,41 @@ fn window_fits_intervals_signals_and_housekeeping_through_the_api() {
         .contains("\nt_s,gx,gy,gz\n"));
     assert!(wasm_memory_bytes() >= fog.len() as f64);
     assert_eq!(last_panic(), "");
+}
+
+#[wasm_bindgen_test]
+fn stability_computes_the_family_and_refuses_what_it_does_not() {
+    let w = simulate::white(2000, 1.0, 6);
+    let r = stability(
+        &w,
+        opts(r#"{"tau0": 0.1, "estimator": "oadev", "taus": [1, 10]}"#),
+    )
+    .unwrap();
+    let a = allan(&w, opts(r#"{"tau0": 0.1, "taus": [1, 10]}"#)).unwrap();
+    assert!(same(&f64s(&r, "dev"), &f64s(&a, "adev")));
+    assert_eq!(u32s(&r, "terms"), u32s(&a, "terms"));
+    let t = stability(
+        &w,
+        opts(r#"{"tau0": 0.1, "estimator": "tdev", "input": "rate", "ciModel": "stable32"}"#),
+    )
+    .unwrap();
+    assert!(f64s(&t, "devLo")
+        .iter()
+        .zip(f64s(&t, "devHi"))
+        .all(|(lo, hi)| *lo < hi));
+    assert_rejected(
+        stability(&w, opts(r#"{"tau0": 0.1, "estimator": "htotdev"}"#)),
+        "htotdev",
+        "not available",
+    );
+    assert_rejected(
+        stability(&w, opts(r#"{"tau0": 0.1, "estimator": "fast"}"#)),
+        "estimator",
+        "unknown estimator",
+    );
+    assert_rejected(
+        stability(&w, opts(r#"{"tau0": 0.1}"#)),
+        "estimator",
+        "estimator",
+    );
 }

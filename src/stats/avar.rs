@@ -199,7 +199,11 @@ pub fn allan(samples: &[f64], opts: &AllanOptions) -> Result<AllanResult, Option
     // The noise type at each τ from the data at that τ alone.
     let noise_types = |_tau: &[f64], _avar: &[f64]| {
         m.iter()
-            .map(|&m| identify_noise(rate, m as usize, opts.ci_model).unwrap_or(0))
+            .map(|&m| {
+                // Stable32's B1 counts the overlapping terms, N − 2m for N phase points.
+                let terms = |m: usize| (rate.len() + 1).saturating_sub(2 * m) as u64;
+                identify_noise(rate, m as usize, opts.ci_model, &terms).unwrap_or(0)
+            })
             .collect()
     };
     Ok(allan_from_sums(

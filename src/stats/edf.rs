@@ -78,16 +78,24 @@ fn sx(t: f64, f: Option<f64>, alpha: i32) -> f64 {
     }
 }
 
-/// `sz(t)` (eq. 9) for the second difference (d = 2, the Allan variance).
-fn sz(t: f64, f: Option<f64>, alpha: i32) -> f64 {
-    6.0 * sx(t, f, alpha) - 4.0 * sx(t - 1.0, f, alpha) - 4.0 * sx(t + 1.0, f, alpha)
-        + sx(t - 2.0, f, alpha)
-        + sx(t + 2.0, f, alpha)
+/// `sz(t)` (eq. 9) for differences of order `d` (1 frequency, 2 Allan, 3 Hadamard): Σ_k (−1)^k C(2d, d+k) sx(t+k).
+fn sz(t: f64, f: Option<f64>, alpha: i32, d: u32) -> f64 {
+    let d = d as i32;
+    (-d..=d)
+        .map(|k| {
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            sign * binomial(2 * d, d + k) * sx(t + k as f64, f, alpha)
+        })
+        .sum()
+}
+
+fn binomial(n: i32, k: i32) -> f64 {
+    (0..k).fold(1.0, |c, i| c * (n - i) as f64 / (i + 1) as f64)
 }
 
 /// The basic sum (eq. 10).
-fn basic_sum(j: f64, m_terms: f64, s: f64, f: Option<f64>, alpha: i32) -> f64 {
-    let term = |k: f64| sz(k / s, f, alpha).powi(2);
+fn basic_sum(j: f64, m_terms: f64, s: f64, f: Option<f64>, alpha: i32, d: u32) -> f64 {
+    let term = |k: f64| sz(k / s, f, alpha, d).powi(2);
     let mut sum = term(0.0) + (1.0 - j / m_terms) * term(j);
     let mut k = 1.0;
     while k < j {
@@ -100,6 +108,49 @@ fn basic_sum(j: f64, m_terms: f64, s: f64, f: Option<f64>, alpha: i32) -> f64 {
 /// Beyond this many lags the sum is replaced by Greenhall & Riley's asymptotic forms.
 const J_MAX: f64 = 100.0;
 
+/// Greenhall & Riley's Table 1 (modified variances) and Table 2 (unmodified), (a0, a1) by α = 2 … −2 and d = 1 … 3;
+/// NaN where the variance does not converge.
+const TABLE1: [[(f64, f64); 3]; 5] = [
+    [
+        (2.0 / 3.0, 1.0 / 3.0),
+        (7.0 / 9.0, 0.5),
+        (22.0 / 25.0, 2.0 / 3.0),
+    ],
+    [(0.840, 0.345), (0.997, 0.616), (1.141, 0.843)],
+    [(1.079, 0.368), (1.033, 0.607), (1.184, 0.848)],
+    [(f64::NAN, f64::NAN), (1.048, 0.534), (1.180, 0.816)],
+    [(f64::NAN, f64::NAN), (1.302, 0.535), (1.175, 0.777)],
+];
+const TABLE2: [[(f64, f64); 3]; 5] = [
+    [(1.5, 0.5), (35.0 / 18.0, 1.0), (231.0 / 100.0, 1.5)],
+    [(78.6, 25.2), (790.0, 410.0), (9950.0, 6520.0)],
+    [
+        (2.0 / 3.0, 1.0 / 6.0),
+        (2.0 / 3.0, 1.0 / 3.0),
+        (7.0 / 9.0, 0.5),
+    ],
+    [(f64::NAN, f64::NAN), (0.852, 0.375), (0.997, 0.617)],
+    [(f64::NAN, f64::NAN), (1.079, 0.368), (1.033, 0.607)],
+];
+/// Table 3, (b0, b1) for flicker angle noise by d.
+const TABLE3: [(f64, f64); 3] = [(6.0, 4.0), (15.23, 12.0), (47.8, 40.0)];
+
+/// Which variance an EDF is for: differences of order `d` (2 Allan, 3 Hadamard), overlapping (stride S = m) or
+/// not (S = 1), modified (filter F = 1) or not (F = m).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Variance {
+    pub d: u32,
+    pub overlapping: bool,
+    pub modified: bool,
+}
+
+/// The overlapping Allan variance.
+pub const OVERLAPPING_ALLAN: Variance = Variance {
+    d: 2,
+    overlapping: true,
+    modified: false,
+};
+
 /// EDF of the overlapping Allan variance (d = 2, F = S = m) at averaging factor `m` with `terms` valid second
 /// differences, for noise exponent `alpha`, by Greenhall & Riley (2003), their cases 2–4 and Tables 2–3.
 pub fn edf_overlapping_allan(alpha: i32, m: u32, terms: u64) -> f64 {
@@ -108,85 +159,118 @@ pub fn edf_overlapping_allan(alpha: i32, m: u32, terms: u64) -> f64 {
 
 /// [`edf_overlapping_allan`] in the chosen variant for α ≤ 0.
 pub fn edf_overlapping_allan_model(alpha: i32, m: u32, terms: u64, model: CiModel) -> f64 {
+    edf_greenhall(alpha, OVERLAPPING_ALLAN, m, terms, model)
+}
+
+/// EDF of `variance` at averaging factor `m` from its `terms` (Greenhall & Riley's M) for noise exponent `alpha`
+/// (Greenhall & Riley, "Uncertainty of stability variances based on finite differences", PTTI 2003: cases 1–4,
+/// Tables 1–3).
+pub fn edf_greenhall(alpha: i32, variance: Variance, m: u32, terms: u64, model: CiModel) -> f64 {
     if terms == 0 {
         return f64::NAN;
     }
     let alpha = alpha.clamp(-2, 2);
+    let d = variance.d.clamp(1, 3);
+    let row = (2 - alpha) as usize;
+    let col = (d - 1) as usize;
     let (m, big_m) = (m as f64, terms as f64);
-    let (s, d) = (m, 2.0);
-    let j = big_m.min((d + 1.0) * s);
+    let s = if variance.overlapping { m } else { 1.0 };
+    let df = d as f64;
+    let j = big_m.min((df + 1.0) * s);
     let r = big_m / s;
-    let inverse = match alpha {
-        // Case 4, white angle noise: closed form, a0 = C(4d, 2d)/C(2d, d)², a1 = d/2.
-        2 => {
-            if r.ceil() <= d {
-                // Not covered by the paper's closed form: the classic formula (NIST SP 1065 Table 5).
-                let n = big_m + 2.0 * m;
-                return ((n + 1.0) * (n - 2.0 * m) / (2.0 * (n - m))).max(1.0);
-            }
-            (70.0 / 36.0 - 1.0 / r) / big_m
+    let inverse = if variance.modified {
+        // Case 1, modified variances (F = 1), every α.
+        let f = Some(1.0);
+        if j <= J_MAX {
+            basic_sum(j, big_m, s, f, alpha, d) / (sz(0.0, f, alpha, d).powi(2) * big_m)
+        } else if r > df + 1.0 {
+            let (a0, a1) = TABLE1[row][col];
+            (a0 - a1 / r) / r
+        } else {
+            let m_prime = J_MAX / r;
+            basic_sum(J_MAX, J_MAX, m_prime, f, alpha, d) / (sz(0.0, f, alpha, d).powi(2) * J_MAX)
         }
-        // Case 3, flicker angle noise.
-        1 => {
-            let (a0, a1, b0, b1) = (790.0, 410.0, 15.23, 12.0);
-            if j <= J_MAX {
-                basic_sum(j, big_m, s, Some(m), 1) / (sz(0.0, Some(m), 1).powi(2) * big_m)
-            } else if r > d + 1.0 {
-                (a0 - a1 / r) / ((b0 + b1 * m.ln()).powi(2) * r)
-            } else {
-                let m_prime = J_MAX / r;
-                basic_sum(J_MAX, J_MAX, m_prime, Some(m_prime), 1)
-                    / ((b0 + b1 * m.ln()).powi(2) * J_MAX)
+    } else {
+        match alpha {
+            // Case 4, white angle noise: closed form, a0 = C(4d, 2d)/C(2d, d)², a1 = d/2.
+            2 => {
+                if r.ceil() <= df && d == 2 {
+                    // Not covered by the paper's closed form: the classic formula (NIST SP 1065 Table 5).
+                    let n = big_m + 2.0 * m;
+                    return ((n + 1.0) * (n - 2.0 * m) / (2.0 * (n - m))).max(1.0);
+                }
+                let a0 =
+                    binomial(4 * d as i32, 2 * d as i32) / binomial(2 * d as i32, d as i32).powi(2);
+                (a0 - (df / 2.0) / r) / big_m
             }
-        }
-        // Case 2, α ≤ 0: rate noises.
-        _ => {
-            // Greenhall & Riley's variant (b), F → ∞: the phase sampled at the sample times, which is what a rate
-            // sample (the average over its interval) makes of it. Their variant (a), F = m, models an extra
-            // averaging a gyro's samples do not have: on white rate noise at m = 1 it gives 782 degrees of
-            // freedom where the exact value is 4n²/(6n−2) = 666 (n = 999 terms). Stable32 uses (a).
-            let filter = |f: f64| match model {
-                CiModel::Exact => None,
-                CiModel::Stable32 => Some(f),
-            };
-            if j <= J_MAX {
-                basic_sum(j, big_m, s, filter(m), alpha)
-                    / (sz(0.0, filter(m), alpha).powi(2) * big_m)
-            } else if r > d + 1.0 {
-                let (a0, a1) = match alpha {
-                    0 => (2.0 / 3.0, 1.0 / 3.0),
-                    -1 => (0.852, 0.375),
-                    _ => (1.079, 0.368),
+            // Case 3, flicker angle noise.
+            1 => {
+                let (a0, a1) = TABLE2[row][col];
+                let (b0, b1) = TABLE3[col];
+                if j <= J_MAX {
+                    basic_sum(j, big_m, s, Some(m), 1, d) / (sz(0.0, Some(m), 1, d).powi(2) * big_m)
+                } else if r > df + 1.0 {
+                    (a0 - a1 / r) / ((b0 + b1 * m.ln()).powi(2) * r)
+                } else {
+                    let m_prime = J_MAX / r;
+                    basic_sum(J_MAX, J_MAX, m_prime, Some(m_prime), 1, d)
+                        / ((b0 + b1 * m.ln()).powi(2) * J_MAX)
+                }
+            }
+            // Case 2, α ≤ 0: rate noises.
+            _ => {
+                // Greenhall & Riley's variant (b), F → ∞: the phase sampled at the sample times, which is what a
+                // rate sample (the average over its interval) makes of it. Their variant (a), F = m, models an
+                // extra averaging a gyro's samples do not have: on white rate noise at m = 1 it gives 782 degrees
+                // of freedom where the exact value is 4n²/(6n−2) = 666 (n = 999 terms). Stable32 uses (a).
+                let filter = |f: f64| match model {
+                    CiModel::Exact => None,
+                    CiModel::Stable32 => Some(f),
                 };
-                (a0 - a1 / r) / r
-            } else {
-                let m_prime = J_MAX / r;
-                basic_sum(J_MAX, J_MAX, m_prime, filter(m_prime), alpha)
-                    / (sz(0.0, filter(m), alpha).powi(2) * J_MAX)
+                if j <= J_MAX {
+                    basic_sum(j, big_m, s, filter(m), alpha, d)
+                        / (sz(0.0, filter(m), alpha, d).powi(2) * big_m)
+                } else if r > df + 1.0 {
+                    let (a0, a1) = TABLE2[row][col];
+                    (a0 - a1 / r) / r
+                } else {
+                    let m_prime = J_MAX / r;
+                    basic_sum(J_MAX, J_MAX, m_prime, filter(m_prime), alpha, d)
+                        / (sz(0.0, filter(m), alpha, d).powi(2) * J_MAX)
+                }
             }
         }
     };
-    (1.0 / inverse).max(1.0)
+    if inverse.is_finite() && inverse > 0.0 {
+        (1.0 / inverse).max(1.0)
+    } else {
+        f64::NAN
+    }
 }
 
 /// The noise exponent α at averaging factor `m`, from the data at that τ alone (as Stable32 does, so that α never
 /// depends on which other τ are asked): the lag-1 autocorrelation where at least 30 blocks of m complete samples
 /// remain; below, the B1 ratio of the same block means, with the R(n) ratio telling white from flicker angle
 /// noise; with fewer than `MIN_B1_BLOCKS` blocks, the identification at the largest m that still has that many.
-/// `model` chooses the N of the B1 expectations: the block means measured (exact), or the analysis's terms, as
-/// Stable32 counts them.
-pub fn identify_noise(rate: &[f64], m: usize, model: CiModel) -> Option<i32> {
-    let m = m.max(1);
-    let m = if rate.len() / m < MIN_B1_BLOCKS && rate.len() >= MIN_B1_BLOCKS {
+/// `model` chooses the N of the B1 expectations: the block means measured (exact), or `terms(m)`, the number of
+/// terms of the estimator the type is for at the m identified, as Stable32 counts them.
+pub fn identify_noise(
+    rate: &[f64],
+    m: usize,
+    model: CiModel,
+    terms: &dyn Fn(usize) -> u64,
+) -> Option<i32> {
+    let requested = m.max(1);
+    let m = if rate.len() / requested < MIN_B1_BLOCKS && rate.len() >= MIN_B1_BLOCKS {
         rate.len() / MIN_B1_BLOCKS
     } else {
-        m
+        requested
     };
     let blocks = block_means(rate, m);
     identify_noise_acf(&blocks).or_else(|| {
         let count = match model {
             CiModel::Exact => blocks.len(),
-            CiModel::Stable32 => overlapping_terms(rate.len(), m),
+            CiModel::Stable32 => terms(m).max(2) as usize,
         };
         identify_noise_b1(&blocks, count).map(|alpha| {
             if alpha == 2 {
@@ -270,13 +354,6 @@ fn identify_noise_acf(blocks: &[f64]) -> Option<i32> {
 /// longest τ then take the type identified at the largest m that still leaves this many. (This rule reproduces
 /// 65 of the 66 noise types Stable32 printed in the peer OADEV tables; four blocks reproduced 59.)
 const MIN_B1_BLOCKS: usize = 10;
-
-/// Second differences the overlapping Allan variance at `m` sums over `samples` rate samples (N − 2m phase
-/// points' worth): the N Stable32 puts in its B1 expectations (which reproduces its printed noise types; the
-/// expectation of the ratio actually measured has the number of block means).
-fn overlapping_terms(samples: usize, m: usize) -> usize {
-    (samples + 1).saturating_sub(2 * m).max(2)
-}
 
 /// α where too few blocks remain for the autocorrelation: the B1 ratio (Barnes), the sample variance of the
 /// block means over their own (non-overlapping) Allan variance, against its expectation for each power law
@@ -538,7 +615,7 @@ mod tests {
         // noisy statistic: most, not all, records are typed right.
         let share = |make: &dyn Fn(u64) -> Vec<f64>, m: usize, alpha: i32| {
             (0..40)
-                .filter(|&s| identify_noise(&make(s), m, CiModel::Exact) == Some(alpha))
+                .filter(|&s| identify_noise(&make(s), m, CiModel::Exact, &|_| 0) == Some(alpha))
                 .count()
         };
         let white_of = |s: u64| simulate::white(20_000, 1.0, 300 + s);

@@ -255,3 +255,31 @@ export interface PlotFrame {
   tauLo: number;
   tauHi: number;
 }
+
+/** The estimators of stability() (Stable32 / NIST SP 1065 names; m is the averaging factor Stable32 prints as AF). */
+export type Estimator = "adev" | "oadev" | "mdev" | "tdev" | "hdev" | "ohdev" | "totdev" | "mtotdev" | "ttotdev" |
+  "htotdev" | "theo1" | "mtie" | "tierms";
+
+export interface StabilityOptions {
+  tau0: number;
+  /** mtotdev, ttotdev, htotdev and theo1 are refused by name in this version. */
+  estimator: Estimator;
+  input?: InputKind;
+  taus?: TauGrid;
+  ci?: boolean;
+  confidence?: number;
+  ciModel?: "exact" | "stable32";
+  gaps?: GapPolicy;
+}
+
+/** Per averaging factor: the deviation (tdev, mtie, tierms in the angle/phase unit), its terms, EDF and interval. */
+export interface StabilityResult {
+  m: Uint32Array;
+  tau: Float64Array;
+  dev: Float64Array;
+  terms: Uint32Array;
+  edf: Float64Array;
+  devLo: Float64Array;
+  devHi: Float64Array;
+  alpha: Int32Array;
+}

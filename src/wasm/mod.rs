@@ -138,6 +138,31 @@ pub fn allan(
         .map_err(error)
 }
 
+/// One estimator of the Stable32 / NIST SP 1065 family of a whole record (shared/DESIGN.md §2b).
+#[wasm_bindgen(unchecked_return_type = "StabilityResult")]
+pub fn stability(
+    data: &[f64],
+    #[wasm_bindgen(unchecked_param_type = "StabilityOptions")] opts: JsValue,
+) -> Result<JsValue, JsError> {
+    let opts = options::stability_options(opts).map_err(error)?;
+    let r = stats::stability(data, &opts).map_err(error)?;
+    let terms: Vec<u32> = r
+        .terms
+        .iter()
+        .map(|&t| t.min(u32::MAX as u64) as u32)
+        .collect();
+    Ok(object(vec![
+        ("m", u32s(&r.m)),
+        ("tau", f64s(&r.tau)),
+        ("dev", f64s(&r.dev)),
+        ("terms", u32s(&terms)),
+        ("edf", f64s(&r.edf)),
+        ("devLo", f64s(&r.dev_lo)),
+        ("devHi", f64s(&r.dev_hi)),
+        ("alpha", js_sys::Int32Array::from(&r.alpha[..]).into()),
+    ]))
+}
+
 /// IEEE-952 noise terms fitted to an AVAR curve (shared/DESIGN.md §2).
 #[wasm_bindgen(js_name = fitNoise, unchecked_return_type = "NoiseFit")]
 pub fn fit_noise(

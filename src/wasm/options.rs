@@ -6,7 +6,10 @@ use wasm_bindgen::{JsCast, JsValue};
 
 use crate::ingest::{ColumnSelector, Format, ReaderOptions};
 use crate::stats::avar::Coverage;
-use crate::stats::{Algorithm, AllanOptions, CiModel, DavarConfig, GapPolicy, InputKind, TauGrid};
+use crate::stats::{
+    Algorithm, AllanOptions, CiModel, DavarConfig, Estimator, GapPolicy, InputKind,
+    StabilityOptions, TauGrid,
+};
 use crate::OptionError;
 
 /// Reads a plain JS object into `T`; a wrong type or an unknown key is reported with the option's name.
@@ -277,6 +280,50 @@ pub fn allan_stream_options(value: JsValue) -> Result<AllanStreamOptions, String
         taus: o.taus.map_or(TauGrid::Octave, |t| t.0),
         gaps: gaps(o.gaps)?,
         min_coverage: o.min_coverage.unwrap_or(Coverage::DEFAULT_MIN_COVERAGE),
+    })
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct StabilityJs {
+    tau0: f64,
+    estimator: String,
+    input: Option<String>,
+    taus: Option<Taus>,
+    ci: Option<bool>,
+    confidence: Option<f64>,
+    ci_model: Option<String>,
+    gaps: Option<String>,
+}
+
+pub fn stability_options(value: JsValue) -> Result<StabilityOptions, String> {
+    let o: StabilityJs = parse(
+        value,
+        "stability options",
+        &[
+            "tau0",
+            "estimator",
+            "input",
+            "taus",
+            "ci",
+            "confidence",
+            "ciModel",
+            "gaps",
+        ],
+    )?;
+    let estimator = Estimator::from_name(&o.estimator).map_err(option_error)?;
+    let defaults = StabilityOptions::new(o.tau0, estimator);
+    Ok(StabilityOptions {
+        input: input(o.input)?,
+        taus: o.taus.map_or(defaults.taus.clone(), |t| t.0),
+        ci: o.ci.unwrap_or(defaults.ci),
+        confidence: o.confidence.unwrap_or(defaults.confidence),
+        ci_model: o
+            .ci_model
+            .map_or(Ok(CiModel::Exact), |n| CiModel::from_name(&n))
+            .map_err(option_error)?,
+        gaps: gaps(o.gaps)?,
+        ..defaults
     })
 }
 

@@ -1,0 +1,372 @@
+//! The estimator family of Stable32 and AllanTools (NIST SP 1065, "Handbook of Frequency Stability Analysis",
+//! Riley 2008), each in its own file, on the phase (angle) record: `x[j]`, `j = 0..N−1`, `x[j+1] − x[j] = w[j]·τ0`.
+//! `stability()` gives one estimator at the requested averaging factors, with its term counts, the noise type
+//! at each τ and confidence intervals from the estimator's own EDF.
+
+mod allan;
+mod hadamard;
+mod modified;
+mod tie;
+mod total;
+
+use super::edf::{edf_greenhall, identify_noise, CiModel, Variance, CONFIDENCE};
+use super::input::{to_rate, InputKind};
+use super::taus::TauGrid;
+use super::GapPolicy;
+use crate::OptionError;
+
+/// The estimators `stability()` computes (Stable32's names).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Estimator {
+    Adev,
+    Oadev,
+    Mdev,
+    Tdev,
+    Hdev,
+    Ohdev,
+    Totdev,
+    Mtie,
+    Tierms,
+}
+
+/// Named in the contract but not computed here: refused by name.
+const NOT_PROVIDED: [&str; 4] = ["mtotdev", "ttotdev", "htotdev", "theo1"];
+
+impl Estimator {
+    pub fn from_name(name: &str) -> Result<Self, OptionError> {
+        Ok(match name {
+            "adev" => Self::Adev,
+            "oadev" => Self::Oadev,
+            "mdev" => Self::Mdev,
+            "tdev" => Self::Tdev,
+            "hdev" => Self::Hdev,
+            "ohdev" => Self::Ohdev,
+            "totdev" => Self::Totdev,
+            "mtie" => Self::Mtie,
+            "tierms" => Self::Tierms,
+            other if NOT_PROVIDED.contains(&other) => {
+                return Err(OptionError::new(
+                    "estimator",
+                    format!("\"{other}\" is not available in this version; adev, oadev, mdev, tdev, hdev, ohdev, totdev, mtie and tierms are"),
+                ))
+            }
+            other => {
+                return Err(OptionError::new(
+                    "estimator",
+                    format!("unknown estimator \"{other}\"; expected adev, oadev, mdev, tdev, hdev, ohdev, totdev, mtie or tierms"),
+                ))
+            }
+        })
+    }
+
+    /// The largest averaging factor with at least one term for `n` phase points.
+    fn max_m(self, n: usize) -> usize {
+        let n = n.max(1);
+        match self {
+            Self::Adev | Self::Oadev | Self::Totdev => (n - 1) / 2,
+            Self::Mdev | Self::Tdev => n / 3,
+            Self::Hdev | Self::Ohdev => (n - 1) / 3,
+            Self::Mtie | Self::Tierms => n - 1,
+        }
+    }
+
+    /// Terms at averaging factor m of a record of `n` phase points without gaps (Stable32's N for its B1 ratio).
+    fn terms(self, n: usize, m: usize) -> u64 {
+        let decimated = (n.saturating_sub(1)) / m.max(1) + 1;
+        (match self {
+            Self::Adev => decimated.saturating_sub(2),
+            Self::Oadev => n.saturating_sub(2 * m),
+            Self::Mdev | Self::Tdev => (n + 1).saturating_sub(3 * m),
+            Self::Hdev => decimated.saturating_sub(3),
+            Self::Ohdev => n.saturating_sub(3 * m),
+            Self::Totdev => n.saturating_sub(2),
+            Self::Mtie => n,
+            Self::Tierms => n.saturating_sub(m),
+        }) as u64
+    }
+
+    /// The variance whose EDF the interval uses (None: no interval, as for MTIE and TIE rms).
+    fn variance(self) -> Option<Variance> {
+        let v = |d, overlapping, modified| {
+            Some(Variance {
+                d,
+                overlapping,
+                modified,
+            })
+        };
+        match self {
+            Self::Adev => v(2, false, false),
+            Self::Oadev => v(2, true, false),
+            Self::Mdev | Self::Tdev => v(2, true, true),
+            Self::Hdev => v(3, false, false),
+            Self::Ohdev => v(3, true, false),
+            Self::Totdev => v(2, true, false),
+            Self::Mtie | Self::Tierms => None,
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct StabilityOptions {
+    pub tau0: f64,
+    pub estimator: Estimator,
+    pub input: InputKind,
+    pub taus: TauGrid,
+    pub ci: bool,
+    pub confidence: f64,
+    pub ci_model: CiModel,
+    pub gaps: GapPolicy,
+}
+
+impl StabilityOptions {
+    pub fn new(tau0: f64, estimator: Estimator) -> Self {
+        Self {
+            tau0,
+            estimator,
+            input: InputKind::Rate,
+            taus: TauGrid::Octave,
+            ci: true,
+            confidence: CONFIDENCE,
+            ci_model: CiModel::Exact,
+            gaps: GapPolicy::Omit,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StabilityResult {
+    pub m: Vec<u32>,
+    pub tau: Vec<f64>,
+    /// The deviation; TDEV, MTIE and TIE rms in the angle (phase) unit, the others in the rate unit.
+    pub dev: Vec<f64>,
+    pub terms: Vec<u64>,
+    pub edf: Vec<f64>,
+    pub dev_lo: Vec<f64>,
+    pub dev_hi: Vec<f64>,
+    pub alpha: Vec<i32>,
+}
+
+/// The phase record with its missing rate samples: `missing[j]` counts those among `w[0..j)`, so phase points
+/// `a < b` are joined by valid data exactly when `missing[a] == missing[b]`.
+pub(crate) struct Phase {
+    pub x: Vec<f64>,
+    pub missing: Vec<u32>,
+    pub tau0: f64,
+}
+
+impl Phase {
+    fn from_rate(rate: &[f64], tau0: f64, gaps: GapPolicy) -> Self {
+        let mut x = Vec::with_capacity(rate.len() + 1);
+        let mut missing = Vec::with_capacity(rate.len() + 1);
+        let (mut at, mut lost) = (0.0, 0u32);
+        x.push(at);
+        missing.push(lost);
+        for &w in rate {
+            if w.is_nan() {
+                // "zero" counts a lost sample as a zero rate (the paper's improved DAVAR), "omit" drops the terms
+                // that span it.
+                if gaps == GapPolicy::Omit {
+                    lost += 1;
+                }
+            } else {
+                at += w * tau0;
+            }
+            x.push(at);
+            missing.push(lost);
+        }
+        Self { x, missing, tau0 }
+    }
+
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// No rate sample is missing between phase points `a ≤ b`.
+    #[inline]
+    pub fn joined(&self, a: usize, b: usize) -> bool {
+        self.missing[a] == self.missing[b]
+    }
+}
+
+/// One estimator's value at averaging factor m: the deviation and the number of terms it used.
+type Estimate = Option<(f64, u64)>;
+
+/// `opts.estimator` of `data` at the grid's averaging factors (NIST SP 1065 §5.2).
+pub fn stability(data: &[f64], opts: &StabilityOptions) -> Result<StabilityResult, OptionError> {
+    if !(opts.tau0.is_finite() && opts.tau0 > 0.0) {
+        return Err(OptionError::new(
+            "tau0",
+            format!("must be a positive number of seconds (got {})", opts.tau0),
+        ));
+    }
+    if !(opts.confidence > 0.0 && opts.confidence < 1.0) {
+        return Err(OptionError::new(
+            "confidence",
+            format!("must be between 0 and 1 (got {})", opts.confidence),
+        ));
+    }
+    if let Some((i, v)) = data.iter().enumerate().find(|(_, v)| v.is_infinite()) {
+        return Err(OptionError::new(
+            "data",
+            format!("sample {i} is {v}: use NaN for a missing sample"),
+        ));
+    }
+    let rate = to_rate(data, opts.input, opts.tau0);
+    let phase = Phase::from_rate(&rate, opts.tau0, opts.gaps);
+    let limit = opts.estimator.max_m(phase.len());
+    let grid = opts.taus.resolve(limit.max(1) as u32)?;
+    let mut out = StabilityResult::default();
+    for m in grid.into_iter().filter(|&m| m as usize <= limit) {
+        let mi = m as usize;
+        let estimate: Estimate = match opts.estimator {
+            Estimator::Adev => allan::adev(&phase, mi),
+            Estimator::Oadev => allan::oadev(&phase, mi),
+            Estimator::Mdev => modified::mdev(&phase, mi),
+            Estimator::Tdev => modified::tdev(&phase, mi),
+            Estimator::Hdev => hadamard::hdev(&phase, mi),
+            Estimator::Ohdev => hadamard::ohdev(&phase, mi),
+            Estimator::Totdev => total::totdev(&phase, mi),
+            Estimator::Mtie => tie::mtie(&phase, mi),
+            Estimator::Tierms => tie::tierms(&phase, mi),
+        };
+        let Some((dev, terms)) = estimate else {
+            continue;
+        };
+        let counted = |m: usize| opts.estimator.terms(phase.len(), m);
+        let alpha = identify_noise(&rate, mi, opts.ci_model, &counted).unwrap_or(0);
+        let edf = match (opts.ci, opts.estimator.variance()) {
+            (true, Some(_)) if opts.estimator == Estimator::Totdev => {
+                total::edf(alpha, mi, phase.len(), terms, opts.ci_model)
+            }
+            (true, Some(v)) => edf_greenhall(alpha, v, m, terms, opts.ci_model),
+            _ => f64::NAN,
+        };
+        let (lo, hi) = if edf.is_finite() {
+            let (lo, hi) = super::edf::adev_interval(dev * dev, edf, opts.confidence);
+            (lo, hi)
+        } else {
+            (f64::NAN, f64::NAN)
+        };
+        out.m.push(m);
+        out.tau.push(m as f64 * opts.tau0);
+        out.dev.push(dev);
+        out.terms.push(terms);
+        out.edf.push(edf);
+        out.dev_lo.push(lo);
+        out.dev_hi.push(hi);
+        out.alpha.push(alpha);
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulate;
+    use crate::stats::{allan, AllanOptions};
+
+    fn run(data: &[f64], estimator: Estimator, taus: TauGrid) -> StabilityResult {
+        stability(
+            data,
+            &StabilityOptions {
+                taus,
+                ..StabilityOptions::new(0.01, estimator)
+            },
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn the_overlapping_allan_deviation_is_allan_s() {
+        let rate = simulate::white(5000, 2.0, 3);
+        let s = run(&rate, Estimator::Oadev, TauGrid::Octave);
+        let a = allan(&rate, &AllanOptions::new(0.01)).unwrap();
+        assert_eq!(s.m, a.m);
+        for i in 0..s.m.len() {
+            assert!((s.dev[i] / a.adev[i] - 1.0).abs() < 1e-12, "m {}", s.m[i]);
+            assert_eq!(s.terms[i], a.terms[i] as u64);
+            assert!((s.edf[i] / a.edf[i] - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn each_estimator_keeps_its_defining_relation() {
+        // White rate noise σ: ADEV = MDEV·(something) differ, but TDEV = τ/√3·MDEV exactly; and a rate ramp leaves
+        // the Hadamard deviation alone while the Allan deviation grows with it.
+        let mut rate = simulate::white(30_000, 1.0, 4);
+        let grid = TauGrid::Explicit(vec![1, 10, 100, 1000]);
+        let mdev = run(&rate, Estimator::Mdev, grid.clone());
+        let tdev = run(&rate, Estimator::Tdev, grid.clone());
+        for i in 0..mdev.m.len() {
+            let tau = mdev.tau[i];
+            assert!((tdev.dev[i] / (tau / 3f64.sqrt() * mdev.dev[i]) - 1.0).abs() < 1e-12);
+        }
+        let before = (
+            run(&rate, Estimator::Ohdev, grid.clone()),
+            run(&rate, Estimator::Oadev, grid.clone()),
+        );
+        rate.iter_mut()
+            .enumerate()
+            .for_each(|(j, w)| *w += 1e-3 * j as f64);
+        let after = (
+            run(&rate, Estimator::Ohdev, grid.clone()),
+            run(&rate, Estimator::Oadev, grid.clone()),
+        );
+        let last = before.0.m.len() - 1;
+        assert!(
+            (after.0.dev[last] / before.0.dev[last] - 1.0).abs() < 1e-6,
+            "Hadamard ignores a ramp"
+        );
+        assert!(
+            after.1.dev[last] > 10.0 * before.1.dev[last],
+            "Allan does not"
+        );
+    }
+
+    #[test]
+    fn time_interval_errors_of_a_known_phase() {
+        // Phase 0, 1, 3, 2, 5 (angle input): MTIE over 2 points is the largest step, 3; over all 5 points, 5.
+        let phase = [0.0, 1.0, 3.0, 2.0, 5.0];
+        let opts = |estimator| StabilityOptions {
+            input: InputKind::Angle,
+            taus: TauGrid::Explicit(vec![1, 4]),
+            ..StabilityOptions::new(1.0, estimator)
+        };
+        let mtie = stability(&phase, &opts(Estimator::Mtie)).unwrap();
+        assert_eq!(mtie.dev, vec![3.0, 5.0]);
+        let tierms = stability(&phase, &opts(Estimator::Tierms)).unwrap();
+        // Lag 1: differences 1, 2, −1, 3 → √(15/4); lag 4: 5.
+        assert!((tierms.dev[0] - (15.0f64 / 4.0).sqrt()).abs() < 1e-12);
+        assert_eq!((tierms.dev[1], tierms.terms[1]), (5.0, 1));
+        assert!(
+            mtie.dev_lo.iter().all(|v| v.is_nan()),
+            "no interval for MTIE"
+        );
+    }
+
+    #[test]
+    fn gaps_are_omitted_or_zeroed_and_bad_options_named() {
+        let mut rate = simulate::white(4000, 1.0, 5);
+        rate[1000..1100].iter_mut().for_each(|w| *w = f64::NAN);
+        let omit = run(&rate, Estimator::Adev, TauGrid::Explicit(vec![1, 10]));
+        let zero = stability(
+            &rate,
+            &StabilityOptions {
+                gaps: GapPolicy::Zero,
+                taus: TauGrid::Explicit(vec![1, 10]),
+                ..StabilityOptions::new(0.01, Estimator::Adev)
+            },
+        )
+        .unwrap();
+        assert!(omit.terms[0] < zero.terms[0] && omit.dev.iter().all(|v| v.is_finite()));
+        assert!(zero.dev[0] > omit.dev[0] * 0.9);
+        let e = Estimator::from_name("theo1").unwrap_err();
+        assert!(e.to_string().contains("\"theo1\" is not available"), "{e}");
+        assert_eq!(
+            Estimator::from_name("allan").unwrap_err().option,
+            "estimator"
+        );
+        let e = stability(&rate, &StabilityOptions::new(0.0, Estimator::Adev)).unwrap_err();
+        assert_eq!(e.option, "tau0");
+    }
+}
