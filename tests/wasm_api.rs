@@ -575,7 +575,15 @@ fn stability_computes_the_family_and_refuses_what_it_does_not() {
     )
     .unwrap();
     let a = allan(&w, opts(r#"{"tau0": 0.1, "taus": [1, 10]}"#)).unwrap();
-    assert!(same(&f64s(&r, "dev"), &f64s(&a, "adev")));
+    // The same estimator by two paths (phase sums here, the integrated rate in allan): equal to rounding.
+    let (dev, adev) = (f64s(&r, "dev"), f64s(&a, "adev"));
+    assert_eq!(dev.len(), adev.len());
+    assert!(
+        dev.iter()
+            .zip(&adev)
+            .all(|(x, y)| (x / y - 1.0).abs() < 1e-12),
+        "{dev:?} vs {adev:?}"
+    );
     assert_eq!(u32s(&r, "terms"), u32s(&a, "terms"));
     let t = stability(
         &w,
