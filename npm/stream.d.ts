@@ -20,6 +20,8 @@ export interface AnalysisOptions {
   input?: InputKind;
   /** The file to read in a zip that holds several. */
   entry?: string;
+  /** The variance of each DAVAR window: "avar" (default), "hvar" (Hadamard), "mvar" (modified Allan). */
+  estimator?: "avar" | "hvar" | "mvar";
 }
 
 export interface MetaEvent {

@@ -145,3 +145,51 @@ fn impossible_configurations_name_the_option() {
         "taus"
     );
 }
+
+/// Each window's Hadamard or modified Allan variance is that estimator of the window's own samples alone
+/// (shared/DESIGN.md §2b), checked against `stability()`, which matches Stable32's tables.
+#[test]
+fn dynamic_hadamard_and_modified_variances_are_those_of_each_window() {
+    use davar::stats::{stability, DavarEstimator, Estimator, StabilityOptions};
+    let mut rate = davar::simulate::white(6000, 1.0, 21);
+    // A rate ramp in the second half, which the Hadamard variance ignores and the modified Allan one does not.
+    rate[3000..]
+        .iter_mut()
+        .enumerate()
+        .for_each(|(j, w)| *w += 0.01 * j as f64);
+    for (estimator, family) in [
+        (DavarEstimator::Hvar, Estimator::Ohdev),
+        (DavarEstimator::Mvar, Estimator::Mdev),
+    ] {
+        let cfg = DavarConfig {
+            estimator,
+            taus: TauGrid::Octave,
+            ..DavarConfig::new(0.01, 1200, 400)
+        };
+        let m = Davar::new(&cfg).unwrap().m().to_vec();
+        let w = Davar::run(&cfg, &rate).unwrap();
+        for k in 0..w.count() {
+            let start = k * 400;
+            let alone = stability(
+                &rate[start..start + 1200],
+                &StabilityOptions {
+                    taus: TauGrid::Explicit(m.clone()),
+                    ci: false,
+                    ..StabilityOptions::new(0.01, family)
+                },
+            )
+            .unwrap();
+            assert_eq!(alone.m, m, "{estimator:?}");
+            for (j, &dev) in alone.dev.iter().enumerate() {
+                let var = w.avar[k * m.len() + j];
+                assert!(
+                    (var.sqrt() / dev - 1.0).abs() < 1e-9,
+                    "{estimator:?} window {k} m {}: {} vs {dev}",
+                    m[j],
+                    var.sqrt()
+                );
+                assert_eq!(w.terms_valid[k * m.len() + j] as u64, alone.terms[j]);
+            }
+        }
+    }
+}

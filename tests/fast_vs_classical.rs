@@ -2,7 +2,9 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use davar::simulate::Gaussian;
-use davar::stats::{Algorithm, Davar, DavarConfig, DavarWindows, GapPolicy, TauGrid};
+use davar::stats::{
+    Algorithm, Davar, DavarConfig, DavarEstimator, DavarWindows, GapPolicy, TauGrid,
+};
 use proptest::prelude::*;
 
 #[derive(Debug, Clone)]
@@ -20,6 +22,7 @@ struct Case {
     jump_at: Option<f64>,
     bias: f64,
     seed: u64,
+    estimator: DavarEstimator,
 }
 
 fn grid() -> impl Strategy<Value = TauGrid> {
@@ -48,28 +51,36 @@ fn case() -> impl Strategy<Value = Case> {
                 prop::option::of(0.0f64..1.0),
                 prop_oneof![Just(0.0), Just(1e4)],
                 any::<u64>(),
+                prop::sample::select(vec![
+                    DavarEstimator::Avar,
+                    DavarEstimator::Hvar,
+                    DavarEstimator::Mvar,
+                ]),
             )
-                .prop_map(move |(samples, holes, jump_at, bias, seed)| Case {
-                    samples,
-                    window,
-                    step,
-                    taus: taus.clone(),
-                    gaps: if zero {
-                        GapPolicy::Zero
-                    } else {
-                        GapPolicy::Omit
-                    },
-                    min_coverage,
-                    chunk,
-                    holes,
-                    jump_at,
-                    bias,
-                    seed,
+                .prop_map(move |(samples, holes, jump_at, bias, seed, estimator)| {
+                    Case {
+                        samples,
+                        window,
+                        step,
+                        taus: taus.clone(),
+                        gaps: if zero {
+                            GapPolicy::Zero
+                        } else {
+                            GapPolicy::Omit
+                        },
+                        min_coverage,
+                        chunk,
+                        holes,
+                        jump_at,
+                        bias,
+                        seed,
+                        estimator,
+                    }
                 })
         })
         // Explicit grids that miss the allowed m entirely are an option error, tested elsewhere.
         .prop_filter("grid has an allowed m", |c| {
-            c.taus.resolve((c.window / 2 - 1) as u32).is_ok()
+            c.taus.resolve((c.window / 3).max(1) as u32).is_ok()
         })
 }
 
@@ -101,6 +112,7 @@ fn run(c: &Case, algorithm: Algorithm, chunk: usize, w: &[f64]) -> DavarWindows 
         algorithm,
         gaps: c.gaps,
         min_coverage: c.min_coverage,
+        estimator: c.estimator,
         ..DavarConfig::new(0.01, c.window, c.step)
     };
     let mut davar = Davar::new(&cfg).unwrap();
@@ -113,7 +125,7 @@ fn run(c: &Case, algorithm: Algorithm, chunk: usize, w: &[f64]) -> DavarWindows 
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 600, ..ProptestConfig::default() })]
 
     #[test]
     fn fast_equals_classical(c in case()) {
@@ -126,11 +138,16 @@ proptest! {
         prop_assert_eq!(&fast.k, &classical.k);
         prop_assert_eq!(&fast.t_centre, &classical.t_centre);
         prop_assert_eq!(&fast.terms_valid, &classical.terms_valid);
+        // 1e-9 of each cell, or of its window's largest cell for a cell whose few terms nearly cancel (a
+        // single Hadamard term near zero is known only to the rounding of the sums it is made of).
+        let taus = fast.avar.len() / fast.k.len().max(1);
         for (i, (a, b)) in fast.avar.iter().zip(&classical.avar).enumerate() {
             if b.is_nan() {
                 prop_assert!(a.is_nan(), "cell {}: fast {} where classical is NaN", i, a);
             } else {
-                prop_assert!((a - b).abs() <= 1e-9 * b.abs(), "cell {}: fast {} vs classical {}", i, a, b);
+                let row = &classical.avar[i / taus * taus..(i / taus + 1) * taus];
+                let largest = row.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
+                prop_assert!((a - b).abs() <= 1e-9 * b.abs() + 1e-13 * largest, "cell {}: fast {} vs classical {}", i, a, b);
             }
         }
     }

@@ -57,6 +57,7 @@ async function analyseRecording(api, source, options, emit, pause) {
     const inferred = options.timeColumn == null ? undefined : reader.report().tau0;
     const tau0 = inferred === undefined ? options.tau0 : inferred;
     const settings = { tau0, window: options.window, step: options.step, taus: options.taus, gaps: options.gaps };
+    if (options.estimator) settings.estimator = options.estimator;
     // The longest τ the record can hold (at least 4 bytes a sample); all of them when the size is unknown.
     const maxM = Math.max(1, Math.min(OVERALL_MAX_M, Math.floor(source.size / 4 / width)));
     engines = options.columns.map(() => ({
@@ -78,12 +79,20 @@ async function analyseRecording(api, source, options, emit, pause) {
   };
 
   // New windows go out with their IEEE-952 fit, computed here rather than on the page's thread, by one fitter per
-  // channel (its correlation between τ made once).
+  // channel (its correlation between τ made once). The IEEE-952 model is of the Allan variance: a Hadamard or
+  // modified Allan surface gets no fit (NaN rows).
+  const allanWindows = !options.estimator || options.estimator === 'avar';
   const sendWindows = (channel, windows) => {
     if (windows.count === 0) return;
     const e = engines[channel];
-    e.fitter ||= new api.WindowFitter(e.davar.tau, e.davar.m, options.window);
-    const fit = e.fitter.fit(windows.avar, windows.termsValid);
+    let fit;
+    if (allanWindows) {
+      e.fitter ||= new api.WindowFitter(e.davar.tau, e.davar.m, options.window);
+      fit = e.fitter.fit(windows.avar, windows.termsValid);
+    } else {
+      const none = new Float64Array(5 * windows.count).fill(NaN);
+      fit = { coefficients: none, errors: none.slice() };
+    }
     emit(MSG.WINDOWS, { channel, ...windows, coefficients: fit.coefficients, errors: fit.errors });
   };
 

@@ -5,7 +5,7 @@ const $ = (id) => document.getElementById(id);
 const ui = {
   file: $('file-input'), tau0: $('opt-tau0'), window: $('opt-window'), step: $('opt-step'), taus: $('opt-taus'), mList: $('opt-m-list'),
   gaps: $('opt-gaps'), format: $('opt-format'), channels: $('opt-channels'), column: $('opt-column'), timeColumn: $('opt-time-column'), channel: $('opt-channel'),
-  input: $('opt-input'), unit: $('opt-unit'), entry: $('opt-entry'), entryBox: $('entry-box'), fitLo: $('opt-fit-lo'), fitHi: $('opt-fit-hi'), fitRangeReset: $('fit-range-reset'), fitUnits: $('fit-units'), exportOverall: $('export-overall'),
+  input: $('opt-input'), unit: $('opt-unit'), estimator: $('opt-estimator'), entry: $('opt-entry'), entryBox: $('entry-box'), fitLo: $('opt-fit-lo'), fitHi: $('opt-fit-hi'), fitRangeReset: $('fit-range-reset'), fitUnits: $('fit-units'), exportOverall: $('export-overall'),
   run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'), exportEvents: $('export-events'), example: $('example'),
   exportCi: $('export-ci'), exportCoeffs: $('export-coeffs'), simulate: $('simulate'), surface: $('opt-surface'),
   events: $('events'),
@@ -27,7 +27,8 @@ function setState(state, text) {
   ui.simulate.disabled = running;
   ui.cancel.disabled = !running;
   ui.exportCsv.disabled = !(run && shown(run) && shown(run).count > 0 && !running);
-  ui.exportCi.disabled = ui.exportCsv.disabled;
+  // The confidence surfaces use the Allan variance's EDF.
+  ui.exportCi.disabled = ui.exportCsv.disabled || run.options.estimator !== 'avar';
   ui.exportCoeffs.disabled = ui.exportCsv.disabled;
   ui.exportEvents.disabled = !(run && state === 'done');
   ui.exportJson.disabled = ui.exportEvents.disabled;
@@ -125,6 +126,7 @@ function readOptions() {
     format: ui.format.value,
     channels: number(ui.channels, 'channels', true),
     input: ui.input.value,
+    estimator: ui.estimator.value,
     entry: ui.entryBox.hidden ? null : ui.entry.value,
   };
 }
@@ -324,7 +326,9 @@ function findEvents(current, lost) {
   const rows = (e) => Array.from(e.start, (start, i) => ({ kind: e.kind[i], start, end: e.end[i], strength: e.strength[i] }));
   current.channels.forEach((c, i) => {
     const w = windowsOf(c);
-    const found = c.count > 0 ? rows(wasm_bindgen.findEvents(w.tCentre, current.m, w.avar, w.termsValid, current.options.window)) : [];
+    // The variance-change test is built on the Allan variance's law: other surfaces report lost data only.
+    const allan = current.options.estimator === 'avar';
+    const found = c.count > 0 && allan ? rows(wasm_bindgen.findEvents(w.tCentre, current.m, w.avar, w.termsValid, current.options.window)) : [];
     c.events = [...found, ...rows(lost[i])].sort((a, b) => a.start - b.start);
   });
 }
@@ -628,8 +632,14 @@ async function drawAll(current) {
       ui.error.textContent = e.message;
       markField(e.message);
     }
-    // Every channel's curve and fit on one plot; the table side by side.
-    const fits = current.channels.map((ch) => noiseFit(ch, range));
+    // Every channel's curve and fit on one plot; the table side by side. Each channel's fit in a task of its
+    // own: while the workers keep both cores busy, no main-thread task should approach 50 ms.
+    const fits = [];
+    for (const ch of current.channels) {
+      fits.push(noiseFit(ch, range));
+      await nextTask();
+      if (superseded()) return;
+    }
     showFit(current.channels, fits);
     showReadings(current.channels, fits);
     const curves = current.channels.filter((ch) => ch.overall).map((ch) => {
@@ -645,11 +655,16 @@ async function drawAll(current) {
     await nextTask();
     if (superseded()) return;
     showEvents(c);
-    const w = inView(current, windowsOf(c));
+    const all = windowsOf(c);
+    await nextTask();
+    if (superseded()) return;
+    const w = inView(current, all);
     // The ADEV surface, or one of its confidence surfaces.
     let surface = w.avar.map(Math.sqrt);
-    let quantity = 'ADEV';
-    if (ui.surface.value !== 'adev' && current.m && w.avar.length > 0) {
+    const estimator = (current.options && current.options.estimator) || 'avar';
+    let quantity = DEVIATION[estimator];
+    // The confidence surfaces use the Allan variance's EDF.
+    if (ui.surface.value !== 'adev' && estimator === 'avar' && current.m && w.avar.length > 0) {
       const ci = wasm_bindgen.davarIntervals(current.m, w.avar, w.termsValid);
       surface = ui.surface.value === 'lo' ? ci.adevLo : ci.adevHi;
       quantity = `ADEV, ${ui.surface.value === 'lo' ? 'lower' : 'upper'} 68.3 % bound`;
@@ -670,6 +685,13 @@ async function drawAll(current) {
 }
 
 const CSV_HEADER = 'window,t_centre_s,m,tau_s,avar,adev,terms_valid,terms_total';
+
+// The surface's deviation by the window variance chosen, and the terms a full window holds at m (W + 1 angle
+// points: N − 2m second differences, N − 3m third differences, N − 3m + 1 modified sums).
+const DEVIATION = { avar: 'ADEV', hvar: 'HDEV', mvar: 'MDEV' };
+function termsPerWindow(options, m) {
+  return options.window + 1 - (options.estimator === 'avar' ? 2 * m : options.estimator === 'hvar' ? 3 * m : 3 * m - 1);
+}
 
 // Rows of a CSV built per task: a long record's export (millions of rows) never freezes the page.
 const CSV_ROWS_PER_TASK = 20_000;
@@ -696,7 +718,7 @@ function davarCsv(current, channel) {
   return csvBlob(CSV_HEADER, w.k.length, m.length, (i, j) => {
     const cell = i * m.length + j;
     const avar = w.avar[cell];
-    return `${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${avar},${Math.sqrt(avar)},${w.termsValid[cell]},${current.options.window - 2 * m[j] + 1}`;
+    return `${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${avar},${Math.sqrt(avar)},${w.termsValid[cell]},${termsPerWindow(current.options, m[j])}`;
   });
 }
 
@@ -718,7 +740,7 @@ function exportName(kind, extension = 'csv', everyChannel = false) {
 }
 
 // The option controls, as "Export settings" saves them and "Load settings" restores them.
-const SETTINGS = ['format', 'column', 'timeColumn', 'channels', 'input', 'unit', 'tau0', 'window', 'step', 'taus', 'mList', 'gaps', 'fitLo', 'fitHi'];
+const SETTINGS = ['format', 'column', 'timeColumn', 'channels', 'input', 'unit', 'tau0', 'window', 'step', 'taus', 'mList', 'gaps', 'estimator', 'fitLo', 'fitHi'];
 const SETTINGS_VERSION = 1;
 
 /** The option controls' values, by setting name. */
@@ -797,7 +819,7 @@ function exportJson() {
     return { name: c.name, windows: plain(w), overall: plain(c.overall), fit: exportedFit(c), events: c.events };
   });
   const array = (a) => (a ? Array.from(a) : null);
-  const result = { file: run.file.name, settings: currentSettings(), tau0: run.tau0, m: array(run.m), tau: array(run.tau), terms: ['Q', 'N', 'B', 'K', 'R'], channels, report: run.report };
+  const result = { file: run.file.name, estimator: run.options.estimator, settings: currentSettings(), tau0: run.tau0, m: array(run.m), tau: array(run.tau), terms: ['Q', 'N', 'B', 'K', 'R'], channels, report: run.report };
   // NaN has no JSON form: written as null.
   download(exportName('results', 'json', true), JSON.stringify(result, (k, v) => (typeof v === 'number' && !Number.isFinite(v) ? null : v)), 'application/json');
 }
@@ -873,7 +895,7 @@ function exportOverall() {
 async function exportCsv() {
   const channel = run && shown(run);
   if (!channel || channel.count === 0) return;
-  const name = exportName('davar');
+  const name = exportName(run.options.estimator === 'avar' ? 'davar' : `davar-${run.options.estimator}`);
   download(name, await davarCsv(run, channel));
 }
 
@@ -882,7 +904,7 @@ async function exportCsv() {
 const SIMULATED = { samples: 720_000, tau0: 0.01, Q: 0.01, N: 0.3, B: 0.05, K: 0.002, R: 0, seed: 7 };
 
 // The bundled and simulated recordings: rates in °/h, fitted over every τ.
-const GYRO_IN_DEG_H = { input: 'rate', unit: 'deg/h', fitLo: '', fitHi: '' };
+const GYRO_IN_DEG_H = { input: 'rate', unit: 'deg/h', estimator: 'avar', fitLo: '', fitHi: '' };
 
 function runSimulation() {
   const rate = wasm_bindgen.simulateGyro(SIMULATED);

@@ -3,7 +3,7 @@
 'use strict';
 const MSG = Object.freeze({
   // page → worker
-  START: 'start', // { wasm: ArrayBuffer, file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn, input, entry?, parts?: ('windows' | 'overall')[] } }
+  START: 'start', // { wasm: ArrayBuffer, file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn, input, entry?, estimator?, parts?: ('windows' | 'overall')[] } }
   DEBUG_PANIC: 'debug-panic', // {}: makes the engine panic, to exercise the panic path
   // worker → page
   META: 'meta', // (windows part) { channels: string[], m: Uint32Array, tau: Float64Array, tau0, tau0Source: 'option' | 'time column' }

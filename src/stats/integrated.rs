@@ -67,4 +67,48 @@ impl Integrated {
             total: total as u64,
         }
     }
+
+    /// Σ H_m[i]² of the overlapping Hadamard variance, `H_m[i] = θ[i+3m] − 3θ[i+2m] + 3θ[i+m] − θ[i]` (NIST SP
+    /// 1065 eq. 18), over its valid terms `i = 0..=len−3m`.
+    pub fn hadamard_sums(&self, m: usize) -> TermSums {
+        let theta = &self.theta;
+        self.sums_of(3 * m, |i| {
+            theta[i + 3 * m] - 3.0 * theta[i + 2 * m] + 3.0 * theta[i + m] - theta[i]
+        })
+    }
+
+    /// Σ of the modified Allan variance's squared inner sums, `Σ_{k=i}^{i+m−1} D_m[k]` (NIST SP 1065 eq. 14), over
+    /// its valid terms `i = 0..=len+1−3m` (each uses w[i..i+3m−2]).
+    pub fn modified_sums(&self, m: usize) -> TermSums {
+        let theta = &self.theta;
+        self.sums_of(3 * m - 1, |i| {
+            (i..i + m)
+                .map(|k| theta[k + 2 * m] - 2.0 * theta[k + m] + theta[k])
+                .sum()
+        })
+    }
+
+    /// Σ term(i)² over the terms `i` whose `span` samples w[i..i+span−1] are all present.
+    fn sums_of(&self, span: usize, term: impl Fn(usize) -> f64) -> TermSums {
+        let samples = self.theta.len() - 1;
+        if span > samples {
+            return TermSums {
+                sum_sq: 0.0,
+                valid: 0,
+                total: 0,
+            };
+        }
+        let total = samples - span + 1;
+        let (mut sum_sq, mut valid) = (CompensatedSum::default(), 0u64);
+        for i in (0..total).filter(|&i| self.missing[i + span] == self.missing[i]) {
+            let t = term(i);
+            sum_sq.add(t * t);
+            valid += 1;
+        }
+        TermSums {
+            sum_sq: sum_sq.value(),
+            valid,
+            total: total as u64,
+        }
+    }
 }

@@ -18,7 +18,7 @@ pub mod taus;
 pub mod units;
 
 pub use avar::{allan, AllanOptions, AllanResult, CiModel, GapPolicy};
-pub use davar::{Algorithm, Davar, DavarConfig, DavarWindows};
+pub use davar::{Algorithm, Davar, DavarConfig, DavarEstimator, DavarWindows};
 pub use input::InputKind;
 pub use stability::{stability, Estimator, StabilityOptions, StabilityResult};
 pub use stream::AllanStream;

@@ -11,6 +11,9 @@ use super::summation::LaneSum;
 
 pub(crate) struct PrefixBuffer {
     sums: Vec<f64>,
+    /// With the double integral on: `T[c] = Σ_{k<c} S[k]` for `c` from the base to one past the newest sample
+    /// (T[c + 1] needs only S[c]), for the modified Allan variance, whose terms are its third differences.
+    double: Option<Vec<f64>>,
     /// Running count of missing samples; wrapping arithmetic is exact for differences below 2³².
     missing: Vec<u32>,
     /// The `c` of `sums[0]`.
@@ -22,9 +25,18 @@ impl PrefixBuffer {
     pub fn new() -> Self {
         Self {
             sums: vec![0.0],
+            double: None,
             missing: vec![0],
             base: 0,
             offset: None,
+        }
+    }
+
+    /// A buffer that also keeps the double integral T (for the modified Allan variance).
+    pub fn with_double_integral() -> Self {
+        Self {
+            double: Some(vec![0.0, 0.0]),
+            ..Self::new()
         }
     }
 
@@ -46,6 +58,16 @@ impl PrefixBuffer {
             self.sums.push(sum);
             self.missing.push(missing);
         }
+        if let Some(double) = &mut self.double {
+            // T[c + 1] = T[c] + S[c] for each new S[c].
+            let new = &self.sums[self.sums.len() - rate.len()..];
+            let mut t = *double.last().unwrap();
+            double.reserve(new.len());
+            for &s in new {
+                t += s;
+                double.push(t);
+            }
+        }
     }
 
     /// Forgets entries before `c` (never the newest), once they are a large enough share to be worth moving.
@@ -54,16 +76,69 @@ impl PrefixBuffer {
         if drop > 0 && drop >= self.sums.len() / 2 {
             self.sums.drain(..drop);
             self.missing.drain(..drop);
+            if let Some(double) = &mut self.double {
+                double.drain(..drop);
+            }
             self.base += drop as u64;
         }
     }
 
-    /// Subtracts the newest value from every entry; terms are unchanged up to rounding.
+    /// Subtracts the newest value from every entry; terms are unchanged up to rounding. The double integral
+    /// follows (less a constant and a line in c, which its third differences cancel), so that T[c + 1] − T[c]
+    /// stays S[c].
     pub fn recentre(&mut self) {
         let newest = *self.sums.last().unwrap();
         for s in &mut self.sums {
             *s -= newest;
         }
+        if let Some(double) = &mut self.double {
+            // Relative to the newest point, so that the result depends on absolute positions only (never on when
+            // the buffer was last trimmed): the same bits whatever the chunking.
+            let at = self.sums.len() - 1;
+            let anchor = double[at];
+            for (k, t) in double.iter_mut().enumerate() {
+                *t -= anchor + newest * (k as f64 - at as f64);
+            }
+        }
+    }
+
+    /// Adds `sign·H²` for the valid third-difference terms `i` in `from..to` to `acc` (lane i mod 4); returns
+    /// how many were valid. On S (`of_double = false`): `H = S[i+3m] − 3S[i+2m] + 3S[i+m] − S[i]`, the Hadamard
+    /// term over w[i..i+3m−1]; on T: the sum of the m second differences from i (the modified Allan variance's
+    /// inner sum, /τ0), over w[i..i+3m−2].
+    pub fn accumulate_third(
+        &self,
+        m: u64,
+        from: u64,
+        to: u64,
+        of_double: bool,
+        sign: f64,
+        acc: &mut LaneSum,
+    ) -> u64 {
+        if from >= to {
+            return 0;
+        }
+        let v: &[f64] = if of_double {
+            self.double
+                .as_deref()
+                .expect("a buffer made with_double_integral")
+        } else {
+            &self.sums
+        };
+        let (lo, m) = ((from - self.base) as usize, m as usize);
+        let reach = if of_double { 3 * m - 1 } else { 3 * m };
+        let before = acc.value();
+        let mut valid = 0;
+        for k in lo..lo + (to - from) as usize {
+            if self.missing[k] != self.missing[k + reach] {
+                continue;
+            }
+            let h = v[k + 3 * m] - 3.0 * v[k + 2 * m] + 3.0 * v[k + m] - v[k];
+            acc.add(self.base + k as u64, sign * (h * h));
+            valid += 1;
+        }
+        acc.note((acc.value() - before).abs(), valid);
+        valid
     }
 
     /// Adds `sign·(D_m[i]/τ0)²` for the valid terms `i` in `from..to` to `acc`; returns how many were valid.

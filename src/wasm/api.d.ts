@@ -53,6 +53,9 @@ export interface DavarOptions {
   minCoverage?: number;
   /** What the samples are; window, step and m count rate samples. */
   input?: InputKind;
+  /** The variance of each window (in the windows' `avar` field): "avar" overlapping Allan (default), "hvar"
+   *  overlapping Hadamard (blind to a rate ramp), "mvar" modified Allan. */
+  estimator?: "avar" | "hvar" | "mvar";
 }
 
 export interface DavarWindows {

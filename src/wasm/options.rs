@@ -7,7 +7,7 @@ use wasm_bindgen::{JsCast, JsValue};
 use crate::ingest::{ColumnSelector, Format, ReaderOptions};
 use crate::stats::avar::Coverage;
 use crate::stats::{
-    Algorithm, AllanOptions, CiModel, DavarConfig, Estimator, GapPolicy, InputKind,
+    Algorithm, AllanOptions, CiModel, DavarConfig, DavarEstimator, Estimator, GapPolicy, InputKind,
     StabilityOptions, TauGrid,
 };
 use crate::OptionError;
@@ -220,6 +220,7 @@ struct DavarJs {
     gaps: Option<String>,
     min_coverage: Option<f64>,
     input: Option<String>,
+    estimator: Option<String>,
 }
 
 pub fn davar_config(value: JsValue) -> Result<DavarConfig, String> {
@@ -235,10 +236,15 @@ pub fn davar_config(value: JsValue) -> Result<DavarConfig, String> {
             "gaps",
             "minCoverage",
             "input",
+            "estimator",
         ],
     )?;
     Ok(DavarConfig {
         input: input(o.input)?,
+        estimator: o
+            .estimator
+            .map_or(Ok(DavarEstimator::Avar), |e| DavarEstimator::from_name(&e))
+            .map_err(option_error)?,
         taus: o.taus.map_or(TauGrid::Octave, |t| t.0),
         algorithm: o
             .algorithm

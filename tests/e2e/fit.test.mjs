@@ -186,3 +186,34 @@ test('the fit τ range: typed in, dragged across the plot, refused when empty', 
   assert.equal(await page.textContent('[data-testid=error]'), '');
   assert.deepEqual(problems, []);
 });
+
+test('the surface variance: the Hadamard surface ignores a rate ramp that swamps the Allan one', async () => {
+  const { page, problems } = await openPage(browser);
+  const next = gaussian(31);
+  // White noise plus a strong ramp (a warming gyro): 60,000 samples at 100 Hz.
+  const values = Array.from({ length: 60_000 }, (_, j) => next() + 2e-3 * j);
+  const file = join(dir, 'ramp.txt');
+  writeFileSync(file, `${values.map((v) => v.toFixed(6)).join('\n')}\n`);
+  const options = { tau0: TAU0, window: 6000, step: 3000, column: '0' };
+  const csvOf = async (estimator) => {
+    await page.selectOption('[data-testid=opt-estimator]', estimator);
+    assert.equal(await analyse(page, file, options), 'done');
+    const d = await download(page, 'export-csv');
+    return { name: d.name, rows: d.text.trim().split('\n').slice(1).map((l) => l.split(',').map(Number)) };
+  };
+  const allan = await csvOf('avar');
+  const hadamard = await csvOf('hvar');
+  assert.match(hadamard.name, /davar-hvar\.csv$/);
+  // Terms per full window: W − 2m + 1 second differences, W − 3m + 1 third differences.
+  const m = 512;
+  const a = allan.rows.find((r) => r[0] === 0 && r[2] === m);
+  const h = hadamard.rows.find((r) => r[0] === 0 && r[2] === m);
+  assert.equal(a[7], 6000 - 2 * m + 1);
+  assert.equal(h[7], 6000 - 3 * m + 1);
+  // At τ = 5.12 s the ramp (a²τ²/2 in the AVAR) dominates the Allan variance; the Hadamard variance keeps the
+  // white noise's level (σ²/(m) per τ0² units, as the Allan variance of white noise alone would be).
+  assert.ok(a[4] > 50 * h[4], `AVAR ${a[4]} vs HVAR ${h[4]}`);
+  assert.ok(Math.abs(h[4] / (1 / m) - 1) < 0.5, `HVAR ${h[4]} vs ${1 / m}`);
+  assert.equal(await page.getAttribute('[data-testid=export-ci]', 'disabled'), '');
+  assert.deepEqual(problems, []);
+});

@@ -1,11 +1,12 @@
-//! Classical DAVAR: every window's overlapping AVAR recomputed from its own samples.
+//! Classical DAVAR: every window's variance (overlapping Allan, Hadamard or modified Allan) recomputed from its own
+//! samples.
 //!
 //! The reference implementation: O(W·|τ|) work per window, written for clarity. Every fast path is tested
 //! against it.
 
 use std::collections::VecDeque;
 
-use super::{DavarWindows, Plan, WindowEngine};
+use super::{DavarEstimator, DavarWindows, Plan, WindowEngine};
 use crate::stats::integrated::Integrated;
 
 pub(super) struct ClassicalDavar {
@@ -41,7 +42,11 @@ impl WindowEngine for ClassicalDavar {
                 // Window k covers w[s..s+W-1], s = k·step (DESIGN §1): its AVAR is that of its own samples.
                 let window = Integrated::new(self.buffer.make_contiguous(), plan.tau0);
                 let sums = plan.m.iter().map(|&m| {
-                    let s = window.term_sums(m as usize);
+                    let s = match plan.estimator {
+                        DavarEstimator::Avar => window.term_sums(m as usize),
+                        DavarEstimator::Hvar => window.hadamard_sums(m as usize),
+                        DavarEstimator::Mvar => window.modified_sums(m as usize),
+                    };
                     (s.sum_sq, s.valid)
                 });
                 plan.emit(self.k, sums, out);

@@ -22,6 +22,9 @@ use crate::stats::summation::LaneSum;
 const ACCURACY: f64 = 1e-12;
 /// Windows of samples between exact recomputations, in units of W.
 const REANCHOR_SAMPLES_PER_WINDOW: usize = 8;
+/// The same for the modified Allan variance, whose terms are third differences of the double integral T: T grows
+/// with the square of the samples since it was last re-centred, and the terms lose the digits T gains.
+const REANCHOR_SAMPLES_PER_WINDOW_MVAR: usize = 1;
 /// Input is taken in slices of this many samples, which bounds the buffer to W + SLICE whatever `push` gets.
 const SLICE: usize = 1 << 16;
 
@@ -41,11 +44,16 @@ pub(super) struct FastDavar {
 
 impl FastDavar {
     pub fn new(plan: &Plan) -> Self {
-        let reanchor_period = (REANCHOR_SAMPLES_PER_WINDOW * plan.window)
-            .div_ceil(plan.step)
-            .max(1);
+        let per_window = match plan.estimator {
+            super::DavarEstimator::Mvar => REANCHOR_SAMPLES_PER_WINDOW_MVAR,
+            _ => REANCHOR_SAMPLES_PER_WINDOW,
+        };
+        let reanchor_period = (per_window * plan.window).div_ceil(plan.step).max(1);
         Self {
-            prefix: PrefixBuffer::new(),
+            prefix: match plan.estimator {
+                super::DavarEstimator::Mvar => PrefixBuffer::with_double_integral(),
+                _ => PrefixBuffer::new(),
+            },
             sums: vec![LaneSum::default(); plan.m.len()],
             valid: vec![0; plan.m.len()],
             k: 0,
@@ -56,15 +64,13 @@ impl FastDavar {
         }
     }
 
-    /// Adds the terms completed by samples `c` in `(from, to]`: `i = c − 2m`, kept if inside the current window.
+    /// Adds the terms completed by samples `c` in `(from, to]`: `i = c − span`, kept if inside the current window.
     fn add_entering_terms(&mut self, plan: &Plan, from: u64, to: u64) {
         for (mi, &m) in plan.m.iter().enumerate() {
-            let span = 2 * m as u64;
+            let span = plan.span(m);
             let first = (from + 1).saturating_sub(span).max(self.start);
             let end = (to + 1).saturating_sub(span);
-            self.valid[mi] += self
-                .prefix
-                .accumulate(m as u64, first, end, 1.0, &mut self.sums[mi]);
+            self.valid[mi] += plan.accumulate(&self.prefix, m, first, end, 1.0, &mut self.sums[mi]);
         }
     }
 
@@ -73,9 +79,7 @@ impl FastDavar {
         let m = plan.m[mi];
         self.sums[mi] = LaneSum::default();
         let end = self.start + plan.total_terms(m);
-        self.valid[mi] = self
-            .prefix
-            .accumulate(m as u64, self.start, end, 1.0, &mut self.sums[mi]);
+        self.valid[mi] = plan.accumulate(&self.prefix, m, self.start, end, 1.0, &mut self.sums[mi]);
     }
 
     /// Emits the window whose last sample just arrived, then removes the terms that leave with the next step.
@@ -106,8 +110,9 @@ impl FastDavar {
         for (mi, &m) in plan.m.iter().enumerate() {
             let end = self.start + plan.total_terms(m);
             if next_start < end {
-                self.valid[mi] -= self.prefix.accumulate(
-                    m as u64,
+                self.valid[mi] -= plan.accumulate(
+                    &self.prefix,
+                    m,
                     self.start,
                     next_start,
                     -1.0,

@@ -32,6 +32,59 @@ impl Algorithm {
     }
 }
 
+/// The variance each window gets: every term inside the window's own W rate samples (W + 1 angle points), the
+/// same as that estimator of the window alone (NIST SP 1065 eqs. 11, 18, 14).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DavarEstimator {
+    /// Overlapping Allan variance: second differences of θ.
+    #[default]
+    Avar,
+    /// Overlapping Hadamard variance: third differences of θ, blind to a rate ramp.
+    Hvar,
+    /// Modified Allan variance: sums of m second differences, i.e. third differences of ∫θ.
+    Mvar,
+}
+
+impl DavarEstimator {
+    pub fn from_name(name: &str) -> Result<Self, OptionError> {
+        match name {
+            "avar" => Ok(Self::Avar),
+            "hvar" => Ok(Self::Hvar),
+            "mvar" => Ok(Self::Mvar),
+            other => Err(OptionError::new(
+                "estimator",
+                format!("unknown estimator \"{other}\"; expected \"avar\", \"hvar\" or \"mvar\""),
+            )),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Avar => "avar",
+            Self::Hvar => "hvar",
+            Self::Mvar => "mvar",
+        }
+    }
+
+    /// Rate samples after a term's first one that complete it (term i is complete once sample i + span is in).
+    fn span(self, m: usize) -> usize {
+        match self {
+            Self::Avar => 2 * m,
+            Self::Hvar => 3 * m,
+            Self::Mvar => 3 * m - 1,
+        }
+    }
+
+    /// The largest m a window of W samples holds a term of.
+    fn max_m(self, window: usize) -> usize {
+        match self {
+            Self::Avar => max_m(window) as usize,
+            Self::Hvar => window / 3,
+            Self::Mvar => (window + 1) / 3,
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct DavarConfig {
     pub tau0: f64,
@@ -43,6 +96,7 @@ pub struct DavarConfig {
     pub min_coverage: f64,
     /// What the samples are; window, step and m count rate samples.
     pub input: InputKind,
+    pub estimator: DavarEstimator,
 }
 
 impl DavarConfig {
@@ -56,6 +110,7 @@ impl DavarConfig {
             gaps: GapPolicy::Omit,
             min_coverage: Coverage::DEFAULT_MIN_COVERAGE,
             input: InputKind::Rate,
+            estimator: DavarEstimator::Avar,
         }
     }
 }
@@ -71,6 +126,7 @@ pub(crate) struct Plan {
     pub step: usize,
     pub m: Vec<u32>,
     pub coverage: Coverage,
+    pub estimator: DavarEstimator,
 }
 
 impl Plan {
@@ -92,13 +148,16 @@ impl Plan {
             ));
         }
         let coverage = Coverage::new(cfg.gaps, cfg.min_coverage)?;
-        let m = cfg.taus.resolve(max_m(cfg.window))?;
+        let m = cfg
+            .taus
+            .resolve(cfg.estimator.max_m(cfg.window).max(1) as u32)?;
         Ok(Self {
             tau0,
             window: cfg.window,
             step: cfg.step,
             m,
             coverage,
+            estimator: cfg.estimator,
         })
     }
 
@@ -107,9 +166,42 @@ impl Plan {
         k * self.step as u64
     }
 
-    /// Terms of one m in a full window: `W − 2m + 1`.
+    /// Terms of one m in a full window: `W + 1 − span` (W − 2m + 1 for the Allan variance).
     pub fn total_terms(&self, m: u32) -> u64 {
-        (self.window - 2 * m as usize + 1) as u64
+        (self.window + 1 - self.estimator.span(m as usize)) as u64
+    }
+
+    /// Rate samples after a term's first that complete it.
+    pub fn span(&self, m: u32) -> u64 {
+        self.estimator.span(m as usize) as u64
+    }
+
+    /// Adds `sign·(term/τ0)²` for the valid terms `from..to` at m to `acc`; returns how many were valid.
+    pub fn accumulate(
+        &self,
+        prefix: &crate::stats::prefix::PrefixBuffer,
+        m: u32,
+        from: u64,
+        to: u64,
+        sign: f64,
+        acc: &mut crate::stats::summation::LaneSum,
+    ) -> u64 {
+        let m64 = m as u64;
+        match self.estimator {
+            DavarEstimator::Avar => prefix.accumulate(m64, from, to, sign, acc),
+            DavarEstimator::Hvar => prefix.accumulate_third(m64, from, to, false, sign, acc),
+            DavarEstimator::Mvar => prefix.accumulate_third(m64, from, to, true, sign, acc),
+        }
+    }
+
+    /// The variance from the sum of squared terms: Σ/(2τ²C) for the Allan variance (NIST SP 1065 eq. 11),
+    /// Σ/(6τ²C) for the Hadamard (eq. 18), Σ/(2m²τ²C) for the modified Allan (eq. 14).
+    fn scale(&self, m: u32) -> f64 {
+        match self.estimator {
+            DavarEstimator::Avar => 1.0,
+            DavarEstimator::Hvar => 1.0 / 3.0,
+            DavarEstimator::Mvar => 1.0 / (m as f64 * m as f64),
+        }
     }
 
     /// Appends window `k` given, for each m, `Σ D_m²` and the valid-term count.
@@ -119,8 +211,12 @@ impl Plan {
             .push((self.start(k) as f64 + self.window as f64 / 2.0) * self.tau0);
         for (&m, (sum_d2, valid)) in self.m.iter().zip(sums) {
             let tau = m as f64 * self.tau0;
-            out.avar
-                .push(self.coverage.avar(sum_d2, tau, valid, self.total_terms(m)));
+            out.avar.push(self.coverage.avar(
+                sum_d2 * self.scale(m),
+                tau,
+                valid,
+                self.total_terms(m),
+            ));
             out.terms_valid.push(valid as u32);
         }
     }
