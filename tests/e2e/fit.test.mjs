@@ -210,10 +210,12 @@ test('the surface variance: the Hadamard surface ignores a rate ramp that swamps
   const h = hadamard.rows.find((r) => r[0] === 0 && r[2] === m);
   assert.equal(a[7], 6000 - 2 * m + 1);
   assert.equal(h[7], 6000 - 3 * m + 1);
-  // At τ = 5.12 s the ramp (a²τ²/2 in the AVAR) dominates the Allan variance; the Hadamard variance keeps the
-  // white noise's level (σ²/(m) per τ0² units, as the Allan variance of white noise alone would be).
+  // At τ = 5.12 s the ramp (R²τ²/2 in the AVAR, R = 0.2 /s: 0.52) dominates the Allan variance; the Hadamard
+  // variance, blind to it, stays at the white noise's level (σ²/m, 0.002).
   assert.ok(a[4] > 50 * h[4], `AVAR ${a[4]} vs HVAR ${h[4]}`);
-  assert.ok(Math.abs(h[4] / (1 / m) - 1) < 0.5, `HVAR ${h[4]} vs ${1 / m}`);
+  // Where the window holds enough terms to say so (m = 64, about 90 independent ones): HVAR = σ²/m.
+  const h64 = hadamard.rows.find((r) => r[0] === 0 && r[2] === 64);
+  assert.ok(Math.abs(h64[4] / (1 / 64) - 1) < 0.3, `HVAR ${h64[4]} vs ${1 / 64}`);
   assert.equal(await page.getAttribute('[data-testid=export-ci]', 'disabled'), '');
   assert.deepEqual(problems, []);
 });
