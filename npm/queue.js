@@ -4,7 +4,7 @@
 export function normalise(options) {
   if (!options || typeof options !== 'object') throw new TypeError('analyse: options must be an object');
   const { column = 0, timeColumn = null, format = 'auto', channels = 1, taus = 'octave', gaps = 'omit', input = 'rate', ...rest } = options;
-  const known = ['tau0', 'window', 'step', 'entry', 'estimator'];
+  const known = ['tau0', 'window', 'step', 'entry', 'estimator', 'curves'];
   const unknown = Object.keys(rest).filter((k) => !known.includes(k));
   if (unknown.length) throw new TypeError(`analyse: unknown option \`${unknown[0]}\``);
   return { ...rest, taus, gaps, format, channels, timeColumn, input, columns: Array.isArray(column) ? column : [column] };

@@ -22,6 +22,8 @@ export interface AnalysisOptions {
   entry?: string;
   /** The variance of each DAVAR window: "avar" (default), "hvar" (Hadamard), "mvar" (modified Allan). */
   estimator?: "avar" | "hvar" | "mvar";
+  /** Further whole-record curves, streamed beside the Allan one (`overall` events carry them in `extras`). */
+  curves?: ("hvar" | "mvar")[];
 }
 
 export interface MetaEvent {
@@ -51,6 +53,8 @@ export interface OverallEvent {
   type: "overall";
   channel: number;
   result: AllanResult;
+  /** The further curves asked for in `curves`, each allan()-shaped (`adev` holds HDEV or MDEV). */
+  extras: { hvar?: AllanResult; mvar?: AllanResult };
 }
 
 export interface ProgressEvent {

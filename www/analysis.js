@@ -67,6 +67,8 @@ async function analyseRecording(api, source, options, emit, pause) {
       toRate: new api.RateConverter(options.input || 'rate', tau0),
       davar: windowsPart ? new api.Davar(settings) : null,
       overall: overallPart ? new api.AllanStream({ tau0, maxM, gaps: options.gaps }) : null,
+      // Further whole-record curves the user asked for (Hadamard, modified Allan), each streamed alike.
+      extras: overallPart ? (options.curves || []).map((estimator) => ({ estimator, stream: new api.AllanStream({ tau0, maxM, gaps: options.gaps, estimator }) })) : [],
       gaps: overallPart ? new api.GapFinder() : null,
     }));
     if (!windowsPart) return;
@@ -98,7 +100,9 @@ async function analyseRecording(api, source, options, emit, pause) {
 
   const sendOverall = () => {
     if (!overallPart) return;
-    engines.forEach((e, channel) => emit(MSG.OVERALL, { channel, result: e.overall.result() }));
+    engines.forEach((e, channel) => emit(MSG.OVERALL, {
+      channel, result: e.overall.result(), extras: Object.fromEntries(e.extras.map((x) => [x.estimator, x.stream.result()])),
+    }));
     lastOverall = Date.now();
   };
 
@@ -119,6 +123,7 @@ async function analyseRecording(api, source, options, emit, pause) {
         }
         if (overallPart) {
           e.overall.push(rate);
+          e.extras.forEach((x) => x.stream.push(rate));
           e.gaps.push(rate);
         }
       });
@@ -157,7 +162,7 @@ async function analyseRecording(api, source, options, emit, pause) {
   const wasmBytes = api.wasmMemoryBytes();
   // After an error the objects are left to the FinalizationRegistry (or to the worker's end).
   reader.free();
-  engines.forEach((e) => [e.toRate, e.fitter, e.davar, e.overall, e.gaps].forEach((o) => o?.free()));
+  engines.forEach((e) => [e.toRate, e.fitter, e.davar, e.overall, e.gaps, ...e.extras.map((x) => x.stream)].forEach((o) => o?.free()));
   emit(MSG.DONE, { parts, report, samples, lost, wasmBytes });
 }
 

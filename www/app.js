@@ -5,7 +5,7 @@ const $ = (id) => document.getElementById(id);
 const ui = {
   file: $('file-input'), tau0: $('opt-tau0'), window: $('opt-window'), step: $('opt-step'), taus: $('opt-taus'), mList: $('opt-m-list'),
   gaps: $('opt-gaps'), format: $('opt-format'), channels: $('opt-channels'), column: $('opt-column'), timeColumn: $('opt-time-column'), channel: $('opt-channel'),
-  input: $('opt-input'), unit: $('opt-unit'), estimator: $('opt-estimator'), entry: $('opt-entry'), entryBox: $('entry-box'), fitLo: $('opt-fit-lo'), fitHi: $('opt-fit-hi'), fitRangeReset: $('fit-range-reset'), fitUnits: $('fit-units'), exportOverall: $('export-overall'),
+  input: $('opt-input'), unit: $('opt-unit'), estimator: $('opt-estimator'), curveHvar: $('opt-curve-hvar'), curveMvar: $('opt-curve-mvar'), entry: $('opt-entry'), entryBox: $('entry-box'), fitLo: $('opt-fit-lo'), fitHi: $('opt-fit-hi'), fitRangeReset: $('fit-range-reset'), fitUnits: $('fit-units'), exportOverall: $('export-overall'),
   run: $('run'), cancel: $('cancel'), exportCsv: $('export-csv'), exportEvents: $('export-events'), example: $('example'),
   exportCi: $('export-ci'), exportCoeffs: $('export-coeffs'), simulate: $('simulate'), surface: $('opt-surface'),
   events: $('events'),
@@ -127,6 +127,7 @@ function readOptions() {
     channels: number(ui.channels, 'channels', true),
     input: ui.input.value,
     estimator: ui.estimator.value,
+    curves: [ui.curveHvar, ui.curveMvar].filter((b) => b.checked).map((b) => b.value),
     entry: ui.entryBox.hidden ? null : ui.entry.value,
   };
 }
@@ -152,7 +153,7 @@ function newRun(file, options) {
 }
 
 function newChannel(name) {
-  return { name, count: 0, k: [], tCentre: [], avar: [], termsValid: [], coefficients: [], errors: [], overall: null, events: [] };
+  return { name, count: 0, k: [], tCentre: [], avar: [], termsValid: [], coefficients: [], errors: [], overall: null, extras: {}, events: [] };
 }
 
 /** The channel on display. */
@@ -241,8 +242,8 @@ function onWorkerMessage(current, msg, worker) {
       current.tau = msg.tau;
       current.tau0 = msg.tau0;
       current.channels = msg.channels.map(newChannel);
-      current.earlyOverall.forEach((result, i) => {
-        if (current.channels[i]) current.channels[i].overall = result;
+      current.earlyOverall.forEach((early, i) => {
+        if (current.channels[i]) Object.assign(current.channels[i], early);
       });
       setChannels(msg.channels);
       if (msg.tau0Source === 'time column') ui.tau0.value = String(msg.tau0);
@@ -261,8 +262,8 @@ function onWorkerMessage(current, msg, worker) {
     }
     case MSG.OVERALL:
       // The overall worker may be ahead of the windows worker's META.
-      if (current.channels[msg.channel]) current.channels[msg.channel].overall = msg.result;
-      else current.earlyOverall[msg.channel] = msg.result;
+      if (current.channels[msg.channel]) Object.assign(current.channels[msg.channel], { overall: msg.result, extras: msg.extras || {} });
+      else current.earlyOverall[msg.channel] = { overall: msg.result, extras: msg.extras || {} };
       scheduleDraw(current);
       break;
     case MSG.PROGRESS: {
@@ -642,11 +643,20 @@ async function drawAll(current) {
     }
     showFit(current.channels, fits);
     showReadings(current.channels, fits);
+    const many = current.channels.length > 1;
     const curves = current.channels.filter((ch) => ch.overall).map((ch) => {
       const f = fits[current.channels.indexOf(ch)];
       const o = ch.overall;
-      return { name: current.channels.length > 1 ? ch.name : '', tau: o.tau, adev: o.adev, adevLo: o.adevLo, adevHi: o.adevHi, fit: f && f.fit && !f.fit.failed ? f.fit : null };
+      const hasExtras = Object.keys(ch.extras || {}).length > 0;
+      return { name: many ? `${ch.name}${hasExtras ? ' ADEV' : ''}` : hasExtras ? 'ADEV' : '', tau: o.tau, adev: o.adev, adevLo: o.adevLo, adevHi: o.adevHi, fit: f && f.fit && !f.fit.failed ? f.fit : null };
     });
+    // The further curves asked for, with their intervals (the IEEE-952 fit is of the Allan variance alone).
+    for (const ch of current.channels) {
+      for (const [estimator, x] of Object.entries(ch.extras || {})) {
+        const label = DEVIATION[estimator];
+        curves.push({ name: many ? `${ch.name} ${label}` : label, tau: x.tau, adev: x.adev, adevLo: x.adevLo, adevHi: x.adevHi, fit: null });
+      }
+    }
     await nextTask();
     if (superseded()) return;
     const rateUnit = datasheet([0, 0, 0, 0, 0]).rateUnit;
@@ -816,7 +826,7 @@ function exportJson() {
   if (!run) return;
   const channels = run.channels.map((c) => {
     const w = windowsOf(c);
-    return { name: c.name, windows: plain(w), overall: plain(c.overall), fit: exportedFit(c), events: c.events };
+    return { name: c.name, windows: plain(w), overall: plain(c.overall), extras: plain(c.extras), fit: exportedFit(c), events: c.events };
   });
   const array = (a) => (a ? Array.from(a) : null);
   const result = { file: run.file.name, estimator: run.options.estimator, settings: currentSettings(), tau0: run.tau0, m: array(run.m), tau: array(run.tau), terms: ['Q', 'N', 'B', 'K', 'R'], channels, report: run.report };
@@ -876,7 +886,7 @@ async function exportCoefficients() {
 /** Every channel's whole-record curve with its interval, EDF and noise type, and its fit's model at each τ. */
 function exportOverall() {
   if (!run) return;
-  const lines = ['channel,m,tau_s,avar,adev,adev_lo,adev_hi,edf,alpha,fit_adev,in_fit_span'];
+  const lines = ['channel,estimator,m,tau_s,var,dev,dev_lo,dev_hi,edf,alpha,fit_adev,in_fit_span'];
   const range = safeFitRange();
   for (const c of run.channels) {
     const o = c.overall;
@@ -886,8 +896,12 @@ function exportOverall() {
     o.tau.forEach((tau, i) => {
       const model = fit ? Math.sqrt(fit.fitted[i]) : NaN;
       const inSpan = fit && tau >= fit.tauLo && tau <= fit.tauHi ? 1 : 0;
-      lines.push(`${c.name},${o.m[i]},${tau},${o.avar[i]},${o.adev[i]},${o.adevLo[i]},${o.adevHi[i]},${o.edf[i]},${o.alpha ? o.alpha[i] : ''},${model},${inSpan}`);
+      lines.push(`${c.name},oadev,${o.m[i]},${tau},${o.avar[i]},${o.adev[i]},${o.adevLo[i]},${o.adevHi[i]},${o.edf[i]},${o.alpha ? o.alpha[i] : ''},${model},${inSpan}`);
     });
+    for (const [estimator, x] of Object.entries(c.extras || {})) {
+      const name = { hvar: 'ohdev', mvar: 'mdev' }[estimator];
+      x.tau.forEach((tau, i) => lines.push(`${c.name},${name},${x.m[i]},${tau},${x.avar[i]},${x.adev[i]},${x.adevLo[i]},${x.adevHi[i]},${x.edf[i]},${x.alpha[i]},NaN,0`));
+    }
   }
   download(exportName('whole-record', 'csv', true), `${lines.join('\n')}\n`);
 }

@@ -3,12 +3,12 @@
 'use strict';
 const MSG = Object.freeze({
   // page → worker
-  START: 'start', // { wasm: ArrayBuffer, file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn, input, entry?, estimator?, parts?: ('windows' | 'overall')[] } }
+  START: 'start', // { wasm: ArrayBuffer, file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn, input, entry?, estimator?, curves?: ('hvar' | 'mvar')[], parts?: ('windows' | 'overall')[] } }
   DEBUG_PANIC: 'debug-panic', // {}: makes the engine panic, to exercise the panic path
   // worker → page
   META: 'meta', // (windows part) { channels: string[], m: Uint32Array, tau: Float64Array, tau0, tau0Source: 'option' | 'time column' }
   WINDOWS: 'windows', // (windows part) { channel, k, tCentre, avar, termsValid, coefficients, errors: Float64Array (count × 5: Q…R) }
-  OVERALL: 'overall', // (overall part) { channel, result: allan()-shaped result of everything read so far }
+  OVERALL: 'overall', // (overall part) { channel, result: allan()-shaped result of everything read so far, extras: { hvar?, mvar?: the same for the further curves asked for } }
   PROGRESS: 'progress', // { bytes, total, samples, wasmBytes }
   DONE: 'done', // { parts, report, samples, lost: per channel { start, end, kind, strength } of missing data ([] without the overall part), wasmBytes }
   ERROR: 'error', // { message }

@@ -1,7 +1,9 @@
 //! The overlapping Allan variance of a whole record (DESIGN §1), with gap policies and confidence intervals.
 
 pub use super::edf::CiModel;
-use super::edf::{adev_interval, edf_overlapping_allan_model, identify_noise, CONFIDENCE};
+use super::edf::{
+    adev_interval, edf_greenhall, identify_noise, Variance, CONFIDENCE, OVERLAPPING_ALLAN,
+};
 use super::input::{to_rate, InputKind};
 use super::integrated::Integrated;
 use super::taus::TauGrid;
@@ -212,6 +214,7 @@ pub fn allan(samples: &[f64], opts: &AllanOptions) -> Result<AllanResult, Option
         &sums,
         coverage,
         intervals,
+        OVERLAPPING_ALLAN,
         noise_types,
     ))
 }
@@ -243,6 +246,7 @@ pub(crate) fn allan_from_sums(
     sums: &[TermSums],
     coverage: Coverage,
     intervals: Intervals,
+    variance: Variance,
     noise_types: impl FnOnce(&[f64], &[f64]) -> Vec<i32>,
 ) -> AllanResult {
     let tau: Vec<f64> = m.iter().map(|&m| m as f64 * tau0).collect();
@@ -259,7 +263,7 @@ pub(crate) fn allan_from_sums(
         .zip(&alpha)
         .map(|(((&m, s), a), &alpha)| {
             if intervals.enabled && a.is_finite() {
-                edf_overlapping_allan_model(alpha, m, s.valid, intervals.model)
+                edf_greenhall(alpha, variance, m, s.valid, intervals.model)
             } else {
                 f64::NAN
             }

@@ -7,7 +7,7 @@
 //! 35th PTTI, 2003), which Stable32 uses; the noise type at each τ by the lag-1 autocorrelation method of
 //! Riley & Greenhall (2004).
 
-use statrs::distribution::{ChiSquared, ContinuousCDF};
+use statrs::distribution::{ChiSquared, ContinuousCDF, Normal};
 
 /// Which variant of Greenhall & Riley's EDF the intervals use for the rate noises (α ≤ 0).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -478,9 +478,23 @@ fn chi2_tails(edf: f64, confidence: f64) -> Option<(f64, f64)> {
         return None;
     }
     let chi2 = ChiSquared::new(edf).ok()?;
+    let quantile = |p: f64| {
+        let q = chi2.inverse_cdf(p);
+        // statrs' inversion can fail for very large EDF (hundreds of thousands): there the Wilson–Hilferty
+        // form k(1 − 2/9k + z·√(2/9k))³ is exact to far better than the interval needs.
+        if q.is_finite() && q > 0.0 {
+            q
+        } else {
+            let z = Normal::new(0.0, 1.0)
+                .expect("the standard normal")
+                .inverse_cdf(p);
+            let c = 2.0 / (9.0 * edf);
+            edf * (1.0 - c + z * c.sqrt()).powi(3)
+        }
+    };
     Some((
-        chi2.inverse_cdf((1.0 + confidence) / 2.0),
-        chi2.inverse_cdf((1.0 - confidence) / 2.0),
+        quantile((1.0 + confidence) / 2.0),
+        quantile((1.0 - confidence) / 2.0),
     ))
 }
 
@@ -673,5 +687,19 @@ mod tests {
         let (lo95, hi95) = adev_interval(4.0, 10.0, 0.95);
         assert!(lo95 < lo && hi95 > hi);
         assert!(adev_interval(f64::NAN, 3.0, CONFIDENCE).0.is_nan());
+    }
+
+    #[test]
+    fn intervals_hold_for_very_large_edf() {
+        // Hundreds of thousands of degrees of freedom (a modified Allan variance at m = 2 of 720,000 samples):
+        // the interval still brackets the value, by about 1/√(2·edf).
+        for edf in [336_622.05, 1e6, 5e7] {
+            let (lo, hi) = adev_interval(1.0, edf, CONFIDENCE);
+            assert!(lo < 1.0 && 1.0 < hi, "edf {edf}: {lo}..{hi}");
+            assert!(
+                ((hi - lo) / 2.0 * (2.0 * edf).sqrt() - 1.0).abs() < 0.01,
+                "edf {edf}: {lo}..{hi}"
+            );
+        }
     }
 }

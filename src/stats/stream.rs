@@ -1,13 +1,15 @@
-//! The overlapping Allan variance of a whole record, accumulated while it streams.
+//! The overlapping Allan variance of a whole record (or its Hadamard or modified Allan variance), accumulated
+//! while it streams.
 //!
 //! Same estimator as [`allan`](super::allan), but fed in chunks with state bounded by the largest m: the last
-//! `2·max_m + 1` integrated values (plus one slice) and one compensated sum per τ. The page uses it for the overall ADEV
-//! curve of a file that is never held in memory.
+//! `2·max_m + 1` integrated values (3·max_m + 1 for the others, plus one slice) and one compensated sum per τ. The
+//! page uses it for the overall curves of a file that is never held in memory.
 
 use super::avar::{
-    allan_from_sums, alpha_from_slopes, check_samples, max_m, sample_message, validate_tau0,
-    AllanResult, Coverage, GapPolicy, Intervals, TermSums,
+    allan_from_sums, alpha_from_slopes, check_samples, sample_message, validate_tau0, AllanResult,
+    Coverage, GapPolicy, Intervals, TermSums,
 };
+use super::davar::DavarEstimator;
 use super::edf::CONFIDENCE;
 use super::prefix::PrefixBuffer;
 use super::summation::LaneSum;
@@ -19,6 +21,7 @@ pub const MAX_STREAM_M: u32 = 1 << 24;
 
 pub struct AllanStream {
     tau0: f64,
+    estimator: DavarEstimator,
     coverage: Coverage,
     m: Vec<u32>,
     prefix: PrefixBuffer,
@@ -29,6 +32,25 @@ pub struct AllanStream {
 impl AllanStream {
     /// `largest_m` caps the grid, since the record's length is not known in advance.
     pub fn new(
+        tau0: f64,
+        taus: &TauGrid,
+        gaps: GapPolicy,
+        min_coverage: f64,
+        largest_m: u32,
+    ) -> Result<Self, OptionError> {
+        Self::of(
+            DavarEstimator::Avar,
+            tau0,
+            taus,
+            gaps,
+            min_coverage,
+            largest_m,
+        )
+    }
+
+    /// A stream of `estimator` (the overlapping Allan, Hadamard or modified Allan variance).
+    pub fn of(
+        estimator: DavarEstimator,
         tau0: f64,
         taus: &TauGrid,
         gaps: GapPolicy,
@@ -46,8 +68,9 @@ impl AllanStream {
         let m = taus.resolve(largest_m)?;
         Ok(Self {
             tau0,
+            estimator,
             coverage,
-            prefix: PrefixBuffer::new(),
+            prefix: estimator.buffer(),
             sums: vec![LaneSum::default(); m.len()],
             valid: vec![0; m.len()],
             m,
@@ -64,7 +87,8 @@ impl AllanStream {
         check_samples(rate)
             .map_err(|(i, v)| OptionError::new("rate", sample_message(first + i as u64, v)))?;
         const SLICE: u64 = 1 << 16;
-        let reach = 2 * *self.m.last().expect("resolve never returns an empty grid") as u64;
+        let largest = *self.m.last().expect("resolve never returns an empty grid");
+        let reach = self.estimator.span(largest as usize) as u64 + 1;
         while !rate.is_empty() {
             // Slices end at multiples of SLICE samples, so re-centring happens at the same samples (and the
             // result is bit-identical) whatever the chunking.
@@ -76,14 +100,14 @@ impl AllanStream {
             let newest = self.prefix.len();
             // Sample c completes the term i = c − 2m of each m.
             for (mi, &m) in self.m.iter().enumerate() {
-                let span = 2 * m as u64;
+                let span = self.estimator.span(m as usize) as u64;
                 let (first, end) = (
                     (before + 1).saturating_sub(span),
                     (newest + 1).saturating_sub(span),
                 );
                 self.valid[mi] +=
-                    self.prefix
-                        .accumulate(m as u64, first, end, 1.0, &mut self.sums[mi]);
+                    self.estimator
+                        .accumulate(&self.prefix, m, first, end, 1.0, &mut self.sums[mi]);
             }
             if newest % SLICE == 0 {
                 // Nothing is ever removed here, so the sums may be re-centred at any sample.
@@ -98,7 +122,9 @@ impl AllanStream {
     /// The AVAR of everything pushed so far, over the grid's m that the record is long enough for.
     pub fn result(&self, ci: bool) -> AllanResult {
         let samples = self.prefix.len();
-        let allowed = max_m(samples.min(usize::MAX as u64) as usize);
+        let allowed = self
+            .estimator
+            .max_m(samples.min(usize::MAX as u64) as usize) as u32;
         let tau0_sq = self.tau0 * self.tau0;
         let (m, sums): (Vec<u32>, Vec<TermSums>) = self
             .m
@@ -106,11 +132,11 @@ impl AllanStream {
             .enumerate()
             .take_while(|&(_, &m)| m <= allowed)
             .map(|(mi, &m)| {
-                let total = samples - 2 * m as u64 + 1;
+                let total = samples + 1 - self.estimator.span(m as usize) as u64;
                 (
                     m,
                     TermSums {
-                        sum_sq: self.sums[mi].value() * tau0_sq,
+                        sum_sq: self.sums[mi].value() * tau0_sq * self.estimator.scale(m),
                         valid: self.valid[mi],
                         total,
                     },
@@ -129,7 +155,57 @@ impl AllanStream {
             &sums,
             self.coverage,
             intervals,
+            self.estimator.variance(),
             alpha_from_slopes,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulate;
+    use crate::stats::{stability, Estimator, StabilityOptions};
+
+    #[test]
+    fn streamed_hadamard_and_modified_variances_are_the_whole_record_s() {
+        let rate = simulate::white(20_000, 1.0, 12);
+        for (estimator, family) in [
+            (DavarEstimator::Avar, Estimator::Oadev),
+            (DavarEstimator::Hvar, Estimator::Ohdev),
+            (DavarEstimator::Mvar, Estimator::Mdev),
+        ] {
+            let mut s = AllanStream::of(
+                estimator,
+                0.01,
+                &TauGrid::Octave,
+                GapPolicy::Omit,
+                0.0,
+                4096,
+            )
+            .unwrap();
+            for chunk in rate.chunks(777) {
+                s.push(chunk).unwrap();
+            }
+            let r = s.result(true);
+            let whole = stability(
+                &rate,
+                &StabilityOptions {
+                    taus: TauGrid::Explicit(r.m.clone()),
+                    ..StabilityOptions::new(0.01, family)
+                },
+            )
+            .unwrap();
+            assert_eq!(r.m, whole.m, "{estimator:?}");
+            for i in 0..r.m.len() {
+                assert!(
+                    (r.adev[i] / whole.dev[i] - 1.0).abs() < 1e-9,
+                    "{estimator:?} m {}",
+                    r.m[i]
+                );
+                assert_eq!(r.terms[i] as u64, whole.terms[i]);
+                assert!(r.adev_lo[i] < r.adev[i] && r.adev[i] < r.adev_hi[i]);
+            }
+        }
     }
 }

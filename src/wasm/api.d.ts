@@ -75,6 +75,9 @@ export interface AllanStreamOptions {
   taus?: TauGrid;
   gaps?: GapPolicy;
   minCoverage?: number;
+  /** The variance streamed (its result keeps allan()'s shape: `adev` holds its deviation): "avar" (default),
+   *  "hvar" overlapping Hadamard, "mvar" modified Allan. */
+  estimator?: "avar" | "hvar" | "mvar";
 }
 
 export type ColumnRef = number | string;

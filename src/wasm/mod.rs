@@ -566,8 +566,15 @@ impl AllanStreamJs {
         #[wasm_bindgen(unchecked_param_type = "AllanStreamOptions")] opts: JsValue,
     ) -> Result<AllanStreamJs, JsError> {
         let o = options::allan_stream_options(opts).map_err(error)?;
-        let inner = stats::AllanStream::new(o.tau0, &o.taus, o.gaps, o.min_coverage, o.max_m)
-            .map_err(error)?;
+        let inner = stats::AllanStream::of(
+            o.estimator,
+            o.tau0,
+            &o.taus,
+            o.gaps,
+            o.min_coverage,
+            o.max_m,
+        )
+        .map_err(error)?;
         Ok(Self { inner })
     }
 

@@ -264,6 +264,7 @@ struct AllanStreamJs {
     taus: Option<Taus>,
     gaps: Option<String>,
     min_coverage: Option<f64>,
+    estimator: Option<String>,
 }
 
 pub struct AllanStreamOptions {
@@ -272,13 +273,14 @@ pub struct AllanStreamOptions {
     pub taus: TauGrid,
     pub gaps: GapPolicy,
     pub min_coverage: f64,
+    pub estimator: DavarEstimator,
 }
 
 pub fn allan_stream_options(value: JsValue) -> Result<AllanStreamOptions, String> {
     let o: AllanStreamJs = parse(
         value,
         "AllanStream options",
-        &["tau0", "maxM", "taus", "gaps", "minCoverage"],
+        &["tau0", "maxM", "taus", "gaps", "minCoverage", "estimator"],
     )?;
     Ok(AllanStreamOptions {
         tau0: o.tau0,
@@ -286,6 +288,10 @@ pub fn allan_stream_options(value: JsValue) -> Result<AllanStreamOptions, String
         taus: o.taus.map_or(TauGrid::Octave, |t| t.0),
         gaps: gaps(o.gaps)?,
         min_coverage: o.min_coverage.unwrap_or(Coverage::DEFAULT_MIN_COVERAGE),
+        estimator: o
+            .estimator
+            .map_or(Ok(DavarEstimator::Avar), |e| DavarEstimator::from_name(&e))
+            .map_err(option_error)?,
     })
 }
 

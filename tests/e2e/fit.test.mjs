@@ -86,13 +86,14 @@ test('three gyros: every curve and fit on one plot, the table per axis, exports 
   assert.equal(coefficients.name, 'three-coefficients.csv');
   assert.deepEqual([...channelsOf((await download(page, 'export-ci')).text)], ['gx', 'gy', 'gz']);
   const overall = (await download(page, 'export-overall')).text.trim().split('\n');
-  assert.equal(overall[0], 'channel,m,tau_s,avar,adev,adev_lo,adev_hi,edf,alpha,fit_adev,in_fit_span');
+  assert.equal(overall[0], 'channel,estimator,m,tau_s,var,dev,dev_lo,dev_hi,edf,alpha,fit_adev,in_fit_span');
   for (const name of ['gx', 'gy', 'gz']) {
     const rows = overall.slice(1).map((l) => l.split(',')).filter((r) => r[0] === name);
-    const inside = rows.filter((r) => r[10] === '1');
+    assert.ok(rows.every((r) => r[1] === 'oadev'));
+    const inside = rows.filter((r) => r[11] === '1');
     assert.ok(inside.length >= 8, `${name}: ${inside.length} τ inside the fit span`);
     // Inside the span the model is within 10 % of the curve (the span's own definition).
-    for (const r of inside) assert.ok(Math.abs(Number(r[9]) / Number(r[4]) - 1) <= 0.1 + 1e-9, `${name} τ ${r[2]}: fit ${r[9]} vs ${r[4]}`);
+    for (const r of inside) assert.ok(Math.abs(Number(r[10]) / Number(r[5]) - 1) <= 0.1 + 1e-9, `${name} τ ${r[3]}: fit ${r[10]} vs ${r[5]}`);
   }
   const json = JSON.parse((await download(page, 'export-json')).text);
   assert.deepEqual(json.channels.map((c) => c.name), ['gx', 'gy', 'gz']);
@@ -217,5 +218,14 @@ test('the surface variance: the Hadamard surface ignores a rate ramp that swamps
   const h64 = hadamard.rows.find((r) => r[0] === 0 && r[2] === 64);
   assert.ok(Math.abs(h64[4] / (1 / 64) - 1) < 0.3, `HVAR ${h64[4]} vs ${1 / 64}`);
   assert.equal(await page.getAttribute('[data-testid=export-ci]', 'disabled'), '');
+  // The whole-record HDEV beside the ADEV: streamed like it, drawn and exported.
+  await page.selectOption('[data-testid=opt-estimator]', 'avar');
+  await page.check('[data-testid=opt-curve-hvar]');
+  assert.equal(await analyse(page, file, options), 'done');
+  const whole = (await download(page, 'export-overall')).text.trim().split('\n').slice(1).map((l) => l.split(','));
+  const at = (estimator, mm) => Number(whole.find((r) => r[1] === estimator && Number(r[2]) === mm)[5]);
+  assert.ok(at('oadev', 1024) > 10 * at('ohdev', 1024), `ADEV ${at('oadev', 1024)} vs HDEV ${at('ohdev', 1024)}`);
+  const bounded = whole.filter((r) => r[1] === 'ohdev' && Number.isFinite(Number(r[6])));
+  assert.ok(bounded.length > 5 && bounded.every((r) => Number(r[6]) < Number(r[5]) && Number(r[5]) < Number(r[7])), 'HDEV with its interval');
   assert.deepEqual(problems, []);
 });

@@ -50,10 +50,7 @@ impl FastDavar {
         };
         let reanchor_period = (per_window * plan.window).div_ceil(plan.step).max(1);
         Self {
-            prefix: match plan.estimator {
-                super::DavarEstimator::Mvar => PrefixBuffer::with_double_integral(),
-                _ => PrefixBuffer::new(),
-            },
+            prefix: plan.estimator.buffer(),
             sums: vec![LaneSum::default(); plan.m.len()],
             valid: vec![0; plan.m.len()],
             k: 0,

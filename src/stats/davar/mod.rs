@@ -67,7 +67,7 @@ impl DavarEstimator {
     }
 
     /// Rate samples after a term's first one that complete it (term i is complete once sample i + span is in).
-    fn span(self, m: usize) -> usize {
+    pub(crate) fn span(self, m: usize) -> usize {
         match self {
             Self::Avar => 2 * m,
             Self::Hvar => 3 * m,
@@ -75,8 +75,66 @@ impl DavarEstimator {
         }
     }
 
+    /// Adds `sign·(term/τ0)²` for the valid terms `from..to` at m to `acc`; returns how many were valid.
+    pub(crate) fn accumulate(
+        self,
+        prefix: &crate::stats::prefix::PrefixBuffer,
+        m: u32,
+        from: u64,
+        to: u64,
+        sign: f64,
+        acc: &mut crate::stats::summation::LaneSum,
+    ) -> u64 {
+        let m64 = m as u64;
+        match self {
+            Self::Avar => prefix.accumulate(m64, from, to, sign, acc),
+            Self::Hvar => prefix.accumulate_third(m64, from, to, false, sign, acc),
+            Self::Mvar => prefix.accumulate_third(m64, from, to, true, sign, acc),
+        }
+    }
+
+    /// The variance from the sum of squared terms, relative to the Allan variance's Σ/(2τ²C) (NIST SP 1065
+    /// eq. 11): Σ/(6τ²C) for the Hadamard (eq. 18), Σ/(2m²τ²C) for the modified Allan (eq. 14).
+    pub(crate) fn scale(self, m: u32) -> f64 {
+        match self {
+            Self::Avar => 1.0,
+            Self::Hvar => 1.0 / 3.0,
+            Self::Mvar => 1.0 / (m as f64 * m as f64),
+        }
+    }
+
+    /// A buffer with what this estimator's terms are made of.
+    pub(crate) fn buffer(self) -> crate::stats::prefix::PrefixBuffer {
+        match self {
+            Self::Mvar => crate::stats::prefix::PrefixBuffer::with_double_integral(),
+            _ => crate::stats::prefix::PrefixBuffer::new(),
+        }
+    }
+
+    /// The variance family of its EDF (Greenhall & Riley).
+    pub(crate) fn variance(self) -> crate::stats::edf::Variance {
+        use crate::stats::edf::Variance;
+        match self {
+            Self::Avar => Variance {
+                d: 2,
+                overlapping: true,
+                modified: false,
+            },
+            Self::Hvar => Variance {
+                d: 3,
+                overlapping: true,
+                modified: false,
+            },
+            Self::Mvar => Variance {
+                d: 2,
+                overlapping: true,
+                modified: true,
+            },
+        }
+    }
+
     /// The largest m a window of W samples holds a term of.
-    fn max_m(self, window: usize) -> usize {
+    pub(crate) fn max_m(self, window: usize) -> usize {
         match self {
             Self::Avar => max_m(window) as usize,
             Self::Hvar => window / 3,
@@ -186,22 +244,7 @@ impl Plan {
         sign: f64,
         acc: &mut crate::stats::summation::LaneSum,
     ) -> u64 {
-        let m64 = m as u64;
-        match self.estimator {
-            DavarEstimator::Avar => prefix.accumulate(m64, from, to, sign, acc),
-            DavarEstimator::Hvar => prefix.accumulate_third(m64, from, to, false, sign, acc),
-            DavarEstimator::Mvar => prefix.accumulate_third(m64, from, to, true, sign, acc),
-        }
-    }
-
-    /// The variance from the sum of squared terms: Σ/(2τ²C) for the Allan variance (NIST SP 1065 eq. 11),
-    /// Σ/(6τ²C) for the Hadamard (eq. 18), Σ/(2m²τ²C) for the modified Allan (eq. 14).
-    fn scale(&self, m: u32) -> f64 {
-        match self.estimator {
-            DavarEstimator::Avar => 1.0,
-            DavarEstimator::Hvar => 1.0 / 3.0,
-            DavarEstimator::Mvar => 1.0 / (m as f64 * m as f64),
-        }
+        self.estimator.accumulate(prefix, m, from, to, sign, acc)
     }
 
     /// Appends window `k` given, for each m, `Σ D_m²` and the valid-term count.
@@ -212,7 +255,7 @@ impl Plan {
         for (&m, (sum_d2, valid)) in self.m.iter().zip(sums) {
             let tau = m as f64 * self.tau0;
             out.avar.push(self.coverage.avar(
-                sum_d2 * self.scale(m),
+                sum_d2 * self.estimator.scale(m),
                 tau,
                 valid,
                 self.total_terms(m),
