@@ -26,15 +26,18 @@ const SETS: [(&str, &str, InputKind, f64); 6] = [
 /// The estimator a table file holds, by its name (those not computed here: None).
 fn estimator_of(file: &str) -> Option<Estimator> {
     let f = file.to_ascii_lowercase();
-    if ["theo1", "mtotdev", "ttotdev", "htotdev", "alpha0", "nobias"]
-        .iter()
-        .any(|s| f.contains(s))
-        || !f.ends_with(".txt")
-    {
+    // Thêo1 is not computed here; the `nobias` HTOTDEV table is of another record (NBS14).
+    if ["theo1", "nobias"].iter().any(|s| f.contains(s)) || !f.ends_with(".txt") {
         return None;
     }
     let has = |s: &str| f.contains(s);
-    Some(if has("tierms") {
+    Some(if has("mtotdev") {
+        Estimator::Mtotdev
+    } else if has("ttotdev") {
+        Estimator::Ttotdev
+    } else if has("htotdev") {
+        Estimator::Htotdev
+    } else if has("tierms") {
         Estimator::Tierms
     } else if has("mtie") {
         Estimator::Mtie
@@ -129,6 +132,11 @@ fn every_estimator_agrees_with_stable32s_tables() {
             if folder == "ocxo" && !file.starts_with("stable32_") {
                 continue; // the ocxo folder's other tables are AllanTools' own output
             }
+            // These two disagree with Stable32's own octave and decade tables of the same file at the same AF
+            // (MTOTDEV at AF 1: 0.24185 against 0.20664): another version's algorithm.
+            if file == "phase_dat_mtotdev.txt" || file == "phase_dat_ttotdev_all.txt" {
+                continue;
+            }
             let table = rows(&read_text(&dir.join(&file)));
             let tau0 = table[0].tau / table[0].af as f64;
             let result = stability(
@@ -154,7 +162,13 @@ fn every_estimator_agrees_with_stable32s_tables() {
                 // Stable32 counts MTIE's terms its own way (the record's points in one table, the windows in another).
                 let terms = estimator == Estimator::Mtie || result.terms[i] == row.terms;
                 terms_ok += terms as usize;
-                if let Some((lo, hi)) = row.bounds {
+                // The modified and Hadamard totals' intervals use approximate EDFs (their base estimator's, or
+                // SP 1065 Table 8), reported here but not held to Stable32's.
+                let approximate = matches!(
+                    estimator,
+                    Estimator::Mtotdev | Estimator::Ttotdev | Estimator::Htotdev
+                );
+                if let Some((lo, hi)) = row.bounds.filter(|_| !approximate) {
                     bounded += 1;
                     let b = (result.dev_lo[i] / lo - 1.0).abs() <= 5e-3
                         && (result.dev_hi[i] / hi - 1.0).abs() <= 5e-3;

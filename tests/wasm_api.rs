@@ -595,8 +595,8 @@ fn stability_computes_the_family_and_refuses_what_it_does_not() {
         .zip(f64s(&t, "devHi"))
         .all(|(lo, hi)| *lo < hi));
     assert_rejected(
-        stability(&w, opts(r#"{"tau0": 0.1, "estimator": "htotdev"}"#)),
-        "htotdev",
+        stability(&w, opts(r#"{"tau0": 0.1, "estimator": "theo1"}"#)),
+        "theo1",
         "not available",
     );
     assert_rejected(

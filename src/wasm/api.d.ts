@@ -268,7 +268,7 @@ export type Estimator = "adev" | "oadev" | "mdev" | "tdev" | "hdev" | "ohdev" | 
 
 export interface StabilityOptions {
   tau0: number;
-  /** mtotdev, ttotdev, htotdev and theo1 are refused by name in this version. */
+  /** theo1 is refused by name in this version. */
   estimator: Estimator;
   input?: InputKind;
   taus?: TauGrid;
@@ -276,6 +276,8 @@ export interface StabilityOptions {
   confidence?: number;
   ciModel?: "exact" | "stable32";
   gaps?: GapPolicy;
+  /** HTOTDEV's noise-dependent bias removed, as Stable32 does (default true). */
+  biasCorrection?: boolean;
 }
 
 /** Per averaging factor: the deviation (tdev, mtie, tierms in the angle/phase unit), its terms, EDF and interval. */

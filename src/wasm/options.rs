@@ -306,6 +306,7 @@ struct StabilityJs {
     confidence: Option<f64>,
     ci_model: Option<String>,
     gaps: Option<String>,
+    bias_correction: Option<bool>,
 }
 
 pub fn stability_options(value: JsValue) -> Result<StabilityOptions, String> {
@@ -321,6 +322,7 @@ pub fn stability_options(value: JsValue) -> Result<StabilityOptions, String> {
             "confidence",
             "ciModel",
             "gaps",
+            "biasCorrection",
         ],
     )?;
     let estimator = Estimator::from_name(&o.estimator).map_err(option_error)?;
@@ -335,6 +337,7 @@ pub fn stability_options(value: JsValue) -> Result<StabilityOptions, String> {
             .map_or(Ok(CiModel::Exact), |n| CiModel::from_name(&n))
             .map_err(option_error)?,
         gaps: gaps(o.gaps)?,
+        bias_correction: o.bias_correction.unwrap_or(defaults.bias_correction),
         ..defaults
     })
 }

@@ -8,6 +8,7 @@ mod hadamard;
 mod modified;
 mod tie;
 mod total;
+mod total_modified;
 
 use super::edf::{edf_greenhall, identify_noise, CiModel, Variance, CONFIDENCE};
 use super::input::{to_rate, InputKind};
@@ -25,12 +26,15 @@ pub enum Estimator {
     Hdev,
     Ohdev,
     Totdev,
+    Mtotdev,
+    Ttotdev,
+    Htotdev,
     Mtie,
     Tierms,
 }
 
 /// Named in the contract but not computed here: refused by name.
-const NOT_PROVIDED: [&str; 4] = ["mtotdev", "ttotdev", "htotdev", "theo1"];
+const NOT_PROVIDED: [&str; 1] = ["theo1"];
 
 impl Estimator {
     pub fn from_name(name: &str) -> Result<Self, OptionError> {
@@ -42,18 +46,21 @@ impl Estimator {
             "hdev" => Self::Hdev,
             "ohdev" => Self::Ohdev,
             "totdev" => Self::Totdev,
+            "mtotdev" => Self::Mtotdev,
+            "ttotdev" => Self::Ttotdev,
+            "htotdev" => Self::Htotdev,
             "mtie" => Self::Mtie,
             "tierms" => Self::Tierms,
             other if NOT_PROVIDED.contains(&other) => {
                 return Err(OptionError::new(
                     "estimator",
-                    format!("\"{other}\" is not available in this version; adev, oadev, mdev, tdev, hdev, ohdev, totdev, mtie and tierms are"),
+                    format!("\"{other}\" is not available in this version; adev, oadev, mdev, tdev, hdev, ohdev, totdev, mtotdev, ttotdev, htotdev, mtie and tierms are"),
                 ))
             }
             other => {
                 return Err(OptionError::new(
                     "estimator",
-                    format!("unknown estimator \"{other}\"; expected adev, oadev, mdev, tdev, hdev, ohdev, totdev, mtie or tierms"),
+                    format!("unknown estimator \"{other}\"; expected adev, oadev, mdev, tdev, hdev, ohdev, totdev, mtotdev, ttotdev, htotdev, mtie or tierms"),
                 ))
             }
         })
@@ -64,8 +71,8 @@ impl Estimator {
         let n = n.max(1);
         match self {
             Self::Adev | Self::Oadev | Self::Totdev => (n - 1) / 2,
-            Self::Mdev | Self::Tdev => n / 3,
-            Self::Hdev | Self::Ohdev => (n - 1) / 3,
+            Self::Mdev | Self::Tdev | Self::Mtotdev | Self::Ttotdev => n / 3,
+            Self::Hdev | Self::Ohdev | Self::Htotdev => (n - 1) / 3,
             Self::Mtie | Self::Tierms => n - 1,
         }
     }
@@ -76,7 +83,10 @@ impl Estimator {
         (match self {
             Self::Adev => decimated.saturating_sub(2),
             Self::Oadev => n.saturating_sub(2 * m),
-            Self::Mdev | Self::Tdev => (n + 1).saturating_sub(3 * m),
+            Self::Mdev | Self::Tdev | Self::Mtotdev | Self::Ttotdev => {
+                (n + 1).saturating_sub(3 * m)
+            }
+            Self::Htotdev => n.saturating_sub(3 * m),
             Self::Hdev => decimated.saturating_sub(3),
             Self::Ohdev => n.saturating_sub(3 * m),
             Self::Totdev => n.saturating_sub(2),
@@ -97,7 +107,10 @@ impl Estimator {
         match self {
             Self::Adev => v(2, false, false),
             Self::Oadev => v(2, true, false),
-            Self::Mdev | Self::Tdev => v(2, true, true),
+            // The total estimators' intervals use their base estimator's EDF, which the total ones (more terms
+            // from the reflections) never fall below: conservative.
+            Self::Mdev | Self::Tdev | Self::Mtotdev | Self::Ttotdev => v(2, true, true),
+            Self::Htotdev => v(3, true, false),
             Self::Hdev => v(3, false, false),
             Self::Ohdev => v(3, true, false),
             Self::Totdev => v(2, true, false),
@@ -116,6 +129,8 @@ pub struct StabilityOptions {
     pub confidence: f64,
     pub ci_model: CiModel,
     pub gaps: GapPolicy,
+    /// Remove the total estimators' noise-dependent bias, as Stable32 does by default (HTOTDEV).
+    pub bias_correction: bool,
 }
 
 impl StabilityOptions {
@@ -129,6 +144,7 @@ impl StabilityOptions {
             confidence: CONFIDENCE,
             ci_model: CiModel::Exact,
             gaps: GapPolicy::Omit,
+            bias_correction: true,
         }
     }
 }
@@ -226,6 +242,9 @@ pub fn stability(data: &[f64], opts: &StabilityOptions) -> Result<StabilityResul
             Estimator::Hdev => hadamard::hdev(&phase, mi),
             Estimator::Ohdev => hadamard::ohdev(&phase, mi),
             Estimator::Totdev => total::totdev(&phase, mi),
+            Estimator::Mtotdev => total_modified::mtotdev(&phase, mi),
+            Estimator::Ttotdev => total_modified::ttotdev(&phase, mi),
+            Estimator::Htotdev => total_modified::htotdev(&phase, mi),
             Estimator::Mtie => tie::mtie(&phase, mi),
             Estimator::Tierms => tie::tierms(&phase, mi),
         };
@@ -234,9 +253,19 @@ pub fn stability(data: &[f64], opts: &StabilityOptions) -> Result<StabilityResul
         };
         let counted = |m: usize| opts.estimator.terms(phase.len(), m);
         let alpha = identify_noise(&rate, mi, opts.ci_model, &counted).unwrap_or(0);
+        let dev = if opts.bias_correction && opts.estimator == Estimator::Htotdev && mi > 1 {
+            dev / (1.0 - total_modified::htot_bias(alpha)).sqrt()
+        } else {
+            dev
+        };
         let edf = match (opts.ci, opts.estimator.variance()) {
             (true, Some(_)) if opts.estimator == Estimator::Totdev => {
                 total::edf(alpha, mi, phase.len(), terms, opts.ci_model)
+            }
+            (true, Some(_))
+                if matches!(opts.estimator, Estimator::Mtotdev | Estimator::Ttotdev) =>
+            {
+                total_modified::mtot_edf(alpha, mi, phase.len())
             }
             (true, Some(v)) => edf_greenhall(alpha, v, m, terms, opts.ci_model),
             _ => f64::NAN,
@@ -321,6 +350,44 @@ mod tests {
             after.1.dev[last] > 10.0 * before.1.dev[last],
             "Allan does not"
         );
+    }
+
+    #[test]
+    fn the_total_family_keeps_its_relations() {
+        let rate = simulate::white(3000, 1.0, 8);
+        let grid = TauGrid::Explicit(vec![1, 2, 8, 32]);
+        let mtot = run(&rate, Estimator::Mtotdev, grid.clone());
+        let ttot = run(&rate, Estimator::Ttotdev, grid.clone());
+        for i in 0..mtot.m.len() {
+            assert!((ttot.dev[i] / (mtot.tau[i] / 3f64.sqrt() * mtot.dev[i]) - 1.0).abs() < 1e-12);
+        }
+        // HTOTDEV is OHDEV at m = 1; elsewhere the bias correction is an option, and only scales it.
+        let htot = run(&rate, Estimator::Htotdev, grid.clone());
+        let ohdev = run(&rate, Estimator::Ohdev, grid.clone());
+        assert_eq!(htot.dev[0], ohdev.dev[0]);
+        let raw = stability(
+            &rate,
+            &StabilityOptions {
+                taus: grid,
+                bias_correction: false,
+                ..StabilityOptions::new(0.01, Estimator::Htotdev)
+            },
+        )
+        .unwrap();
+        assert!(raw.dev[1..]
+            .iter()
+            .zip(&htot.dev[1..])
+            .all(|(r, h)| r < h && h / r < 1.2));
+        // On white noise the modified total agrees with MDEV to its scatter once m is past the few points whose
+        // trend removal takes much of a 3m-point subsequence (at m = 1 it is about 0.7 MDEV, as Stable32's too).
+        let mdev = run(&rate, Estimator::Mdev, TauGrid::Explicit(vec![1, 2, 8, 32]));
+        for i in 2..mdev.m.len() {
+            assert!(
+                (mtot.dev[i] / mdev.dev[i] - 1.0).abs() < 0.25,
+                "m {}",
+                mdev.m[i]
+            );
+        }
     }
 
     #[test]
