@@ -661,7 +661,12 @@ async function drawAll(current) {
     if (superseded()) return;
     const rateUnit = datasheet([0, 0, 0, 0, 0]).rateUnit;
     const yLabel = `σ(τ)${rateUnit === 'dimensionless' ? '' : ` (${rateUnit})`}`;
-    adevShown = wasm_bindgen.drawAdev(ui.adev, curves, yLabel, range ? Float64Array.from(range, (v) => Math.min(Math.max(v, 1e-300), 1e300)) : none);
+    // Redrawn only when something on it changed: the curves arrive less often than the windows.
+    const drawnFrom = [...current.channels.flatMap((ch) => [ch.overall, ...Object.values(ch.extras || {}), ch.fit && ch.fit.fit]), yLabel, String(range), ui.adev.width];
+    if (!current.adevFrom || drawnFrom.length !== current.adevFrom.length || drawnFrom.some((v, i) => v !== current.adevFrom[i])) {
+      adevShown = wasm_bindgen.drawAdev(ui.adev, curves, yLabel, range ? Float64Array.from(range, (v) => Math.min(Math.max(v, 1e-300), 1e300)) : none);
+      current.adevFrom = drawnFrom;
+    }
     await nextTask();
     if (superseded()) return;
     showEvents(c);
