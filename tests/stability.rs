@@ -26,12 +26,14 @@ const SETS: [(&str, &str, InputKind, f64); 6] = [
 /// The estimator a table file holds, by its name (those not computed here: None).
 fn estimator_of(file: &str) -> Option<Estimator> {
     let f = file.to_ascii_lowercase();
-    // Thêo1 is not computed here; the `nobias` HTOTDEV table is of another record (NBS14).
-    if ["theo1", "nobias"].iter().any(|s| f.contains(s)) || !f.ends_with(".txt") {
+    // The `nobias` HTOTDEV table is of another record (NBS14).
+    if f.contains("nobias") || !f.ends_with(".txt") {
         return None;
     }
     let has = |s: &str| f.contains(s);
-    Some(if has("mtotdev") {
+    Some(if has("theo1") {
+        Estimator::Theo1
+    } else if has("mtotdev") {
         Estimator::Mtotdev
     } else if has("ttotdev") {
         Estimator::Ttotdev
@@ -138,13 +140,21 @@ fn every_estimator_agrees_with_stable32s_tables() {
                 continue;
             }
             let table = rows(&read_text(&dir.join(&file)));
-            let tau0 = table[0].tau / table[0].af as f64;
+            // Thêo1 at averaging factor m is at τ = 0.75·m·τ0.
+            let tau_factor = if estimator == Estimator::Theo1 {
+                0.75
+            } else {
+                1.0
+            };
+            let tau0 = table[0].tau / (tau_factor * table[0].af as f64);
             let result = stability(
                 &samples,
                 &StabilityOptions {
                     input,
                     taus: TauGrid::Explicit(table.iter().map(|r| r.af).collect()),
                     ci_model: CiModel::Stable32,
+                    // `alpha0` tables: Stable32 with the noise type forced to white FM, i.e. no bias removal.
+                    bias_correction: !file.contains("alpha0"),
                     ..StabilityOptions::new(tau0, estimator)
                 },
             )
@@ -160,7 +170,11 @@ fn every_estimator_agrees_with_stable32s_tables() {
                 worst = worst.max(rel);
                 values_ok += (rel <= 1e-4) as usize;
                 // Stable32 counts MTIE's terms its own way (the record's points in one table, the windows in another).
-                let terms = estimator == Estimator::Mtie || result.terms[i] == row.terms;
+                // Thêo1's counts are printed to 5 significant digits.
+                let terms = estimator == Estimator::Mtie
+                    || result.terms[i] == row.terms
+                    || (estimator == Estimator::Theo1
+                        && (result.terms[i] as f64 / row.terms as f64 - 1.0).abs() < 5e-5);
                 terms_ok += terms as usize;
                 // The modified and Hadamard totals' intervals use approximate EDFs (their base estimator's, or
                 // SP 1065 Table 8), reported here but not held to Stable32's.

@@ -595,9 +595,9 @@ fn stability_computes_the_family_and_refuses_what_it_does_not() {
         .zip(f64s(&t, "devHi"))
         .all(|(lo, hi)| *lo < hi));
     assert_rejected(
-        stability(&w, opts(r#"{"tau0": 0.1, "estimator": "theo1"}"#)),
-        "theo1",
-        "not available",
+        stability(&w, opts(r#"{"tau0": 0.1, "estimator": "theoh"}"#)),
+        "theoh",
+        "unknown estimator",
     );
     assert_rejected(
         stability(&w, opts(r#"{"tau0": 0.1, "estimator": "fast"}"#)),

@@ -268,7 +268,6 @@ export type Estimator = "adev" | "oadev" | "mdev" | "tdev" | "hdev" | "ohdev" | 
 
 export interface StabilityOptions {
   tau0: number;
-  /** theo1 is refused by name in this version. */
   estimator: Estimator;
   input?: InputKind;
   taus?: TauGrid;
@@ -276,11 +275,12 @@ export interface StabilityOptions {
   confidence?: number;
   ciModel?: "exact" | "stable32";
   gaps?: GapPolicy;
-  /** HTOTDEV's noise-dependent bias removed, as Stable32 does (default true). */
+  /** HTOTDEV's noise-dependent bias and Thêo1's (TheoBR) removed, as Stable32 does (default true). */
   biasCorrection?: boolean;
 }
 
-/** Per averaging factor: the deviation (tdev, mtie, tierms in the angle/phase unit), its terms, EDF and interval. */
+/** Per averaging factor: the deviation (tdev, ttotdev, mtie, tierms in the angle/phase unit), its terms, EDF and
+ *  interval; theo1's tau is 0.75·m·tau0. */
 export interface StabilityResult {
   m: Uint32Array;
   tau: Float64Array;

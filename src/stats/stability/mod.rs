@@ -6,6 +6,7 @@
 mod allan;
 mod hadamard;
 mod modified;
+mod theo1;
 mod tie;
 mod total;
 mod total_modified;
@@ -29,12 +30,10 @@ pub enum Estimator {
     Mtotdev,
     Ttotdev,
     Htotdev,
+    Theo1,
     Mtie,
     Tierms,
 }
-
-/// Named in the contract but not computed here: refused by name.
-const NOT_PROVIDED: [&str; 1] = ["theo1"];
 
 impl Estimator {
     pub fn from_name(name: &str) -> Result<Self, OptionError> {
@@ -49,18 +48,13 @@ impl Estimator {
             "mtotdev" => Self::Mtotdev,
             "ttotdev" => Self::Ttotdev,
             "htotdev" => Self::Htotdev,
+            "theo1" => Self::Theo1,
             "mtie" => Self::Mtie,
             "tierms" => Self::Tierms,
-            other if NOT_PROVIDED.contains(&other) => {
-                return Err(OptionError::new(
-                    "estimator",
-                    format!("\"{other}\" is not available in this version; adev, oadev, mdev, tdev, hdev, ohdev, totdev, mtotdev, ttotdev, htotdev, mtie and tierms are"),
-                ))
-            }
             other => {
                 return Err(OptionError::new(
                     "estimator",
-                    format!("unknown estimator \"{other}\"; expected adev, oadev, mdev, tdev, hdev, ohdev, totdev, mtotdev, ttotdev, htotdev, mtie or tierms"),
+                    format!("unknown estimator \"{other}\"; expected adev, oadev, mdev, tdev, hdev, ohdev, totdev, mtotdev, ttotdev, htotdev, theo1, mtie or tierms"),
                 ))
             }
         })
@@ -73,7 +67,7 @@ impl Estimator {
             Self::Adev | Self::Oadev | Self::Totdev => (n - 1) / 2,
             Self::Mdev | Self::Tdev | Self::Mtotdev | Self::Ttotdev => n / 3,
             Self::Hdev | Self::Ohdev | Self::Htotdev => (n - 1) / 3,
-            Self::Mtie | Self::Tierms => n - 1,
+            Self::Mtie | Self::Tierms | Self::Theo1 => n - 1,
         }
     }
 
@@ -92,6 +86,7 @@ impl Estimator {
             Self::Totdev => n.saturating_sub(2),
             Self::Mtie => n,
             Self::Tierms => n.saturating_sub(m),
+            Self::Theo1 => n.saturating_sub(m) * (m / 2),
         }) as u64
     }
 
@@ -114,7 +109,7 @@ impl Estimator {
             Self::Hdev => v(3, false, false),
             Self::Ohdev => v(3, true, false),
             Self::Totdev => v(2, true, false),
-            Self::Mtie | Self::Tierms => None,
+            Self::Mtie | Self::Tierms | Self::Theo1 => None,
         }
     }
 }
@@ -129,7 +124,7 @@ pub struct StabilityOptions {
     pub confidence: f64,
     pub ci_model: CiModel,
     pub gaps: GapPolicy,
-    /// Remove the total estimators' noise-dependent bias, as Stable32 does by default (HTOTDEV).
+    /// Remove the noise-dependent bias of HTOTDEV and Thêo1 (TheoBR), as Stable32 does by default.
     pub bias_correction: bool,
 }
 
@@ -230,6 +225,10 @@ pub fn stability(data: &[f64], opts: &StabilityOptions) -> Result<StabilityResul
     let rate = to_rate(data, opts.input, opts.tau0);
     let phase = Phase::from_rate(&rate, opts.tau0, opts.gaps);
     let limit = opts.estimator.max_m(phase.len());
+    // Thêo1's bias removal is one factor for the whole record.
+    let theo_bias = (opts.estimator == Estimator::Theo1 && opts.bias_correction)
+        .then(|| theo1::bias_factor(&phase))
+        .flatten();
     let grid = opts.taus.resolve(limit.max(1) as u32)?;
     let mut out = StabilityResult::default();
     for m in grid.into_iter().filter(|&m| m as usize <= limit) {
@@ -245,6 +244,7 @@ pub fn stability(data: &[f64], opts: &StabilityOptions) -> Result<StabilityResul
             Estimator::Mtotdev => total_modified::mtotdev(&phase, mi),
             Estimator::Ttotdev => total_modified::ttotdev(&phase, mi),
             Estimator::Htotdev => total_modified::htotdev(&phase, mi),
+            Estimator::Theo1 => theo1::theo1(&phase, mi),
             Estimator::Mtie => tie::mtie(&phase, mi),
             Estimator::Tierms => tie::tierms(&phase, mi),
         };
@@ -253,10 +253,12 @@ pub fn stability(data: &[f64], opts: &StabilityOptions) -> Result<StabilityResul
         };
         let counted = |m: usize| opts.estimator.terms(phase.len(), m);
         let alpha = identify_noise(&rate, mi, opts.ci_model, &counted).unwrap_or(0);
-        let dev = if opts.bias_correction && opts.estimator == Estimator::Htotdev && mi > 1 {
-            dev / (1.0 - total_modified::htot_bias(alpha)).sqrt()
-        } else {
-            dev
+        let dev = match opts.estimator {
+            Estimator::Htotdev if opts.bias_correction && mi > 1 => {
+                dev / (1.0 - total_modified::htot_bias(alpha)).sqrt()
+            }
+            Estimator::Theo1 if opts.bias_correction => dev * theo_bias.unwrap_or(1.0).sqrt(),
+            _ => dev,
         };
         let edf = match (opts.ci, opts.estimator.variance()) {
             (true, Some(_)) if opts.estimator == Estimator::Totdev => {
@@ -277,7 +279,13 @@ pub fn stability(data: &[f64], opts: &StabilityOptions) -> Result<StabilityResul
             (f64::NAN, f64::NAN)
         };
         out.m.push(m);
-        out.tau.push(m as f64 * opts.tau0);
+        // Thêo1 at averaging factor m looks at τ = 0.75·m·τ0.
+        let tau_factor = if opts.estimator == Estimator::Theo1 {
+            0.75
+        } else {
+            1.0
+        };
+        out.tau.push(tau_factor * m as f64 * opts.tau0);
         out.dev.push(dev);
         out.terms.push(terms);
         out.edf.push(edf);
@@ -427,8 +435,8 @@ mod tests {
         .unwrap();
         assert!(omit.terms[0] < zero.terms[0] && omit.dev.iter().all(|v| v.is_finite()));
         assert!(zero.dev[0] > omit.dev[0] * 0.9);
-        let e = Estimator::from_name("theo1").unwrap_err();
-        assert!(e.to_string().contains("\"theo1\" is not available"), "{e}");
+        let e = Estimator::from_name("theoh").unwrap_err();
+        assert!(e.to_string().contains("unknown estimator \"theoh\""), "{e}");
         assert_eq!(
             Estimator::from_name("allan").unwrap_err().option,
             "estimator"

@@ -1,0 +1,50 @@
+//! Thêo1 (Howe & Peppler 2003; NIST SP 1065 §5.2.15, eq. 30), for even averaging factors m at τ = 0.75·m·τ0:
+//! Thêo1(τ) = Σ_{i=0}^{N−m−1} Σ_{δ=0}^{m/2−1} [(x[i] − x[i−δ+m/2]) + (x[i+m] − x[i+δ+m/2])]² / (m/2 − δ) /
+//! (0.75·(N − m)·(mτ0)²), with (N − m)·m/2 terms; and its bias removal (TheoBR, Howe & Tasset 2004): the ratio
+//! of the Allan variance to Thêo1 averaged over the record, applied at every τ, as Stable32 does by default.
+
+use super::{allan, Estimate, Phase};
+
+/// Thêo1's variance at an even m and its number of terms.
+fn variance(p: &Phase, m: usize) -> Option<(f64, u64)> {
+    let n = p.len();
+    if m < 2 || m % 2 == 1 || m >= n {
+        return None;
+    }
+    let half = m / 2;
+    let (mut sum, mut terms) = (0.0, 0u64);
+    for i in 0..n - m {
+        if !p.joined(i, i + m) {
+            continue;
+        }
+        for delta in 0..half {
+            let a = p.x[i] - p.x[i + half - delta];
+            let b = p.x[i + m] - p.x[i + half + delta];
+            sum += (a + b) * (a + b) / (half - delta) as f64;
+            terms += 1;
+        }
+    }
+    let tau = m as f64 * p.tau0;
+    (terms > 0).then(|| (sum / (0.75 * (n - m) as f64 * tau * tau), terms))
+}
+
+pub(super) fn theo1(p: &Phase, m: usize) -> Estimate {
+    variance(p, m).map(|(v, terms)| (v.sqrt(), terms))
+}
+
+/// TheoBR's factor: the mean over i = 0 … n of AVAR(m = 9 + 3i) / Thêo1(m = 12 + 4i) (the pairs at equal τ,
+/// 0.75·(12 + 4i) = 9 + 3i), with n = ⌊N/6 − 3⌋ as Stable32's run and plot take it (Howe & Tasset use
+/// ⌊0.1·N/3 − 3⌋). `None` for a record too short to have a pair.
+pub(super) fn bias_factor(p: &Phase) -> Option<f64> {
+    let n = (p.len() as f64 / 6.0 - 3.0).floor();
+    if n < 0.0 {
+        return None;
+    }
+    let mut ratios = Vec::new();
+    for i in 0..=n as usize {
+        let avar = allan::oadev(p, 9 + 3 * i)?.0.powi(2);
+        let theo = variance(p, 12 + 4 * i)?.0;
+        ratios.push(avar / theo);
+    }
+    Some(ratios.iter().sum::<f64>() / ratios.len() as f64)
+}
