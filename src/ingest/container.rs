@@ -12,57 +12,96 @@ use flate2::{Crc, Decompress, FlushDecompress, Status};
 use super::ReadError;
 
 /// What a chunk of container bytes became: the plain bytes of the recording it carries.
-pub(super) enum Container {
+pub(super) struct Container {
+    kind: Kind,
+    /// Compressed bytes not yet handed on, and how many were: a container sees its input in blocks at fixed
+    /// offsets, so that the inflater makes the same calls (and fails at the same one) whatever the chunking.
+    pending: Vec<u8>,
+    fed: u64,
+}
+
+enum Kind {
     Plain,
     Gzip(Gzip),
     Zip(Box<Zip>),
 }
 
+/// The compressed block size (at most 4 MiB of plain bytes each).
+const BLOCK: usize = 4096;
+
 impl Container {
-    /// The container the first bytes announce (`Plain` for none).
+    /// The container the first bytes announce (plain for none).
     pub fn detect(first: &[u8], entry: Option<String>) -> Self {
-        if first.starts_with(&[0x1f, 0x8b, 0x08]) {
-            Self::Gzip(Gzip::new())
+        let kind = if first.starts_with(&[0x1f, 0x8b, 0x08]) {
+            Kind::Gzip(Gzip::new())
         } else if first.starts_with(b"PK\x03\x04") || first.starts_with(b"PK\x05\x06") {
-            Self::Zip(Box::new(Zip::new(entry)))
+            Kind::Zip(Box::new(Zip::new(entry)))
         } else {
-            Self::Plain
+            Kind::Plain
+        };
+        Self {
+            kind,
+            pending: Vec::new(),
+            fed: 0,
         }
     }
 
+    pub fn is_plain(&self) -> bool {
+        matches!(self.kind, Kind::Plain)
+    }
+
     pub fn name(&self) -> Option<&'static str> {
-        match self {
-            Self::Plain => None,
-            Self::Gzip(_) => Some("gzip"),
-            Self::Zip(_) => Some("zip"),
+        match self.kind {
+            Kind::Plain => None,
+            Kind::Gzip(_) => Some("gzip"),
+            Kind::Zip(_) => Some("zip"),
         }
     }
 
     /// Appends the plain bytes `bytes` complete to `plain`.
     pub fn push(&mut self, bytes: &[u8], plain: &mut Vec<u8>) -> Result<(), ReadError> {
-        match self {
-            Self::Plain => {
-                plain.extend_from_slice(bytes);
-                Ok(())
-            }
-            Self::Gzip(g) => g.push(bytes, plain),
-            Self::Zip(z) => z.push(bytes, plain),
+        if let Kind::Plain = self.kind {
+            plain.extend_from_slice(bytes);
+            return Ok(());
         }
+        self.pending.extend_from_slice(bytes);
+        let end = self.fed + self.pending.len() as u64;
+        let whole = (end / BLOCK as u64 * BLOCK as u64).saturating_sub(self.fed) as usize;
+        let blocks: Vec<u8> = self.pending.drain(..whole).collect();
+        self.feed(&blocks, plain)
     }
 
-    /// At the end of the input: a container cut short is an error.
-    pub fn finish(&mut self) -> Result<(), ReadError> {
-        match self {
-            Self::Plain => Ok(()),
-            Self::Gzip(g) => g.finish(),
-            Self::Zip(z) => z.finish(),
+    /// Hands on `bytes`, which start at `self.fed`, one block (to the next multiple of BLOCK) at a time.
+    fn feed(&mut self, mut bytes: &[u8], plain: &mut Vec<u8>) -> Result<(), ReadError> {
+        while !bytes.is_empty() {
+            let room = BLOCK - (self.fed % BLOCK as u64) as usize;
+            let (now, later) = bytes.split_at(room.min(bytes.len()));
+            bytes = later;
+            self.fed += now.len() as u64;
+            match &mut self.kind {
+                Kind::Plain => plain.extend_from_slice(now),
+                Kind::Gzip(g) => g.push(now, plain)?,
+                Kind::Zip(z) => z.push(now, plain)?,
+            }
+        }
+        Ok(())
+    }
+
+    /// At the end of the input: what is left is handed on, and a container cut short is an error.
+    pub fn finish(&mut self, plain: &mut Vec<u8>) -> Result<(), ReadError> {
+        let rest = std::mem::take(&mut self.pending);
+        self.feed(&rest, plain)?;
+        match &mut self.kind {
+            Kind::Plain => Ok(()),
+            Kind::Gzip(g) => g.finish(),
+            Kind::Zip(z) => z.finish(),
         }
     }
 
     /// The zip's file entries seen so far.
     pub fn entries(&self) -> Option<&[String]> {
-        match self {
-            Self::Zip(z) => Some(&z.files),
+        match &self.kind {
+            Kind::Zip(z) => Some(&z.files),
             _ => None,
         }
     }
@@ -723,11 +762,15 @@ impl Zip {
 pub fn plain_head(head: &[u8], entry: Option<String>, limit: usize) -> Vec<u8> {
     let mut container = Container::detect(head, entry);
     let mut plain = Vec::new();
-    for step in head.chunks(4096) {
+    for step in head.chunks(BLOCK) {
         // A head cut inside the container, or a second zip entry, ends the preview, not the read.
         if container.push(step, &mut plain).is_err() || plain.len() >= limit {
             break;
         }
+    }
+    // The last partial block too (its error, a head cut short, ends the preview).
+    if plain.len() < limit {
+        let _ = container.finish(&mut plain);
     }
     plain.truncate(limit);
     plain

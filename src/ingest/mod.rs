@@ -238,7 +238,7 @@ impl Reader {
     /// Container bytes → plain bytes → samples, a bounded step at a time.
     fn unwrap(&mut self, bytes: &[u8], out: &mut Vec<f64>) -> Result<(), ReadError> {
         let container = self.container.as_mut().expect("opened before unwrapping");
-        if matches!(container, container::Container::Plain) {
+        if container.is_plain() {
             return self.decode_plain(bytes, out);
         }
         for step in bytes.chunks(INFLATE_STEP) {
@@ -335,7 +335,15 @@ impl Reader {
             self.unwrap(&head, &mut out)?;
         }
         if let Some(container) = self.container.as_mut() {
-            container.finish()?;
+            // The last partial block, decoded before the container's own verdict (as in `unwrap`).
+            let mut plain = std::mem::take(&mut self.plain);
+            plain.clear();
+            let finished = container.finish(&mut plain);
+            self.report.entries = container.entries().map(<[String]>::to_vec);
+            let decoded = self.decode_plain(&plain, &mut out);
+            self.plain = plain;
+            decoded?;
+            finished?;
         }
         if let Decoder::Undecided(sniffed) = &mut self.decoder {
             let sniffed = std::mem::take(sniffed);
