@@ -69,6 +69,10 @@ const wasm = json('node', ['benches/speed-wasm.mjs', DIR]);
 step('AllanTools: oadev on each window in a Python loop');
 const python = allantoolsPython();
 const allantools = json(python, ['benches/allantools_loop.py', DIR]);
+step('the estimator family in wasm, and AllanTools on the same records');
+const familyWasm = json('node', ['benches/family-wasm.mjs', DIR]);
+const familyAllantools = json(allantoolsPython(), ['benches/allantools_family.py', DIR]);
+
 step('wasm reader under Node');
 const readerWasm = json('node', ['benches/reader-wasm.mjs']);
 step(`writing the ${RECORD.samples.toLocaleString()}-sample record (once)`);
@@ -164,6 +168,12 @@ for (const r of readerWasm.reader) {
   }
   const target = r.name.startsWith('text') ? 100 : 1000;
   row(r.name, fmt(n.mbPerSecond), fmt(r.mbPerSecond), `≥ ${target} MB/s: ${mark(r.mbPerSecond >= target)}`);
+}
+
+table(['stability(), octave τ', 'points', 'AllanTools s', 'wasm s (no intervals)', 'wasm s (with α and intervals)', 'AllanTools / wasm']);
+for (const r of familyWasm.family) {
+  const a = familyAllantools.family.find((x) => x.estimator === r.estimator);
+  row(r.estimator, r.points, fmt(a.seconds, 3), fmt(r.seconds, 3), fmt(r.secondsWithIntervals, 3), `${fmt(a.seconds / r.seconds, 2)}×`);
 }
 
 const d = native.drift;

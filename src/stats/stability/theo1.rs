@@ -34,17 +34,30 @@ pub(super) fn theo1(p: &Phase, m: usize) -> Estimate {
 
 /// TheoBR's factor: the mean over i = 0 … n of AVAR(m = 9 + 3i) / Thêo1(m = 12 + 4i) (the pairs at equal τ,
 /// 0.75·(12 + 4i) = 9 + 3i), with n = ⌊N/6 − 3⌋ as Stable32's run and plot take it (Howe & Tasset use
-/// ⌊0.1·N/3 − 3⌋). `None` for a record too short to have a pair.
+/// ⌊0.1·N/3 − 3⌋). Each Thêo1 costs (N − m)·m/2 terms, about N³/100 for them all: beyond BIAS_BUDGET terms the
+/// mean is taken over every k-th pair (evenly spread, the same pairs every time). `None` for a record too short
+/// to have a pair.
 pub(super) fn bias_factor(p: &Phase) -> Option<f64> {
     let n = (p.len() as f64 / 6.0 - 3.0).floor();
     if n < 0.0 {
         return None;
     }
+    let pairs = n as usize + 1;
+    let cost: f64 = (0..pairs)
+        .map(|i| {
+            let m = (12 + 4 * i) as f64;
+            (p.len() as f64 - m).max(0.0) * m / 2.0
+        })
+        .sum();
+    let stride = (cost / BIAS_BUDGET).ceil().max(1.0) as usize;
     let mut ratios = Vec::new();
-    for i in 0..=n as usize {
+    for i in (0..pairs).step_by(stride) {
         let avar = allan::oadev(p, 9 + 3 * i)?.0.powi(2);
         let theo = variance(p, 12 + 4 * i)?.0;
         ratios.push(avar / theo);
     }
     Some(ratios.iter().sum::<f64>() / ratios.len() as f64)
 }
+
+/// Thêo1 terms the bias factor may cost in all (about a second): Stable32's PHASE.DAT needs 1.5e7.
+const BIAS_BUDGET: f64 = 3e8;
