@@ -148,7 +148,7 @@ table(["the page's worker, per part (wasm under Node, 20 M samples scaled to 288
 const profileTotal = Object.values(profile).reduce((a, b) => a + b, 0);
 const parts = {
   read: 'Reader (f32 decode)', davar: 'Davar (fast DAVAR, 32 τ)', overall: 'AllanStream (whole-record curve, octave to m = 2²⁰)',
-  gaps: 'GapFinder', fits: 'fitWindows (IEEE-952 fit of every window)',
+  gaps: 'GapFinder', fits: 'WindowFitter (IEEE-952 fit of every window)',
 };
 for (const [key, name] of Object.entries(parts)) row(name, fmt(profile[key], 3), `${((100 * profile[key]) / profileTotal).toFixed(0)} %`);
 row('total', fmt(profileTotal, 3), '100 %');

@@ -28,6 +28,8 @@ const reader = new davar.Reader({ format: 'f32le' });
 const engine = new davar.Davar(streamSettings);
 const overall = new davar.AllanStream({ tau0: streamSettings.tau0, maxM: OVERALL_MAX_M });
 const gaps = new davar.GapFinder();
+// One fitter for the run, as the page's worker makes it (its τ correlation computed once).
+const fitter = new davar.WindowFitter(engine.tau, engine.m, streamSettings.window);
 for (let at = 0; at < bytes.length; at += 1 << 20) {
   const rate = timed('read', () => reader.push(bytes.subarray(at, at + (1 << 20))));
   for (let s = 0; s < rate.length; s += 1 << 16) {
@@ -35,7 +37,7 @@ for (let at = 0; at < bytes.length; at += 1 << 20) {
     const windows = timed('davar', () => { engine.push(slice); return engine.take(); });
     timed('overall', () => overall.push(slice));
     timed('gaps', () => gaps.push(slice));
-    if (windows.count > 0) timed('fits', () => davar.fitWindows(engine.tau, engine.m, windows.avar, windows.termsValid));
+    if (windows.count > 0) timed('fits', () => fitter.fit(windows.avar, windows.termsValid));
   }
 }
 const scale = recordSamples / SAMPLES;
