@@ -42,30 +42,9 @@ impl Integrated {
 
     /// Σ D_m[i]² over the valid terms `i = 0..=len-2m`, `D_m[i] = θ[i+2m] − 2θ[i+m] + θ[i]` (DESIGN §1).
     pub fn term_sums(&self, m: usize) -> TermSums {
-        let samples = self.theta.len() - 1;
-        if 2 * m > samples {
-            return TermSums {
-                sum_sq: 0.0,
-                valid: 0,
-                total: 0,
-            };
-        }
-        let total = samples - 2 * m + 1;
-        let (mut sum_sq, mut valid) = (CompensatedSum::default(), 0u64);
-        for i in 0..total {
-            // A term is invalid when any of the 2m samples w[i..i+2m-1] it uses is missing.
-            if self.missing[i + 2 * m] != self.missing[i] {
-                continue;
-            }
-            let d = self.theta[i + 2 * m] - 2.0 * self.theta[i + m] + self.theta[i];
-            sum_sq.add(d * d);
-            valid += 1;
-        }
-        TermSums {
-            sum_sq: sum_sq.value(),
-            valid,
-            total: total as u64,
-        }
+        let theta = &self.theta;
+        // A term is invalid when any of the 2m samples w[i..i+2m-1] it uses is missing.
+        self.sums_of(2 * m, |i| theta[i + 2 * m] - 2.0 * theta[i + m] + theta[i])
     }
 
     /// Σ H_m[i]² of the overlapping Hadamard variance, `H_m[i] = θ[i+3m] − 3θ[i+2m] + 3θ[i+m] − θ[i]` (NIST SP

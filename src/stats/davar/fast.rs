@@ -67,7 +67,9 @@ impl FastDavar {
             let span = plan.span(m);
             let first = (from + 1).saturating_sub(span).max(self.start);
             let end = (to + 1).saturating_sub(span);
-            self.valid[mi] += plan.accumulate(&self.prefix, m, first, end, 1.0, &mut self.sums[mi]);
+            self.valid[mi] +=
+                plan.estimator
+                    .accumulate(&self.prefix, m, first, end, 1.0, &mut self.sums[mi]);
         }
     }
 
@@ -76,7 +78,9 @@ impl FastDavar {
         let m = plan.m[mi];
         self.sums[mi] = LaneSum::default();
         let end = self.start + plan.total_terms(m);
-        self.valid[mi] = plan.accumulate(&self.prefix, m, self.start, end, 1.0, &mut self.sums[mi]);
+        self.valid[mi] =
+            plan.estimator
+                .accumulate(&self.prefix, m, self.start, end, 1.0, &mut self.sums[mi]);
     }
 
     /// Emits the window whose last sample just arrived, then removes the terms that leave with the next step.
@@ -107,7 +111,7 @@ impl FastDavar {
         for (mi, &m) in plan.m.iter().enumerate() {
             let end = self.start + plan.total_terms(m);
             if next_start < end {
-                self.valid[mi] -= plan.accumulate(
+                self.valid[mi] -= plan.estimator.accumulate(
                     &self.prefix,
                     m,
                     self.start,

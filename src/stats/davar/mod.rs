@@ -234,19 +234,6 @@ impl Plan {
         self.estimator.span(m as usize) as u64
     }
 
-    /// Adds `sign·(term/τ0)²` for the valid terms `from..to` at m to `acc`; returns how many were valid.
-    pub fn accumulate(
-        &self,
-        prefix: &crate::stats::prefix::PrefixBuffer,
-        m: u32,
-        from: u64,
-        to: u64,
-        sign: f64,
-        acc: &mut crate::stats::summation::LaneSum,
-    ) -> u64 {
-        self.estimator.accumulate(prefix, m, from, to, sign, acc)
-    }
-
     /// Appends window `k` given, for each m, `Σ D_m²` and the valid-term count.
     pub fn emit(&self, k: u64, sums: impl Iterator<Item = (f64, u64)>, out: &mut DavarWindows) {
         out.k.push(k as u32);
