@@ -200,6 +200,8 @@ function blobSource(file) {
       try {
         return new Uint8Array(await file.slice(start, end).arrayBuffer());
       } catch (e) {
+        // Refused at the first byte, the browser will not let this worker read the file at all (WebKit from disk).
+        if (start === 0) throw new Error(`${name} could not be read (${e.name || 'read error'}): this browser does not let the page's worker read a file from disk; open the page in Chromium or Firefox, or serve it over http.`);
         throw new Error(`${name} could not be read from byte ${start.toLocaleString('en')}: it changed, moved or went away while it was being read (${e.name || 'read error'}). What was computed up to there is kept.`);
       }
     },
