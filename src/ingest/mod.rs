@@ -21,6 +21,19 @@ pub enum ColumnSelector {
     Name(String),
 }
 
+impl ColumnSelector {
+    /// The column as the user knows it: its header name where the file has one.
+    pub fn label(&self, header: Option<&[String]>) -> String {
+        match self {
+            Self::Index(i) => header
+                .and_then(|h| h.get(*i))
+                .cloned()
+                .unwrap_or_else(|| i.to_string()),
+            Self::Name(name) => name.clone(),
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Format {
     /// Text unless the first bytes are clearly binary (then an explicit binary format is required).

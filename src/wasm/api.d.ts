@@ -291,3 +291,44 @@ export interface StabilityResult {
   devHi: Float64Array;
   alpha: Int32Array;
 }
+
+/** `new Analysis(options)`: one recording from its bytes to every result, the Davar's and the Reader's options
+ *  together (window, step and m count rate samples; `tau0` yields to a time column's). */
+export interface AnalysisOptions extends DavarOptions, ReaderOptions {
+  /** Further whole-record curves beside the Allan variance. */
+  curves?: ("hvar" | "mvar")[];
+  /** What to compute (default both): the DAVAR windows with their fits, the whole-record curves with the
+   *  lost-data runs. */
+  parts?: ("windows" | "overall")[];
+  /** The recording's size, when known: it bounds the longest τ the whole-record curves keep state for. */
+  sizeBytes?: number;
+}
+
+export interface AnalysisMeta {
+  /** Channel names: the header's where the file has one. */
+  channels: string[];
+  m: Uint32Array;
+  tau: Float64Array;
+  tau0: number;
+  tau0Source: "option" | "time column";
+}
+
+/** DAVAR windows with their ADEV and IEEE-952 fits (NaN rows for a surface other than the Allan variance's). */
+export interface AnalysisWindows extends DavarWindows, WindowFits {
+  adev: Float64Array;
+}
+
+export interface AnalysisOverall {
+  result: AllanResult;
+  /** The further curves asked for, by estimator, in allan()'s shape. */
+  extras: { hvar?: AllanResult; mvar?: AllanResult };
+}
+
+export interface AnalysisFit {
+  /** The fit (null where it failed, `failed` saying why). */
+  fit: NoiseFit | null;
+  failed: string | null;
+  readings: LineReadings;
+  /** The fit's values, their ±1σ and the Annex C readings in datasheet units. */
+  datasheet: { fit?: Float64Array; err?: Float64Array; read: Float64Array; units: string[]; rateUnit: string };
+}

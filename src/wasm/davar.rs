@@ -2,7 +2,7 @@
 
 use super::*;
 
-fn events_object(events: &[stats::events::Event]) -> JsValue {
+pub(super) fn events_object(events: &[stats::events::Event]) -> JsValue {
     let kinds: js_sys::Array = events
         .iter()
         .map(|e| JsValue::from_str(e.kind.name()))

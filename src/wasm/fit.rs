@@ -16,6 +16,11 @@ pub fn fit_noise(
         find_span: true,
     };
     let fit = stats::noise_fit::fit_noise(tau, avar, o.edf.as_deref(), settings).map_err(error)?;
+    Ok(noise_fit_object(&fit))
+}
+
+/// A fit as `fitNoise` returns it.
+pub(super) fn noise_fit_object(fit: &stats::noise_fit::NoiseFit) -> JsValue {
     let per_term = |values: [f64; 5]| {
         object(
             stats::noise_fit::TERMS
@@ -36,7 +41,7 @@ pub fn fit_noise(
     entries.push(("tauHi", fit.tau_hi.into()));
     entries.push(("reducedChi2", fit.reduced_chi2.into()));
     entries.push(("worstDeviation", fit.worst_deviation.into()));
-    Ok(object(entries))
+    object(entries)
 }
 
 /// The noise fit of every DAVAR window (`avar`, `termsValid` row-major `[window][tau]` as `Davar.take()` gives
@@ -123,6 +128,14 @@ pub fn line_readings(tau: &[f64], adev: &[f64], edf: Option<Vec<f64>>) -> Result
     }
     let r = stats::readings::line_readings(tau, adev);
     let graphical = stats::readings::annex_c_readings(tau, adev, edf.as_deref());
+    Ok(readings_object(&r, graphical))
+}
+
+/// Readings as `lineReadings` returns them.
+pub(super) fn readings_object(
+    r: &stats::readings::LineReadings,
+    graphical: [stats::readings::Reading; 5],
+) -> JsValue {
     let mut entries = vec![
         ("arw", r.arw.into()),
         ("biasInstability", r.bias_instability.into()),
@@ -139,7 +152,7 @@ pub fn line_readings(tau: &[f64], adev: &[f64], edf: Option<Vec<f64>>) -> Result
             ]),
         ));
     }
-    Ok(object(entries))
+    object(entries)
 }
 
 /// Q…R fitted to a rate in `unit` (default "deg/h"; τ in s) in datasheet units: Q in arcsec and µrad, N in

@@ -1,6 +1,7 @@
 //! wasm-bindgen bindings (shared/DESIGN.md §2): convert JS values, call the engine, convert back.
 
 mod allan;
+mod analysis;
 mod canvas;
 mod davar;
 mod fit;
@@ -12,6 +13,7 @@ mod simulate;
 
 // The bindings are one flat module to JS (and to the wasm tests), whatever file they are in.
 pub use allan::*;
+pub use analysis::*;
 pub use davar::*;
 pub use fit::*;
 pub use instance::*;

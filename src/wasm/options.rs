@@ -4,6 +4,7 @@ use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::Deserialize;
 use wasm_bindgen::{JsCast, JsValue};
 
+use crate::analysis::AnalysisConfig;
 use crate::ingest::{ColumnSelector, Format, ReaderOptions};
 use crate::stats::avar::Coverage;
 use crate::stats::{
@@ -18,6 +19,12 @@ fn parse<T: for<'de> Deserialize<'de>>(
     what: &str,
     known: &[&str],
 ) -> Result<T, String> {
+    let value = plain_object(value, what, known)?;
+    parse_fields(value, what)
+}
+
+/// The object itself (an empty one for undefined or null), once every key is known.
+fn plain_object(value: JsValue, what: &str, known: &[&str]) -> Result<JsValue, String> {
     let value = if value.is_undefined() || value.is_null() {
         js_sys::Object::new().into()
     } else {
@@ -37,6 +44,11 @@ fn parse<T: for<'de> Deserialize<'de>>(
             ));
         }
     }
+    Ok(value)
+}
+
+/// The fields of `T` out of a checked object (other keys are left to another part's parse).
+fn parse_fields<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T, String> {
     serde_path_to_error::deserialize(serde_wasm_bindgen::Deserializer::from(value)).map_err(|e| {
         let path = e.path().to_string();
         // serde-wasm-bindgen's errors are JS Errors, whose text starts with "Error: ".
@@ -223,22 +235,23 @@ struct DavarJs {
     estimator: Option<String>,
 }
 
+const DAVAR_KEYS: [&str; 9] = [
+    "tau0",
+    "window",
+    "step",
+    "taus",
+    "algorithm",
+    "gaps",
+    "minCoverage",
+    "input",
+    "estimator",
+];
+
 pub fn davar_config(value: JsValue) -> Result<DavarConfig, String> {
-    let o: DavarJs = parse(
-        value,
-        "Davar options",
-        &[
-            "tau0",
-            "window",
-            "step",
-            "taus",
-            "algorithm",
-            "gaps",
-            "minCoverage",
-            "input",
-            "estimator",
-        ],
-    )?;
+    davar_fields(parse(value, "Davar options", &DAVAR_KEYS)?)
+}
+
+fn davar_fields(o: DavarJs) -> Result<DavarConfig, String> {
     Ok(DavarConfig {
         input: input(o.input)?,
         estimator: o
@@ -354,20 +367,21 @@ struct ReaderJs {
     entry: Option<String>,
 }
 
+const READER_KEYS: [&str; 7] = [
+    "format",
+    "column",
+    "timeColumn",
+    "channels",
+    "scale",
+    "headerBytes",
+    "entry",
+];
+
 pub fn reader_options(value: JsValue) -> Result<ReaderOptions, String> {
-    let o: ReaderJs = parse(
-        value,
-        "Reader options",
-        &[
-            "format",
-            "column",
-            "timeColumn",
-            "channels",
-            "scale",
-            "headerBytes",
-            "entry",
-        ],
-    )?;
+    reader_fields(parse(value, "Reader options", &READER_KEYS)?)
+}
+
+fn reader_fields(o: ReaderJs) -> Result<ReaderOptions, String> {
     let defaults = ReaderOptions::default();
     Ok(ReaderOptions {
         format: o
@@ -380,6 +394,61 @@ pub fn reader_options(value: JsValue) -> Result<ReaderOptions, String> {
         scale: o.scale.unwrap_or(defaults.scale),
         header_bytes: o.header_bytes.unwrap_or(defaults.header_bytes),
         entry: o.entry,
+    })
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct AnalysisJs {
+    curves: Option<Vec<String>>,
+    parts: Option<Vec<String>>,
+    size_bytes: Option<f64>,
+}
+
+/// `new Analysis(options)`: the Davar's and the Reader's options, and what to compute besides.
+pub fn analysis_config(value: JsValue) -> Result<AnalysisConfig, String> {
+    const OWN: [&str; 3] = ["curves", "parts", "sizeBytes"];
+    let known: Vec<&str> = DAVAR_KEYS
+        .iter()
+        .chain(&READER_KEYS)
+        .chain(&OWN)
+        .copied()
+        .collect();
+    let value = plain_object(value, "Analysis options", &known)?;
+    let davar = davar_fields(parse_fields(value.clone(), "Analysis options")?)?;
+    let reader = reader_fields(parse_fields(value.clone(), "Analysis options")?)?;
+    let o: AnalysisJs = parse_fields(value, "Analysis options")?;
+    let curves = o
+        .curves
+        .unwrap_or_default()
+        .iter()
+        .map(|name| DavarEstimator::from_name(name))
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("option `curves`: {}", e.reason))?;
+    let parts = o
+        .parts
+        .unwrap_or_else(|| vec!["windows".into(), "overall".into()]);
+    if let Some(other) = parts.iter().find(|p| *p != "windows" && *p != "overall") {
+        return Err(format!(
+            "option `parts`: \"{other}\" is not a part; the parts are \"windows\" and \"overall\""
+        ));
+    }
+    let size_bytes = match o.size_bytes {
+        Some(size) if !(size >= 0.0) => {
+            return Err(format!(
+                "option `sizeBytes`: must be a number of bytes ≥ 0 (got {size})"
+            ))
+        }
+        Some(size) if size.is_finite() => Some(size as u64),
+        _ => None,
+    };
+    Ok(AnalysisConfig {
+        reader,
+        davar,
+        curves,
+        windows: parts.iter().any(|p| p == "windows"),
+        overall: parts.iter().any(|p| p == "overall"),
+        size_bytes,
     })
 }
 

@@ -76,41 +76,45 @@ impl ReaderJs {
     /// What was read so far: counts, τ0 from timestamps, header names, and findings with their places.
     #[wasm_bindgen(unchecked_return_type = "ReadReport")]
     pub fn report(&self) -> JsValue {
-        let r = self.inner.report();
-        let warnings: js_sys::Array = r.warnings.iter().map(|w| JsValue::from_str(w)).collect();
-        let mut entries = vec![
-            ("format", JsValue::from_str(&r.format)),
-            ("samples", JsValue::from(r.samples as f64)),
-            ("unreadable", JsValue::from(r.unreadable as f64)),
-            ("dropouts", JsValue::from(r.dropouts as f64)),
-            ("inserted", JsValue::from(r.inserted as f64)),
-            ("timeErrors", JsValue::from(r.time_errors as f64)),
-            ("warnings", warnings.into()),
-            ("moreWarnings", JsValue::from(r.more_warnings as f64)),
-        ];
-        for (key, value) in [("tau0", r.tau0), ("jitter", r.jitter)] {
-            if let Some(v) = value {
-                entries.push((key, JsValue::from(v)));
-            }
-        }
-        let strings = |v: &[String]| -> JsValue {
-            v.iter()
-                .map(|c| JsValue::from_str(c))
-                .collect::<js_sys::Array>()
-                .into()
-        };
-        for (key, value) in [
-            ("columns", &r.columns),
-            ("units", &r.units),
-            ("entries", &r.entries),
-        ] {
-            if let Some(v) = value {
-                entries.push((key, strings(v)));
-            }
-        }
-        if let Some(container) = &r.container {
-            entries.push(("container", JsValue::from_str(container)));
-        }
-        object(entries)
+        report_object(self.inner.report())
     }
+}
+
+/// A report as `Reader.report()` returns it.
+pub(super) fn report_object(r: &ingest::ReadReport) -> JsValue {
+    let warnings: js_sys::Array = r.warnings.iter().map(|w| JsValue::from_str(w)).collect();
+    let mut entries = vec![
+        ("format", JsValue::from_str(&r.format)),
+        ("samples", JsValue::from(r.samples as f64)),
+        ("unreadable", JsValue::from(r.unreadable as f64)),
+        ("dropouts", JsValue::from(r.dropouts as f64)),
+        ("inserted", JsValue::from(r.inserted as f64)),
+        ("timeErrors", JsValue::from(r.time_errors as f64)),
+        ("warnings", warnings.into()),
+        ("moreWarnings", JsValue::from(r.more_warnings as f64)),
+    ];
+    for (key, value) in [("tau0", r.tau0), ("jitter", r.jitter)] {
+        if let Some(v) = value {
+            entries.push((key, JsValue::from(v)));
+        }
+    }
+    let strings = |v: &[String]| -> JsValue {
+        v.iter()
+            .map(|c| JsValue::from_str(c))
+            .collect::<js_sys::Array>()
+            .into()
+    };
+    for (key, value) in [
+        ("columns", &r.columns),
+        ("units", &r.units),
+        ("entries", &r.entries),
+    ] {
+        if let Some(v) = value {
+            entries.push((key, strings(v)));
+        }
+    }
+    if let Some(container) = &r.container {
+        entries.push(("container", JsValue::from_str(container)));
+    }
+    object(entries)
 }

@@ -1,0 +1,447 @@
+//! One recording's analysis, from its bytes to everything the page shows: per channel the DAVAR windows with
+//! their IEEE-952 fits, the whole-record curves with their fit and Annex C readings, the lost-data runs and the
+//! episodes. The page's worker, the npm streaming helper and `<davar-surface>` all drive this one object, a call
+//! per chunk, so a sample goes from the decoder to the engines without leaving it.
+//!
+//! ```
+//! use davar::analysis::{Analysis, AnalysisConfig};
+//! use davar::stats::DavarConfig;
+//!
+//! let text: String = davar::simulate::white(5000, 1.0, 7).iter().map(|w| format!("{w}\n")).collect();
+//! let mut analysis = Analysis::new(AnalysisConfig::new(DavarConfig::new(0.01, 1000, 500))).unwrap();
+//! for chunk in text.as_bytes().chunks(4096) {
+//!     analysis.push(chunk).unwrap();
+//!     while analysis.work(1 << 16).unwrap() {}
+//! }
+//! analysis.finish().unwrap();
+//! while analysis.work(1 << 16).unwrap() {}
+//! let windows = analysis.take_windows(0);
+//! assert_eq!(windows.windows.count(), 9); // (5000 − 1000)/500 + 1
+//! let n = analysis.noise_fit(0, None).unwrap().fit.unwrap().coefficients[1];
+//! assert!((n / 0.1 - 1.0).abs() < 0.1); // white rate of σ = 1 at 100 Hz: N = σ·√τ0
+//! ```
+
+use crate::ingest::{ReadError, ReadReport, Reader, ReaderOptions};
+use crate::stats::coefficients::WindowFitter;
+use crate::stats::events::{find_events, Event, GapFinder};
+use crate::stats::input::ToRate;
+use crate::stats::noise_fit::{fit_noise, FitSettings, NoiseFit};
+use crate::stats::readings::{annex_c_readings, line_readings, LineReadings, Reading};
+use crate::stats::{AllanResult, AllanStream, Davar, DavarConfig, DavarEstimator, DavarWindows};
+use crate::stats::{InputKind, TauGrid};
+use crate::OptionError;
+
+/// Largest m of the whole-record curves: a stream holds about 2·m samples (16 MiB a channel at this cap).
+pub const OVERALL_MAX_M: u32 = 1 << 20;
+
+/// What to compute. The page runs the windows and the whole-record curves in two workers, one core each.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnalysisConfig {
+    pub reader: ReaderOptions,
+    /// The DAVAR's settings; its `tau0` is the sampling interval unless the recording has a time column, and its
+    /// `input` the kind of samples read.
+    pub davar: DavarConfig,
+    /// Further whole-record curves (Hadamard, modified Allan) beside the Allan variance.
+    pub curves: Vec<DavarEstimator>,
+    pub windows: bool,
+    pub overall: bool,
+    /// The recording's size in bytes, when known: it bounds the longest τ worth keeping state for.
+    pub size_bytes: Option<u64>,
+}
+
+impl AnalysisConfig {
+    /// Both parts, the Allan curve alone, the reader's defaults.
+    pub fn new(davar: DavarConfig) -> Self {
+        Self {
+            reader: ReaderOptions::default(),
+            davar,
+            curves: Vec::new(),
+            windows: true,
+            overall: true,
+            size_bytes: None,
+        }
+    }
+}
+
+/// A recording the analysis cannot go on with: a malformed file (with its place) or an engine's refusal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnalysisError(pub String);
+
+impl std::fmt::Display for AnalysisError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for AnalysisError {}
+
+impl From<ReadError> for AnalysisError {
+    fn from(e: ReadError) -> Self {
+        Self(e.0)
+    }
+}
+
+impl From<OptionError> for AnalysisError {
+    fn from(e: OptionError) -> Self {
+        Self(e.to_string())
+    }
+}
+
+/// What the engines run on, known once the first samples are read.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Meta {
+    pub channels: Vec<String>,
+    pub m: Vec<u32>,
+    pub tau: Vec<f64>,
+    pub tau0: f64,
+    /// τ0 came from the recording's time column rather than from the options.
+    pub tau0_from_time: bool,
+}
+
+/// Windows not yet taken, with their fits (rows of Q, N, B, K, R; NaN for a surface that is not the Allan
+/// variance's, which the IEEE-952 model does not describe).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct WindowBatch {
+    pub windows: DavarWindows,
+    pub coefficients: Vec<f64>,
+    pub errors: Vec<f64>,
+}
+
+/// The whole-record fit and the readings off the curve.
+#[derive(Debug, Clone)]
+pub struct OverallFit {
+    pub fit: Result<NoiseFit, String>,
+    pub readings: LineReadings,
+    pub annex_c: [Reading; 5],
+}
+
+struct Channel {
+    to_rate: ToRate,
+    davar: Option<Davar>,
+    fitter: Option<WindowFitter>,
+    /// Every window so far (the episodes and the interval surfaces need them all) and how many were taken.
+    windows: DavarWindows,
+    coefficients: Vec<f64>,
+    errors: Vec<f64>,
+    taken: usize,
+    overall: Option<AllanStream>,
+    extras: Vec<(DavarEstimator, AllanStream)>,
+    gaps: GapFinder,
+}
+
+pub struct Analysis {
+    config: AnalysisConfig,
+    reader: Reader,
+    width: usize,
+    /// Decoded records (interleaved, `width` values each) not yet through the engines.
+    queue: Vec<f64>,
+    queued_from: usize,
+    channels: Vec<Channel>,
+    meta: Option<Meta>,
+    /// Records through the engines.
+    records: u64,
+    finished: bool,
+    /// Per-channel scratch for one slice of de-interleaved samples.
+    scratch: Vec<f64>,
+}
+
+impl Analysis {
+    /// Checks every option before any byte is read: the engines are made with the options' τ0 to be refused now
+    /// rather than mid-file (a time column's τ0 replaces it later).
+    pub fn new(config: AnalysisConfig) -> Result<Self, AnalysisError> {
+        if !config.windows && !config.overall {
+            return Err(
+                OptionError::new("parts", "choose the windows, the overall curve or both").into(),
+            );
+        }
+        let reader = Reader::new(config.reader.clone())?;
+        let width = config.reader.columns.len();
+        let analysis = Self {
+            reader,
+            width,
+            queue: Vec::new(),
+            queued_from: 0,
+            channels: Vec::new(),
+            meta: None,
+            records: 0,
+            finished: false,
+            scratch: Vec::new(),
+            config,
+        };
+        analysis.channel(analysis.config.davar.tau0)?;
+        Ok(analysis)
+    }
+
+    fn channel(&self, tau0: f64) -> Result<Channel, OptionError> {
+        let c = &self.config;
+        let davar_cfg = DavarConfig {
+            tau0,
+            input: InputKind::Rate,
+            ..c.davar.clone()
+        };
+        let max_m = c.size_bytes.map_or(OVERALL_MAX_M, |size| {
+            (size / 4 / self.width.max(1) as u64).clamp(1, OVERALL_MAX_M as u64) as u32
+        });
+        let stream = |estimator| {
+            AllanStream::of(
+                estimator,
+                tau0,
+                &TauGrid::Octave,
+                c.davar.gaps,
+                c.davar.min_coverage,
+                max_m,
+            )
+        };
+        let davar = c.windows.then(|| Davar::new(&davar_cfg)).transpose()?;
+        let fitter = match &davar {
+            Some(d) if c.davar.estimator == DavarEstimator::Avar => {
+                let terms: Vec<u64> = d
+                    .m()
+                    .iter()
+                    .map(|&m| (c.davar.window - 2 * m as usize + 1) as u64)
+                    .collect();
+                Some(WindowFitter::new(&d.tau(), d.m(), &terms, [true; 5]))
+            }
+            _ => None,
+        };
+        Ok(Channel {
+            to_rate: ToRate::new(c.davar.input, tau0),
+            davar,
+            fitter,
+            windows: DavarWindows::default(),
+            coefficients: Vec::new(),
+            errors: Vec::new(),
+            taken: 0,
+            overall: c
+                .overall
+                .then(|| stream(DavarEstimator::Avar))
+                .transpose()?,
+            extras: if c.overall {
+                c.curves
+                    .iter()
+                    .map(|&e| stream(e).map(|s| (e, s)))
+                    .collect::<Result<_, _>>()?
+            } else {
+                Vec::new()
+            },
+            gaps: GapFinder::default(),
+        })
+    }
+
+    /// Decodes a chunk of the file (chunk boundaries anywhere); `work` then takes its samples through the engines.
+    pub fn push(&mut self, bytes: &[u8]) -> Result<(), AnalysisError> {
+        let records = self.reader.push(bytes)?;
+        self.enqueue(records);
+        Ok(())
+    }
+
+    /// The end of the file: its last samples are queued for `work`.
+    pub fn finish(&mut self) -> Result<(), AnalysisError> {
+        let records = self.reader.finish()?;
+        self.enqueue(records);
+        self.finished = true;
+        Ok(())
+    }
+
+    fn enqueue(&mut self, records: Vec<f64>) {
+        if self.queued_from == self.queue.len() {
+            self.queue = records;
+            self.queued_from = 0;
+        } else {
+            self.queue.extend_from_slice(&records);
+        }
+    }
+
+    /// Takes at most `max_records` queued records through the engines (so that a caller can report progress and
+    /// stay responsive); returns whether records remain queued.
+    pub fn work(&mut self, max_records: usize) -> Result<bool, AnalysisError> {
+        let width = self.width;
+        let available = (self.queue.len() - self.queued_from) / width;
+        let count = available.min(max_records.max(1));
+        if count == 0 {
+            return Ok(false);
+        }
+        if self.meta.is_none() {
+            self.start()?;
+        }
+        let slice = self.queued_from..self.queued_from + count * width;
+        for (c, channel) in self.channels.iter_mut().enumerate() {
+            self.scratch.clear();
+            self.scratch
+                .extend(self.queue[slice.clone()].iter().skip(c).step_by(width));
+            let rate = channel.to_rate.convert(&self.scratch);
+            if let Some(davar) = &mut channel.davar {
+                davar
+                    .push(&rate)
+                    .map_err(|e| AnalysisError(e.to_string()))?;
+                let batch = davar.take();
+                if let Some(fitter) = &channel.fitter {
+                    let fits = fitter.fit_rows(&batch.avar, &batch.terms_valid);
+                    channel.coefficients.extend(fits.coefficients);
+                    channel.errors.extend(fits.errors);
+                } else {
+                    let nan = std::iter::repeat_n(f64::NAN, 5 * batch.count());
+                    channel.coefficients.extend(nan.clone());
+                    channel.errors.extend(nan);
+                }
+                append(&mut channel.windows, batch);
+            }
+            if let Some(overall) = &mut channel.overall {
+                overall.push(&rate)?;
+                for (_, stream) in &mut channel.extras {
+                    stream.push(&rate)?;
+                }
+                channel.gaps.push(&rate);
+            }
+        }
+        self.queued_from = slice.end;
+        self.records += count as u64;
+        Ok(self.queued_from < self.queue.len())
+    }
+
+    /// The engines start with the first samples: with a time column, τ0 is only known once the reader has seen it.
+    fn start(&mut self) -> Result<(), AnalysisError> {
+        let report = self.reader.report();
+        let from_time = report.tau0;
+        let tau0 = from_time.unwrap_or(self.config.davar.tau0);
+        let names: Vec<String> = self
+            .config
+            .reader
+            .columns
+            .iter()
+            .map(|c| c.label(report.columns.as_deref()))
+            .collect();
+        self.channels = (0..self.width)
+            .map(|_| self.channel(tau0))
+            .collect::<Result<_, _>>()?;
+        let davar = Davar::new(&DavarConfig {
+            tau0,
+            ..self.config.davar.clone()
+        })?;
+        self.meta = Some(Meta {
+            channels: names,
+            m: davar.m().to_vec(),
+            tau: davar.tau(),
+            tau0,
+            tau0_from_time: from_time.is_some(),
+        });
+        Ok(())
+    }
+
+    /// Set once the first samples went through (None before, and for a recording with none).
+    pub fn meta(&self) -> Option<&Meta> {
+        self.meta.as_ref()
+    }
+
+    /// Samples per channel through the engines so far.
+    pub fn samples(&self) -> u64 {
+        self.records
+    }
+
+    /// Whether `finish` was called and every queued record has gone through.
+    pub fn done(&self) -> bool {
+        self.finished && self.queued_from == self.queue.len()
+    }
+
+    pub fn channels(&self) -> usize {
+        self.channels.len()
+    }
+
+    /// The windows of `channel` completed since the last take, with their fits.
+    pub fn take_windows(&mut self, channel: usize) -> WindowBatch {
+        let Some(c) = self.channels.get_mut(channel) else {
+            return WindowBatch::default();
+        };
+        let (from, to) = (c.taken, c.windows.count());
+        c.taken = to;
+        let taus = self.meta.as_ref().map_or(0, |m| m.m.len());
+        let w = &c.windows;
+        WindowBatch {
+            windows: DavarWindows {
+                k: w.k[from..to].to_vec(),
+                t_centre: w.t_centre[from..to].to_vec(),
+                avar: w.avar[from * taus..to * taus].to_vec(),
+                terms_valid: w.terms_valid[from * taus..to * taus].to_vec(),
+            },
+            coefficients: c.coefficients[5 * from..5 * to].to_vec(),
+            errors: c.errors[5 * from..5 * to].to_vec(),
+        }
+    }
+
+    /// Every window of `channel` so far.
+    pub fn windows(&self, channel: usize) -> Option<&DavarWindows> {
+        self.channels.get(channel).map(|c| &c.windows)
+    }
+
+    /// The whole-record Allan curve of `channel` so far and the further curves asked for, by estimator.
+    pub fn overall(
+        &self,
+        channel: usize,
+    ) -> Option<(AllanResult, Vec<(DavarEstimator, AllanResult)>)> {
+        let c = self.channels.get(channel)?;
+        let overall = c.overall.as_ref()?.result(true);
+        let extras = c.extras.iter().map(|(e, s)| (*e, s.result(true))).collect();
+        Some((overall, extras))
+    }
+
+    /// The IEEE-952 fit of `channel`'s whole-record curve inside `tau_range` (all τ when None) and the readings
+    /// off it; None without the overall part or before the first samples.
+    pub fn noise_fit(&self, channel: usize, tau_range: Option<(f64, f64)>) -> Option<OverallFit> {
+        let o = self.channels.get(channel)?.overall.as_ref()?.result(true);
+        let settings = FitSettings {
+            tau_range,
+            ..FitSettings::default()
+        };
+        Some(OverallFit {
+            fit: fit_noise(&o.tau, &o.avar, Some(&o.edf), settings).map_err(|e| e.to_string()),
+            readings: line_readings(&o.tau, &o.adev),
+            annex_c: annex_c_readings(&o.tau, &o.adev, Some(&o.edf)),
+        })
+    }
+
+    /// Episodes of `channel`: variance changes and drifts from its DAVAR (only of an Allan surface, whose law the
+    /// test is built on) and lost data from the stream, sorted by start.
+    pub fn events(&self, channel: usize) -> Vec<Event> {
+        let (Some(c), Some(meta)) = (self.channels.get(channel), &self.meta) else {
+            return Vec::new();
+        };
+        let mut events = Vec::new();
+        if c.windows.count() > 0 && self.config.davar.estimator == DavarEstimator::Avar {
+            let w = &c.windows;
+            events = find_events(
+                &w.t_centre,
+                &meta.m,
+                &w.avar,
+                &w.terms_valid,
+                self.config.davar.window,
+            );
+        }
+        if c.overall.is_some() {
+            events.extend(c.gaps.events(meta.tau0));
+        }
+        events.sort_by(|a, b| a.start.total_cmp(&b.start));
+        events
+    }
+
+    /// What the reader found, and a warning when the record holds no whole window.
+    pub fn report(&self) -> ReadReport {
+        let mut report = self.reader.report().clone();
+        if self.config.windows && self.done() && self.records < self.config.davar.window as u64 {
+            report.warnings.insert(
+                0,
+                format!(
+                    "the recording has {} samples, fewer than one window of {}: no DAVAR window",
+                    self.records, self.config.davar.window
+                ),
+            );
+        }
+        report
+    }
+}
+
+fn append(all: &mut DavarWindows, batch: DavarWindows) {
+    all.k.extend(batch.k);
+    all.t_centre.extend(batch.t_centre);
+    all.avar.extend(batch.avar);
+    all.terms_valid.extend(batch.terms_valid);
+}

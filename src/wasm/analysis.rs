@@ -1,0 +1,183 @@
+//! One recording's analysis as one object (see `crate::analysis`): bytes in, per channel typed arrays out.
+
+use super::*;
+use crate::analysis::{Analysis, OverallFit};
+
+#[wasm_bindgen(js_name = Analysis)]
+pub struct AnalysisJs {
+    inner: Analysis,
+}
+
+#[wasm_bindgen(js_class = Analysis)]
+impl AnalysisJs {
+    /// Every option is checked here, before any byte is read.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "AnalysisOptions")] opts: JsValue,
+    ) -> Result<AnalysisJs, JsError> {
+        let config = options::analysis_config(opts).map_err(error)?;
+        Ok(Self {
+            inner: Analysis::new(config).map_err(error)?,
+        })
+    }
+
+    /// Decodes a chunk of the file (boundaries anywhere); `work` takes its samples through the engines.
+    pub fn push(&mut self, bytes: &[u8]) -> Result<(), JsError> {
+        self.inner.push(bytes).map_err(error)
+    }
+
+    /// The end of the file.
+    pub fn finish(&mut self) -> Result<(), JsError> {
+        self.inner.finish().map_err(error)
+    }
+
+    /// Takes at most `maxRecords` decoded records through the engines; true while more are queued.
+    pub fn work(
+        &mut self,
+        #[wasm_bindgen(js_name = maxRecords)] max_records: u32,
+    ) -> Result<bool, JsError> {
+        self.inner.work(max_records as usize).map_err(error)
+    }
+
+    /// Samples per channel through the engines so far.
+    #[wasm_bindgen(getter)]
+    pub fn samples(&self) -> f64 {
+        self.inner.samples() as f64
+    }
+
+    /// `{ channels, m, tau, tau0, tau0Source }` once the first samples went through, else null.
+    #[wasm_bindgen(unchecked_return_type = "AnalysisMeta | null")]
+    pub fn meta(&self) -> JsValue {
+        let Some(meta) = self.inner.meta() else {
+            return JsValue::NULL;
+        };
+        let channels: js_sys::Array = meta.channels.iter().map(|c| JsValue::from_str(c)).collect();
+        object(vec![
+            ("channels", channels.into()),
+            ("m", u32s(&meta.m)),
+            ("tau", f64s(&meta.tau)),
+            ("tau0", meta.tau0.into()),
+            (
+                "tau0Source",
+                if meta.tau0_from_time {
+                    "time column"
+                } else {
+                    "option"
+                }
+                .into(),
+            ),
+        ])
+    }
+
+    /// The windows completed since the last take, with their ADEV and IEEE-952 fits.
+    #[wasm_bindgen(js_name = takeWindows, unchecked_return_type = "AnalysisWindows")]
+    pub fn take_windows(&mut self, channel: usize) -> JsValue {
+        let batch = self.inner.take_windows(channel);
+        let w = &batch.windows;
+        let adev: Vec<f64> = w.avar.iter().map(|v| v.sqrt()).collect();
+        object(vec![
+            ("count", JsValue::from(w.count() as u32)),
+            ("k", u32s(&w.k)),
+            ("tCentre", f64s(&w.t_centre)),
+            ("avar", f64s(&w.avar)),
+            ("adev", f64s(&adev)),
+            ("termsValid", u32s(&w.terms_valid)),
+            ("coefficients", f64s(&batch.coefficients)),
+            ("errors", f64s(&batch.errors)),
+        ])
+    }
+
+    /// `{ result, extras }`: the whole-record Allan curve so far and the further curves by estimator; null
+    /// without the overall part.
+    #[wasm_bindgen(unchecked_return_type = "AnalysisOverall | null")]
+    pub fn overall(&self, channel: usize) -> JsValue {
+        let Some((overall, extras)) = self.inner.overall(channel) else {
+            return JsValue::NULL;
+        };
+        let extras = object(
+            extras
+                .iter()
+                .map(|(e, r)| (e.name(), allan_result(r)))
+                .collect(),
+        );
+        object(vec![("result", allan_result(&overall)), ("extras", extras)])
+    }
+
+    /// The whole-record fit inside `tauRange` (`[lo, hi]` seconds; all τ when absent) and the Annex C readings,
+    /// with their values in the datasheet units of `unit` (a rate unit, or "none"; default "deg/h"):
+    /// `{ fit, failed, readings, datasheet: { fit, err, read, units, rateUnit } }`; null without the curve.
+    #[wasm_bindgen(js_name = noiseFit, unchecked_return_type = "AnalysisFit | null")]
+    pub fn noise_fit(
+        &self,
+        channel: usize,
+        #[wasm_bindgen(js_name = tauRange)] tau_range: Option<Vec<f64>>,
+        unit: Option<String>,
+    ) -> Result<JsValue, JsError> {
+        let range = match tau_range.as_deref() {
+            None => None,
+            Some(&[lo, hi]) => Some((lo, hi)),
+            Some(_) => return Err(error("option `tauRange`: give [lo, hi] in seconds")),
+        };
+        let unit = fit::display_unit("noiseFit", unit)?;
+        let Some(OverallFit {
+            fit,
+            readings,
+            annex_c,
+        }) = self.inner.noise_fit(channel, range)
+        else {
+            return Ok(JsValue::NULL);
+        };
+        let in_units = |values: [f64; 5]| f64s(&stats::units::datasheet_values(values, unit));
+        let units = js_sys::Array::new();
+        for label in stats::units::datasheet_labels(unit) {
+            units.push(&label.into());
+        }
+        let mut datasheet = vec![
+            ("read", in_units(annex_c.each_ref().map(|r| r.value))),
+            ("units", units.into()),
+            (
+                "rateUnit",
+                unit.map_or("dimensionless", |u| u.label()).into(),
+            ),
+        ];
+        let (fit, failed) = match &fit {
+            Ok(f) => {
+                datasheet.push(("fit", in_units(f.coefficients)));
+                datasheet.push(("err", in_units(f.errors)));
+                (fit::noise_fit_object(f), JsValue::NULL)
+            }
+            Err(reason) => (JsValue::NULL, JsValue::from_str(reason)),
+        };
+        Ok(object(vec![
+            ("fit", fit),
+            ("failed", failed),
+            ("readings", fit::readings_object(&readings, annex_c)),
+            ("datasheet", object(datasheet)),
+        ]))
+    }
+
+    /// The confidence surfaces of every window so far: `{ edf, adevLo, adevHi }` at `confidence` (default 68.3 %).
+    #[wasm_bindgen(unchecked_return_type = "DavarIntervals")]
+    pub fn intervals(&self, channel: usize, confidence: Option<f64>) -> Result<JsValue, JsError> {
+        let (Some(w), Some(meta)) = (self.inner.windows(channel), self.inner.meta()) else {
+            return Ok(object(vec![
+                ("edf", f64s(&[])),
+                ("adevLo", f64s(&[])),
+                ("adevHi", f64s(&[])),
+            ]));
+        };
+        davar::davar_intervals(&meta.m, &w.avar, &w.terms_valid, confidence)
+    }
+
+    /// Episodes of `channel` (variance changes and drifts of an Allan surface, lost data), sorted by start.
+    #[wasm_bindgen(unchecked_return_type = "Events")]
+    pub fn events(&self, channel: usize) -> JsValue {
+        davar::events_object(&self.inner.events(channel))
+    }
+
+    /// What the reader found (as `Reader.report()`), with a warning when no window fits in the record.
+    #[wasm_bindgen(unchecked_return_type = "ReadReport")]
+    pub fn report(&self) -> JsValue {
+        reader::report_object(&self.inner.report())
+    }
+}

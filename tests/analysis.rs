@@ -1,0 +1,214 @@
+//! The one-object analysis against the engines it drives, run separately on the same samples: equal results for
+//! any chunking of the bytes and any work budget, names and τ0 from the file, and bad input said with its place.
+
+use davar::analysis::{Analysis, AnalysisConfig};
+use davar::ingest::ColumnSelector;
+use davar::simulate;
+use davar::stats::coefficients::fit_windows;
+use davar::stats::events::GapFinder;
+use davar::stats::{
+    AllanResult, AllanStream, Davar, DavarConfig, DavarEstimator, DavarWindows, GapPolicy, TauGrid,
+};
+
+/// Runs the whole file, `chunk` bytes and `budget` records at a time.
+fn analyse(config: AnalysisConfig, bytes: &[u8], chunk: usize, budget: usize) -> Analysis {
+    let mut analysis = Analysis::new(config).unwrap();
+    for piece in bytes.chunks(chunk) {
+        analysis.push(piece).unwrap();
+        while analysis.work(budget).unwrap() {}
+    }
+    analysis.finish().unwrap();
+    while analysis.work(budget).unwrap() {}
+    assert!(analysis.done());
+    analysis
+}
+
+/// Equal to the bit, NaN included.
+fn same(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+fn same_windows(a: &DavarWindows, b: &DavarWindows) -> bool {
+    a.k == b.k
+        && same(&a.t_centre, &b.t_centre)
+        && same(&a.avar, &b.avar)
+        && a.terms_valid == b.terms_valid
+}
+
+fn same_curve(a: &AllanResult, b: &AllanResult) -> bool {
+    a.m == b.m
+        && same(&a.avar, &b.avar)
+        && same(&a.adev_lo, &b.adev_lo)
+        && same(&a.adev_hi, &b.adev_hi)
+        && a.terms == b.terms
+}
+
+fn davar_config() -> DavarConfig {
+    DavarConfig {
+        taus: TauGrid::Octave,
+        ..DavarConfig::new(0.01, 800, 150)
+    }
+}
+
+/// Two channels with a header, the second with a stretch of unreadable words.
+fn two_channel_text() -> (Vec<u8>, Vec<f64>, Vec<f64>) {
+    let a = simulate::white(6000, 1.0, 11);
+    let mut b = simulate::white_growing(6000, 0.5, 2.0, 12);
+    b[2000..2100].iter_mut().for_each(|v| *v = f64::NAN);
+    let mut text = String::from("gx,gy\n");
+    for (x, y) in a.iter().zip(&b) {
+        let y = if y.is_nan() {
+            "####".to_string()
+        } else {
+            y.to_string()
+        };
+        text.push_str(&format!("{x},{y}\n"));
+    }
+    (text.into_bytes(), a, b)
+}
+
+fn two_channels() -> AnalysisConfig {
+    let mut config = AnalysisConfig::new(davar_config());
+    config.reader.columns = vec![ColumnSelector::Name("gx".into()), ColumnSelector::Index(1)];
+    config.curves = vec![DavarEstimator::Hvar];
+    config
+}
+
+#[test]
+fn equals_the_engines_run_separately() {
+    let (bytes, a, b) = two_channel_text();
+    let mut analysis = analyse(two_channels(), &bytes, 4096, 1000);
+    let meta = analysis.meta().unwrap().clone();
+    assert_eq!(meta.channels, ["gx", "gy"]);
+    assert!(!meta.tau0_from_time);
+    for (channel, rate) in [a, b].iter().enumerate() {
+        let expected = Davar::run(&davar_config(), rate).unwrap();
+        let batch = analysis.take_windows(channel);
+        assert!(same_windows(&batch.windows, &expected));
+        let fits = fit_windows(
+            &meta.tau,
+            &meta.m,
+            &expected.avar,
+            &expected.terms_valid,
+            [true; 5],
+        );
+        assert!(same(&batch.coefficients, &fits.coefficients) && same(&batch.errors, &fits.errors));
+        let (overall, extras) = analysis.overall(channel).unwrap();
+        let mut stream =
+            AllanStream::new(0.01, &TauGrid::Octave, GapPolicy::Omit, 0.5, 1 << 20).unwrap();
+        stream.push(rate).unwrap();
+        assert!(same_curve(&overall, &stream.result(true)));
+        assert_eq!(extras.len(), 1);
+        assert_eq!(extras[0].0, DavarEstimator::Hvar);
+        let mut gaps = GapFinder::default();
+        gaps.push(rate);
+        let lost: Vec<_> = analysis
+            .events(channel)
+            .into_iter()
+            .filter(|e| e.kind.name() == "lost data")
+            .collect();
+        assert_eq!(lost, gaps.events(0.01));
+    }
+    assert_eq!(
+        analysis
+            .events(1)
+            .iter()
+            .filter(|e| e.kind.name() == "lost data")
+            .count(),
+        1
+    );
+    // Taken windows are not given again.
+    assert_eq!(analysis.take_windows(0).windows.count(), 0);
+}
+
+#[test]
+fn chunking_and_budget_change_nothing() {
+    let (bytes, _, _) = two_channel_text();
+    let reference = analyse(two_channels(), &bytes, bytes.len(), usize::MAX);
+    for (chunk, budget) in [(1, 7), (333, 1), (65536, 257)] {
+        let other = analyse(two_channels(), &bytes, chunk, budget);
+        for channel in 0..2 {
+            assert!(
+                same_windows(
+                    other.windows(channel).unwrap(),
+                    reference.windows(channel).unwrap()
+                ),
+                "chunk {chunk}, budget {budget}"
+            );
+            assert!(same_curve(
+                &other.overall(channel).unwrap().0,
+                &reference.overall(channel).unwrap().0
+            ));
+            let (f, g) = (
+                other.noise_fit(channel, None).unwrap(),
+                reference.noise_fit(channel, None).unwrap(),
+            );
+            assert!(same(
+                &f.fit.unwrap().coefficients,
+                &g.fit.unwrap().coefficients
+            ));
+        }
+    }
+}
+
+#[test]
+fn tau0_comes_from_a_time_column_and_the_parts_run_alone() {
+    let rate = simulate::white(3000, 1.0, 5);
+    let text: String = rate
+        .iter()
+        .enumerate()
+        .map(|(i, w)| format!("{:.4},{w}\n", i as f64 * 0.004))
+        .collect();
+    let mut config = AnalysisConfig::new(DavarConfig::new(1.0, 500, 100));
+    config.reader.columns = vec![ColumnSelector::Index(1)];
+    config.reader.time_column = Some(ColumnSelector::Index(0));
+    config.overall = false;
+    let mut analysis = analyse(config.clone(), text.as_bytes(), 1000, 500);
+    let meta = analysis.meta().unwrap();
+    assert!(meta.tau0_from_time);
+    assert!((meta.tau0 - 0.004).abs() < 1e-12);
+    assert_eq!(
+        analysis.take_windows(0).windows.count(),
+        (3000 - 500) / 100 + 1
+    );
+    assert!(analysis.overall(0).is_none());
+    config.windows = false;
+    config.overall = true;
+    let mut overall = analyse(config, text.as_bytes(), 1000, 500);
+    assert_eq!(overall.take_windows(0).windows.count(), 0);
+    assert!(overall.noise_fit(0, None).unwrap().fit.is_ok());
+}
+
+#[test]
+fn bad_input_is_said_with_its_place() {
+    let mut config = AnalysisConfig::new(DavarConfig::new(0.01, 1000, 0));
+    let message = Analysis::new(config.clone()).err().unwrap().to_string();
+    assert!(message.contains("step"), "{message}");
+    config.davar.step = 10;
+    config.windows = false;
+    config.overall = false;
+    assert!(Analysis::new(config.clone())
+        .err()
+        .unwrap()
+        .to_string()
+        .contains("parts"));
+    config.windows = true;
+    config.reader.columns = vec![ColumnSelector::Name("gz".into())];
+    let mut analysis = Analysis::new(config).unwrap();
+    let message = analysis
+        .push(b"gx,gy\n1,2\n")
+        .and_then(|_| analysis.finish())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(message.contains("gz"), "{message}");
+    // A record shorter than a window says so in the report.
+    let short = analyse(
+        AnalysisConfig::new(DavarConfig::new(0.01, 1000, 10)),
+        b"1\n2\n3\n",
+        2,
+        1,
+    );
+    assert!(short.report().warnings[0].contains("fewer than one window"));
+    assert!(short.meta().is_some());
+}
