@@ -4,8 +4,8 @@
 import { createRequire } from 'node:module';
 import { openSync, readSync, closeSync, fstatSync } from 'node:fs';
 import { streamSettings } from './settings.mjs';
-// The worker's own limit of the whole-record curve (make npm builds this module from www/analysis.js).
-import { OVERALL_MAX_M } from '../pkg/npm/analysis.js';
+// The Analysis's limit of the whole-record curve (OVERALL_MAX_M in src/analysis.rs).
+const OVERALL_MAX_M = 1 << 20;
 
 const require = createRequire(import.meta.url);
 const davar = require('../pkg/node/davar.js');

@@ -3,7 +3,7 @@
 // results arrive as events davar-meta, davar-windows, davar-overall, davar-progress, davar-done, davar-error.
 import init, * as api from './web/davar.js';
 import { analyse } from './stream.js';
-import { concat } from './analysis.js';
+import { WindowStore } from './analysis.js';
 
 const ready = init();
 const REDRAW_EVERY_MS = 200;
@@ -44,18 +44,13 @@ export class DavarSurface extends HTMLElement {
       return v;
     };
     const ref = (text) => (/^\d+$/.test(text.trim()) ? Number(text) : text.trim());
-    const taus = this.getAttribute('taus') ?? 'octave';
-    const options = {
-      tau0: number('tau0'),
-      window: number('window', 1000),
-      step: number('step', 100),
-      taus: /^[\d\s,]+$/.test(taus) ? taus.split(/[\s,]+/).filter(Boolean).map(Number) : taus,
-      gaps: this.getAttribute('gaps') ?? 'omit',
-      column: (this.getAttribute('column') ?? '0').split(',').map(ref),
-      format: this.getAttribute('format') ?? 'auto',
-      channels: number('channels', 1),
-      input: this.getAttribute('input') ?? 'rate',
-    };
+    // Only the attributes set are passed on: the other options take the engine's defaults.
+    const options = { tau0: number('tau0'), window: number('window', 1000), step: number('step', 100) };
+    const taus = this.getAttribute('taus');
+    if (taus !== null) options.taus = /^[\d\s,]+$/.test(taus) ? taus.split(/[\s,]+/).filter(Boolean).map(Number) : taus;
+    if (this.hasAttribute('channels')) options.channels = number('channels');
+    for (const name of ['gaps', 'format', 'input']) if (this.hasAttribute(name)) options[name] = this.getAttribute(name);
+    if (this.hasAttribute('column')) options.column = this.getAttribute('column').split(',').map(ref);
     const time = this.getAttribute('time-column');
     if (time !== null) options.timeColumn = ref(time);
     return options;
@@ -71,7 +66,7 @@ export class DavarSurface extends HTMLElement {
     this.cancel();
     const controller = new AbortController();
     this.controller = controller;
-    const r = { m: null, tau: null, tau0: null, channels: [], k: [], tCentre: [], avar: [], termsValid: [], coefficients: [], errors: [], overall: null, report: null };
+    const r = { m: null, tau: null, tau0: null, channels: [], windows: new WindowStore(), overall: null, fit: null, report: null };
     this.results = r;
     let lastDraw = 0;
     this.setStatus('running', `Reading ${file.name || 'the recording'}…`);
@@ -79,10 +74,8 @@ export class DavarSurface extends HTMLElement {
       await ready;
       for await (const event of analyse(file, this.options, { signal: controller.signal })) {
         if (event.type === 'meta') Object.assign(r, { m: event.m, tau: event.tau, tau0: event.tau0, channels: event.channels });
-        if (event.type === 'windows' && event.channel === 0) {
-          for (const key of ['k', 'tCentre', 'avar', 'termsValid', 'coefficients', 'errors']) r[key].push(event[key]);
-        }
-        if (event.type === 'overall' && event.channel === 0) r.overall = event.result;
+        if (event.type === 'windows' && event.channel === 0) r.windows.add(event);
+        if (event.type === 'overall' && event.channel === 0) Object.assign(r, { overall: event.result, fit: event.fit && event.fit.fit });
         if (event.type === 'progress') {
           this.ui.progress.value = event.total > 0 ? event.bytes / event.total : 1;
           this.setStatus('running', `${event.samples.toLocaleString()} samples read`);
@@ -106,14 +99,10 @@ export class DavarSurface extends HTMLElement {
     }
   }
 
-  /** The windows of the first channel so far, concatenated. */
+  /** The windows of the first channel so far (with its whole-record curve and fit). */
   windows() {
     const r = this.results;
-    return {
-      m: r.m, tau: r.tau, overall: r.overall,
-      k: concat(r.k, Uint32Array), tCentre: concat(r.tCentre, Float64Array), avar: concat(r.avar, Float64Array),
-      termsValid: concat(r.termsValid, Uint32Array), coefficients: concat(r.coefficients, Float64Array), errors: concat(r.errors, Float64Array),
-    };
+    return { m: r.m, tau: r.tau, overall: r.overall, fit: r.fit, ...r.windows.view() };
   }
 
   setStatus(state, text) {
@@ -125,16 +114,9 @@ export class DavarSurface extends HTMLElement {
     const w = this.windows();
     const none = new Float64Array(0);
     const o = w.overall;
-    let fit = null;
-    if (o && o.tau.length > 0) {
-      try {
-        fit = api.fitNoise(o.tau, o.avar, { edf: o.edf });
-      } catch {
-        // Too few points for a fit yet: the curve is drawn alone.
-      }
-    }
-    api.drawAdev(this.ui.adev, o ? [{ tau: o.tau, adev: o.adev, adevLo: o.adevLo, adevHi: o.adevHi, fit }] : [], 'σ(τ)', none);
-    api.drawHeatmap(this.ui.surface, w.tCentre, w.tau || none, w.avar.map(Math.sqrt), none, none, 'ADEV');
+    // The fit comes with the curve from the worker (null while there are too few points for one).
+    api.drawAdev(this.ui.adev, o ? [{ tau: o.tau, adev: o.adev, adevLo: o.adevLo, adevHi: o.adevHi, fit: w.fit }] : [], 'σ(τ)', none);
+    api.drawHeatmap(this.ui.surface, w.tCentre, w.tau || none, w.adev, none, none, 'ADEV');
     api.drawCoefficients(this.ui.coefficients, w.tCentre, w.coefficients, w.errors, none, none);
   }
 }

@@ -1,13 +1,16 @@
 // The streaming helpers' shared parts: option normalisation and the async iterator of analysis events.
 
-/** The analysis core's options from the helper's (a single `column` or a list; defaults as on the page). */
+/**
+ * The analysis core's options from the helper's (a single `column` or a list). Only what the caller set is
+ * passed on: the defaults, and the checks of every value, are the engine's (`new Analysis`).
+ */
 export function normalise(options) {
   if (!options || typeof options !== 'object') throw new TypeError('analyse: options must be an object');
-  const { column = 0, timeColumn = null, format = 'auto', channels = 1, taus = 'octave', gaps = 'omit', input = 'rate', ...rest } = options;
-  const known = ['tau0', 'window', 'step', 'entry', 'estimator', 'curves'];
+  const { column, ...rest } = options;
+  const known = ['tau0', 'window', 'step', 'taus', 'gaps', 'minCoverage', 'format', 'channels', 'timeColumn', 'input', 'entry', 'estimator', 'curves'];
   const unknown = Object.keys(rest).filter((k) => !known.includes(k));
   if (unknown.length) throw new TypeError(`analyse: unknown option \`${unknown[0]}\``);
-  return { ...rest, taus, gaps, format, channels, timeColumn, input, columns: Array.isArray(column) ? column : [column] };
+  return column === undefined ? rest : { ...rest, columns: Array.isArray(column) ? column : [column] };
 }
 
 export function abortError() {

@@ -80,7 +80,7 @@ export function analyse(source, options, { signal } = {}) {
     if (signal?.aborted) throw abortError();
     const src = await sourceOf(source);
     try {
-      await analyseRecording(api, src, settings, (type, payload) => queue.push({ type, ...payload }), pause);
+      (await analyseRecording(api, src, settings, (type, payload) => queue.push({ type, ...payload }), pause)).free();
     } finally {
       await src.close?.();
     }

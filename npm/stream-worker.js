@@ -7,7 +7,7 @@ const ready = init();
 self.onmessage = async ({ data: { source, options } }) => {
   try {
     await ready;
-    await analyseRecording(api, blobSource(source), options, post, pause);
+    (await analyseRecording(api, blobSource(source), options, post, pause)).free();
   } catch (e) {
     const panic = e instanceof WebAssembly.RuntimeError ? api.lastPanic() : '';
     post(MSG.ERROR, { message: panic || (e && e.message) || String(e) });

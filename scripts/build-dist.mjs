@@ -17,7 +17,7 @@ export function assemble({ pkgDir = join(root, 'pkg/no-modules'), wwwDir = join(
   const analysis = readFileSync(join(wwwDir, 'analysis.js'), 'utf8');
   const worker = readFileSync(join(wwwDir, 'worker.js'), 'utf8');
   mkdirSync(outDir, { recursive: true });
-  for (const file of ['index.html', 'app.js', 'messages.js', 'style.css', 'manifest.webmanifest', 'icon.svg']) {
+  for (const file of ['index.html', 'app.js', 'bridge.js', 'messages.js', 'style.css', 'manifest.webmanifest', 'icon.svg']) {
     copyFileSync(join(wwwDir, file), join(outDir, file));
   }
   writeFileSync(join(outDir, 'davar.js'), glue);

@@ -338,6 +338,11 @@ impl Analysis {
         self.records
     }
 
+    /// Records decoded and not yet through the engines.
+    pub fn queued(&self) -> usize {
+        (self.queue.len() - self.queued_from) / self.width
+    }
+
     /// Whether `finish` was called and every queued record has gone through.
     pub fn done(&self) -> bool {
         self.finished && self.queued_from == self.queue.len()

@@ -1,6 +1,6 @@
-// The analysis of one recording: Reader → one Davar (+ AllanStream for the whole record, GapFinder) per chosen
-// column, results reported as they complete. Runs in the page's worker (classic script after messages.js) and in
-// the npm package's streaming helper (the same file, as an ES module), so both take the same code path.
+// The analysis of one recording: its bytes streamed through one engine object (`Analysis`, src/analysis.rs),
+// results reported as they complete. Runs in the page's worker (classic script after messages.js) and in the npm
+// package's streaming helpers (the same file, as an ES module), so all take the same code path.
 'use strict';
 
 // Files are read 4 MiB at a time and decoded 1 MiB at a time, which keeps the decoder's input and output in cache;
@@ -8,133 +8,91 @@
 const CHUNK_BYTES = 4 << 20;
 const DECODE_BYTES = 1 << 20;
 const DECODE_COMPRESSED_BYTES = 64 << 10;
+// Records taken through the engines between two progress reports.
 const SLICE_RECORDS = 1 << 16;
 const OVERALL_EVERY_MS = 300;
-// Largest m of the whole-record curve: it holds 2·m samples (about 16 MiB a channel here).
-const OVERALL_MAX_M = 1 << 20;
 
-/** Channel c of interleaved records. */
-function channelOf(records, width, c) {
-  if (width === 1) return records;
-  const out = new Float64Array(records.length / width);
-  for (let i = 0; i < out.length; i++) out[i] = records[i * width + c];
-  return out;
-}
-
-// Long analyses hand the event loop back every YIELD_EVERY_MS (`pause`), so that messages (a cancel, a debug
-// panic) are handled promptly.
+// Long analyses hand the event loop back every YIELD_EVERY_MS (`pause`), so that messages (a cancel, a call, a
+// debug panic) are handled promptly.
 const YIELD_EVERY_MS = 50;
 
 /**
+ * The engine's options from the analysis options (MSG.START's): only what the caller set is forwarded, so the
+ * defaults are the engine's own.
+ */
+function engineOptions(options, size) {
+  const { columns, parts, ...rest } = options;
+  const out = { column: columns, sizeBytes: Number.isFinite(size) ? size : undefined };
+  if (parts) out.parts = parts;
+  for (const [key, value] of Object.entries(rest)) if (value !== null && value !== undefined) out[key] = value;
+  return Object.fromEntries(Object.entries(out).filter(([, v]) => v !== undefined));
+}
+
+/**
  * Streams `source` ({ name, size, read(start, end) → Promise<Uint8Array>, empty at the end; size may be Infinity
- * for a stream, read then being called with consecutive ranges only}) through the engines of `api` (the
- * wasm module) and reports with `emit(type, payload)` in the MSG schema; `pause()` → a Promise that yields to
- * the event loop. Shared by the page's worker and the npm package's streaming helper.
+ * for a stream, read then being called with consecutive ranges only}) through an `Analysis` of `api` (the wasm
+ * module) and reports with `emit(type, payload)` in the MSG schema; `pause()` → a Promise that yields to the event
+ * loop. Resolves to the Analysis, which still answers for its results (fits over another τ range, intervals);
+ * the caller frees it.
  */
 async function analyseRecording(api, source, options, emit, pause) {
+  const parts = options.parts || ['windows', 'overall'];
+  const analysis = new api.Analysis(engineOptions(options, source.size));
+  try {
+    return await stream(api, analysis, source, parts, emit, pause);
+  } catch (e) {
+    analysis.free();
+    throw e;
+  }
+}
+
+async function stream(api, analysis, source, parts, emit, pause) {
   let lastYield = performance.now();
   const breathe = () => {
     if (performance.now() - lastYield < YIELD_EVERY_MS) return null;
     lastYield = performance.now();
     return pause();
   };
-  const width = options.columns.length;
-  const readerOptions = { format: options.format, channels: options.channels, column: options.columns };
-  if (options.timeColumn != null) readerOptions.timeColumn = options.timeColumn;
-  if (options.entry != null) readerOptions.entry = options.entry;
-  const reader = new api.Reader(readerOptions);
-  let engines = null;
-  let samples = 0;
-  let lastOverall = 0;
-  // A run computes the DAVAR windows, the whole-record curve (with the lost-data runs), or both: the page runs the
-  // two parts in two workers, one core each.
-  const parts = options.parts || ['windows', 'overall'];
   const windowsPart = parts.includes('windows');
   const overallPart = parts.includes('overall');
+  let channels = 0;
+  let lastOverall = 0;
 
-  // Engines start with the first samples: with a time column, τ0 is only known once the reader has seen it.
-  const startEngines = () => {
-    const inferred = options.timeColumn == null ? undefined : reader.report().tau0;
-    const tau0 = inferred === undefined ? options.tau0 : inferred;
-    const settings = { tau0, window: options.window, step: options.step, taus: options.taus, gaps: options.gaps };
-    if (options.estimator) settings.estimator = options.estimator;
-    // The longest τ the record can hold (at least 4 bytes a sample); all of them when the size is unknown.
-    const maxM = Math.max(1, Math.min(OVERALL_MAX_M, Math.floor(source.size / 4 / width)));
-    engines = options.columns.map(() => ({
-      tau0,
-      fitter: null,
-      // Angle or increment samples become rates once, before every engine.
-      toRate: new api.RateConverter(options.input || 'rate', tau0),
-      davar: windowsPart ? new api.Davar(settings) : null,
-      overall: overallPart ? new api.AllanStream({ tau0, maxM, gaps: options.gaps }) : null,
-      // Further whole-record curves the user asked for (Hadamard, modified Allan), each streamed alike.
-      extras: overallPart ? (options.curves || []).map((estimator) => ({ estimator, stream: new api.AllanStream({ tau0, maxM, gaps: options.gaps, estimator }) })) : [],
-      gaps: overallPart ? new api.GapFinder() : null,
-    }));
-    if (!windowsPart) return;
-    const names = reader.report().columns;
-    const channels = options.columns.map((c) => (typeof c === 'number' && names ? names[c] : String(c)));
-    emit(MSG.META, {
-      channels, m: engines[0].davar.m, tau: engines[0].davar.tau, tau0,
-      tau0Source: inferred === undefined ? 'option' : 'time column',
-    });
-  };
-
-  // New windows go out with their IEEE-952 fit, computed here rather than on the page's thread, by one fitter per
-  // channel (its correlation between τ made once). The IEEE-952 model is of the Allan variance: a Hadamard or
-  // modified Allan surface gets no fit (NaN rows).
-  const allanWindows = !options.estimator || options.estimator === 'avar';
-  const sendWindows = (channel, windows) => {
-    if (windows.count === 0) return;
-    const e = engines[channel];
-    let fit;
-    if (allanWindows) {
-      e.fitter ||= new api.WindowFitter(e.davar.tau, e.davar.m, options.window);
-      fit = e.fitter.fit(windows.avar, windows.termsValid);
-    } else {
-      const none = new Float64Array(5 * windows.count).fill(NaN);
-      fit = { coefficients: none, errors: none.slice() };
+  const sendWindows = () => {
+    for (let channel = 0; channel < channels; channel++) {
+      const windows = analysis.takeWindows(channel);
+      if (windows.count > 0) emit(MSG.WINDOWS, { channel, ...windows });
     }
-    emit(MSG.WINDOWS, { channel, ...windows, coefficients: fit.coefficients, errors: fit.errors });
   };
-
   const sendOverall = () => {
-    if (!overallPart) return;
-    engines.forEach((e, channel) => emit(MSG.OVERALL, {
-      channel, result: e.overall.result(), extras: Object.fromEntries(e.extras.map((x) => [x.estimator, x.stream.result()])),
-    }));
+    // With the IEEE-952 fit over every τ (another τ range is a call away, see worker.js).
+    for (let channel = 0; channel < channels; channel++) emit(MSG.OVERALL, { channel, ...analysis.overall(channel), fit: analysis.noiseFit(channel) });
     lastOverall = Date.now();
   };
 
-  // Engine work is fed in slices so that progress (and windows) flow even when a chunk is expensive.
-  const feed = async (records, bytesBefore, bytesAfter) => {
-    if (records.length === 0 && !engines) return;
-    if (!engines) startEngines();
-    let at = 0;
-    do {
-      const slice = records.subarray(at, at + SLICE_RECORDS * width);
-      at += slice.length;
-      samples += slice.length / width;
-      engines.forEach((e, channel) => {
-        const rate = e.toRate.push(channelOf(slice, width, channel));
-        if (windowsPart) {
-          e.davar.push(rate);
-          sendWindows(channel, e.davar.take());
-        }
-        if (overallPart) {
-          e.overall.push(rate);
-          e.extras.forEach((x) => x.stream.push(rate));
-          e.gaps.push(rate);
-        }
-      });
-      const done = records.length ? at / records.length : 1;
+  // The decoded records of each piece go through the engines a slice at a time, so that progress and windows
+  // flow even when a piece is expensive.
+  const work = async (bytesBefore, bytesAfter) => {
+    const before = analysis.samples;
+    let more = true;
+    while (more) {
+      more = analysis.work(SLICE_RECORDS);
+      if (!channels && analysis.meta()) {
+        const meta = analysis.meta();
+        channels = meta.channels.length;
+        if (windowsPart) emit(MSG.META, meta);
+      }
+      if (!channels) break;
+      if (windowsPart) sendWindows();
+      const through = analysis.samples - before;
+      const done = through / Math.max(1, through + analysis.queued);
       emit(MSG.PROGRESS, {
-        bytes: bytesBefore + done * (bytesAfter - bytesBefore), total: source.size, samples,
+        bytes: bytesBefore + done * (bytesAfter - bytesBefore), total: source.size, samples: analysis.samples,
         wasmBytes: api.wasmMemoryBytes(),
       });
-      if (Date.now() - lastOverall > OVERALL_EVERY_MS) sendOverall();
+      if (overallPart && Date.now() - lastOverall > OVERALL_EVERY_MS) sendOverall();
       await breathe();
-    } while (at < records.length);
+    }
   };
 
   // Until the source runs dry: a stream's size may be unknown (Infinity).
@@ -143,27 +101,29 @@ async function analyseRecording(api, source, options, emit, pause) {
     const bytes = await source.read(offset, Math.min(offset + CHUNK_BYTES, source.size));
     if (bytes.length === 0) break;
     for (let at = 0; at < bytes.length;) {
-      const step = reader.report().container ? DECODE_COMPRESSED_BYTES : DECODE_BYTES;
-      const part = bytes.subarray(at, at + step);
-      await feed(reader.push(part), offset + at, offset + at + part.length);
-      at += part.length;
+      const step = analysis.report().container ? DECODE_COMPRESSED_BYTES : DECODE_BYTES;
+      const piece = bytes.subarray(at, at + step);
+      analysis.push(piece);
+      await work(offset + at, offset + at + piece.length);
+      at += piece.length;
     }
     offset += bytes.length;
   }
-  await feed(reader.finish(), offset, offset);
-  if (!engines) throw new Error(`${source.name} holds no samples`);
-  if (windowsPart) engines.forEach((e, channel) => sendWindows(channel, e.davar.finish()));
-  sendOverall();
-  const report = reader.report();
-  if (windowsPart && samples < options.window) {
-    report.warnings.unshift(`the recording has ${samples} samples, fewer than one window of ${options.window}: no DAVAR window`);
-  }
-  const lost = overallPart ? engines.map((e) => e.gaps.events(e.tau0)) : [];
-  const wasmBytes = api.wasmMemoryBytes();
-  // After an error the objects are left to the FinalizationRegistry (or to the worker's end).
-  reader.free();
-  engines.forEach((e) => [e.toRate, e.fitter, e.davar, e.overall, e.gaps, ...e.extras.map((x) => x.stream)].forEach((o) => o?.free()));
-  emit(MSG.DONE, { parts, report, samples, lost, wasmBytes });
+  analysis.finish();
+  await work(offset, offset);
+  if (!channels) throw new Error(`${source.name} holds no samples`);
+  if (overallPart) sendOverall();
+  const events = Array.from({ length: channels }, (_, channel) => analysis.events(channel));
+  const lost = overallPart ? events.map((e) => onlyLost(e)) : [];
+  emit(MSG.DONE, { parts, report: analysis.report(), samples: analysis.samples, events, lost, wasmBytes: api.wasmMemoryBytes() });
+  return analysis;
+}
+
+/** The lost-data runs of a channel's events. */
+function onlyLost(events) {
+  const keep = events.kind.map((k) => k === 'lost data');
+  const pick = (a) => a.filter((_, i) => keep[i]);
+  return { start: pick(events.start), end: pick(events.end), kind: pick(events.kind), strength: pick(events.strength) };
 }
 
 function transferables(obj) {

@@ -14,7 +14,9 @@ const ui = {
   readings: $('line-readings'), preview: $('preview'), surface3d: $('plot-surface-3d'), readout: $('readout'), zoomReset: $('zoom-reset'), applyDetected: $('apply-detected'), previewBox: $('preview-box'), detected: $('detected'), exportJson: $('export-json'), exportSettings: $('export-settings'), settingsInput: $('settings-input'),
 };
 
-const engine = { ready: null, wasmBytes: null, workerUrl: null };
+// The engine: its wasm (drawing runs on this thread), the workers' source, and a worker for the calls that belong
+// to no run (previews, examples, unit labels).
+const engine = { ready: null, wasmBytes: null, workerUrl: null, tools: null, labels: new Map() };
 let run = null; // the analysis in progress or last finished
 let exampleFile = null;
 
@@ -82,6 +84,7 @@ function base64ToBytes(b64) {
 async function loadEngine() {
   engine.wasmBytes = base64ToBytes(DAVAR_WASM_BASE64);
   engine.workerUrl = URL.createObjectURL(new Blob([DAVAR_WORKER_SOURCE], { type: 'text/javascript' }));
+  engine.tools = new EngineWorker(engine.workerUrl, engine.wasmBytes, () => {}, fail);
   await wasm_bindgen({ module_or_path: engine.wasmBytes });
   // The first number formatted loads the locale's data (tens of ms): here at load rather than in the first
   // progress message of a run.
@@ -149,11 +152,22 @@ function fitRange() {
 
 /** Results of one run, grown as windows arrive: one entry per analysed column. */
 function newRun(file, options) {
-  return { file, options, started: performance.now(), lastDraw: 0, worker: null, workers: [], finished: [], earlyOverall: [], wasmBytes: new Map(), m: null, tau: null, tau0: null, channels: [], drawPending: false };
+  return { file, options, started: performance.now(), lastDraw: 0, controller: new AbortController(), worker: null, byPart: {}, finished: [], earlyOverall: [], wasmBytes: new Map(), m: null, tau: null, tau0: null, channels: [], drawPending: false };
 }
 
 function newChannel(name) {
-  return { name, count: 0, k: [], tCentre: [], avar: [], termsValid: [], coefficients: [], errors: [], overall: null, extras: {}, events: [] };
+  return {
+    name, windows: new WindowStore(), overall: null, extras: {}, fit: null, intervals: null, events: [],
+    get count() {
+      return this.windows.count;
+    },
+  };
+}
+
+/** The datasheet unit labels of a rate unit (`datasheetTerms`' units and rateUnit), asked of the engine once. */
+function labelsOf(unit) {
+  if (!engine.labels.has(unit)) engine.labels.set(unit, engine.tools.call('datasheetTerms', 0, 0, 0, 0, 0, unit));
+  return engine.labels.get(unit);
 }
 
 /** The channel on display. */
@@ -180,27 +194,24 @@ function start(file) {
   setState('running', `Reading ${file.name}…`);
   ui.progress.value = 0;
   drawAll(current);
-  current.workers = WORKER_PARTS.map((parts) => {
-    const worker = new Worker(engine.workerUrl);
-    worker.onmessage = (event) => {
-      if (run === current) onWorkerMessage(current, event.data, worker);
-    };
-    worker.onerror = (event) => {
+  for (const parts of WORKER_PARTS) {
+    const worker = new EngineWorker(engine.workerUrl, engine.wasmBytes, (msg, w) => {
+      if (run === current) onWorkerMessage(current, msg, w);
+    }, (message) => {
       if (run !== current) return;
-      event.preventDefault();
       finishWorker(current);
-      fail(`The engine stopped unexpectedly: ${event.message || 'unknown error'}`);
-    };
-    worker.postMessage({ type: MSG.START, wasm: engine.wasmBytes.slice().buffer, file, options: { ...options, parts } });
-    return worker;
-  });
+      fail(message);
+    });
+    worker.start(file, { ...options, parts }, current.controller.signal);
+    current.byPart[parts[0]] = worker;
+  }
   // The windows worker leads: progress, cancel and the debug panic go by it.
-  current.worker = current.workers[0];
+  current.worker = current.byPart.windows;
 }
 
+/** Stops the run's workers (after a run they stay, to answer for its results, until the next one). */
 function finishWorker(current) {
-  current.workers.forEach((w) => w.terminate());
-  current.workers = [];
+  current.controller.abort();
   current.worker = null;
 }
 
@@ -239,9 +250,9 @@ function showMemory(bytes) {
 async function answerRead(file, { id, start, end }, worker) {
   try {
     const bytes = await file.slice(start, end).arrayBuffer();
-    worker.postMessage({ type: MSG.BYTES, id, bytes }, [bytes]);
+    worker.post({ type: MSG.BYTES, id, bytes }, [bytes]);
   } catch (e) {
-    worker.postMessage({ type: MSG.BYTES, id, error: e.name || 'NotReadableError' });
+    worker.post({ type: MSG.BYTES, id, error: e.name || 'NotReadableError' });
   }
 }
 
@@ -262,23 +273,18 @@ function onWorkerMessage(current, msg, worker) {
       if (msg.tau0Source === 'time column') ui.tau0.value = String(msg.tau0);
       break;
     case MSG.WINDOWS: {
-      const c = current.channels[msg.channel];
-      c.k.push(msg.k);
-      c.tCentre.push(msg.tCentre);
-      c.avar.push(msg.avar);
-      c.termsValid.push(msg.termsValid);
-      c.coefficients.push(msg.coefficients);
-      c.errors.push(msg.errors);
-      c.count += msg.k.length;
+      current.channels[msg.channel].windows.add(msg);
       scheduleDraw(current);
       break;
     }
-    case MSG.OVERALL:
-      // The overall worker may be ahead of the windows worker's META.
-      if (current.channels[msg.channel]) Object.assign(current.channels[msg.channel], { overall: msg.result, extras: msg.extras || {} });
-      else current.earlyOverall[msg.channel] = { overall: msg.result, extras: msg.extras || {} };
+    case MSG.OVERALL: {
+      // With its fit over every τ in °/h, the default view's; the overall worker may be ahead of the META.
+      const curves = { overall: msg.result, extras: msg.extras || {}, fit: { of: msg.result, key: fitKey(null, 'deg/h'), value: msg.fit } };
+      if (current.channels[msg.channel]) Object.assign(current.channels[msg.channel], curves);
+      else current.earlyOverall[msg.channel] = curves;
       scheduleDraw(current);
       break;
+    }
     case MSG.PROGRESS: {
       current.wasmBytes.set(worker, msg.wasmBytes);
       if (worker !== current.worker) break;
@@ -294,12 +300,10 @@ function onWorkerMessage(current, msg, worker) {
     case MSG.DONE: {
       current.wasmBytes.set(worker, msg.wasmBytes);
       current.finished.push(msg);
-      worker.terminate();
-      if (current.finished.length < current.workers.length) break;
-      const part = (name) => current.finished.find((d) => d.parts.includes(name));
-      msg = { ...part('windows'), lost: part('overall').lost, wasmBytes: memoryOf(current), entry: current.options.entry };
-      finishWorker(current);
-      findEvents(current, msg.lost);
+      if (current.finished.length < WORKER_PARTS.length) break;
+      current.worker = null;
+      findEvents(current, current.finished.map((d) => d.events));
+      msg = { ...current.finished.find((d) => d.parts.includes('windows')), wasmBytes: memoryOf(current), entry: current.options.entry };
       ui.progress.value = 1;
       showMemory(msg.wasmBytes);
       drawAll(current).then(() => {
@@ -335,15 +339,11 @@ function finishRun(current, msg) {
   if (warnings.length) ui.error.textContent = warnings.join('\n');
 }
 
-/** Episodes of each channel: variance changes from its DAVAR, lost data from the stream. */
-function findEvents(current, lost) {
-  const rows = (e) => Array.from(e.start, (start, i) => ({ kind: e.kind[i], start, end: e.end[i], strength: e.strength[i] }));
+/** Episodes of each channel, as each worker found them (variance changes and drifts, lost data), merged. */
+function findEvents(current, byWorker) {
+  const rows = (e) => (e ? Array.from(e.start, (start, i) => ({ kind: e.kind[i], start, end: e.end[i], strength: e.strength[i] })) : []);
   current.channels.forEach((c, i) => {
-    const w = windowsOf(c);
-    // The variance-change test is built on the Allan variance's law: other surfaces report lost data only.
-    const allan = current.options.estimator === 'avar';
-    const found = c.count > 0 && allan ? rows(wasm_bindgen.findEvents(w.tCentre, current.m, w.avar, w.termsValid, current.options.window)) : [];
-    c.events = [...found, ...rows(lost[i])].sort((a, b) => a.start - b.start);
+    c.events = byWorker.flatMap((events) => rows(events[i])).sort((a, b) => a.start - b.start);
   });
 }
 
@@ -374,14 +374,9 @@ function cancel() {
   setState('cancelled', `Cancelled; ${windows.toLocaleString()} windows had been computed.`);
 }
 
-/** Merges a channel's received chunks into single arrays (once per draw or export). */
+/** A channel's windows so far. */
 function windowsOf(channel) {
-  const keys = [['k', Uint32Array], ['tCentre', Float64Array], ['avar', Float64Array], ['termsValid', Uint32Array],
-    ['coefficients', Float64Array], ['errors', Float64Array]];
-  for (const [key, Type] of keys) {
-    if (channel[key].length !== 1) channel[key] = [concat(channel[key], Type)];
-  }
-  return Object.fromEntries(keys.map(([key]) => [key, channel[key][0]]));
+  return channel.windows.view();
 }
 
 // Redraws while results stream in: a few a second is enough to watch them grow, and leaves the CPU to the worker.
@@ -400,41 +395,58 @@ function scheduleDraw(current) {
   }, wait);
 }
 
+const fitKey = (range, unit) => `${range ? range.join(',') : 'all'} ${unit}`;
+
 /**
- * The IEEE-952 fit of a channel's whole-record curve in `range` (null: every τ) and its Annex C readings, or
- * null while there are too few points; computed once per curve and range.
+ * The IEEE-952 fit of a channel's whole-record curve in `range` (null: every τ) with its Annex C readings and
+ * their datasheet values in the chosen unit (`Analysis.noiseFit`, asked of the run's overall worker), or null while
+ * there is no curve; asked once per curve, range and unit.
  */
-function noiseFit(channel, range) {
+async function noiseFit(current, channel, range) {
   const o = channel.overall;
   if (!o || o.tau.length === 0) return null;
-  const key = range ? range.join(',') : 'all';
-  if (channel.fit && channel.fit.of === o && channel.fit.key === key) return channel.fit;
-  let fit = null;
+  const unit = ui.unit.value;
+  const key = fitKey(range, unit);
+  if (channel.fit && channel.fit.of === o && channel.fit.key === key) return channel.fit.value;
+  const worker = current.byPart.overall;
+  if (!worker) return null;
+  let value = null;
   try {
-    fit = wasm_bindgen.fitNoise(o.tau, o.avar, range ? { edf: o.edf, tauRange: range } : { edf: o.edf });
-  } catch (e) {
-    fit = { failed: e.message };
+    value = await worker.call('noiseFit', current.channels.indexOf(channel), range, unit);
+  } catch {
+    // The run's worker has stopped (cancelled or superseded): the fit it last sent stays the one shown.
+    return channel.fit && channel.fit.value;
   }
-  channel.fit = { of: o, key, fit, readings: wasm_bindgen.lineReadings(o.tau, o.adev, o.edf) };
-  return channel.fit;
+  if (channel.overall === o) channel.fit = { of: o, key, value };
+  return value;
+}
+
+/**
+ * The confidence surfaces of a channel's windows so far (`Analysis.intervals`, asked of the run's windows worker
+ * once per count of windows), or null when that worker has stopped.
+ */
+async function intervalsOf(current, channel) {
+  if (channel.intervals && channel.intervals.count === channel.count) return channel.intervals.value;
+  const count = channel.count;
+  try {
+    const value = await current.byPart.windows.call('intervals', current.channels.indexOf(channel));
+    channel.intervals = { count, value };
+    return value;
+  } catch {
+    return null;
+  }
 }
 
 const FIT_TERMS = [['Q', 'quantization'], ['N', 'angle random walk'], ['B', 'bias instability'], ['K', 'rate random walk'], ['R', 'rate ramp']];
 
 const precise = (v) => (Number.isFinite(v) ? v.toPrecision(3) : '—');
 
-/** Q…R of a fit (or readings) in the chosen rate unit's datasheet units. */
-function datasheet(terms) {
-  return wasm_bindgen.datasheetTerms(...terms, ui.unit.value);
-}
-
 /**
  * The fit table: per channel side by side the fitted value, its ±1σ and the Annex C reading off the curve; a term
  * not more than 2σ above zero is marked absent. Below, each fit's τ span and how closely it follows the curve.
  */
-function showFit(channels, fits) {
+function showFit(channels, fits, units) {
   const table = ui.fitTable;
-  const units = datasheet([0, 0, 0, 0, 0]);
   ui.fitUnits.textContent = `(rate in ${units.rateUnit}, τ in s; ±1σ; “read” = IEEE-952 Annex C reading off the curve)`;
   const cell = (tag, text, attrs = {}) => Object.assign(document.createElement(tag), { textContent: text }, attrs);
   const shownChannels = channels.map((c, i) => ({ c, f: fits[i] })).filter((x) => x.f);
@@ -458,17 +470,13 @@ function showFit(channels, fits) {
     head.push(row);
   }
   table.tHead.replaceChildren(...head);
-  const per = shownChannels.map(({ f }) => {
-    const fit = f.fit && !f.fit.failed ? f.fit : null;
-    const r = f.readings;
-    return {
-      fit,
-      value: fit ? datasheet([fit.Q, fit.N, fit.B, fit.K, fit.R]).values : null,
-      error: fit ? datasheet([fit.err.Q, fit.err.N, fit.err.B, fit.err.K, fit.err.R]).values : null,
-      read: datasheet(FIT_TERMS.map(([t]) => r[t].value)).values,
-      reasons: FIT_TERMS.map(([t]) => r[t].reason),
-    };
-  });
+  const per = shownChannels.map(({ f }) => ({
+    fit: f.fit,
+    value: f.fit ? f.datasheet.fit : null,
+    error: f.fit ? f.datasheet.err : null,
+    read: f.datasheet.read,
+    reasons: FIT_TERMS.map(([t]) => f.readings[t].reason),
+  }));
   table.tBodies[0].replaceChildren(...FIT_TERMS.map(([term, name], j) => {
     const row = document.createElement('tr');
     row.dataset.term = term;
@@ -501,20 +509,19 @@ const ANNEX_C_TAU = { Q: '√3', N: '1', K: '3', R: '√2' };
 const ANNEX_C_LINE = { Q: '−1', N: '−½', K: '+½', R: '+1' };
 
 /** The Annex C readings in words: where each term was read, or why it could not be. */
-function showReadings(channels, fits) {
-  const units = datasheet([0, 0, 0, 0, 0]).units;
+function showReadings(channels, fits, { units }) {
   const lines = channels.map((c, i) => {
     const f = fits[i];
     if (!f) return null;
     const r = f.readings;
-    const values = datasheet(FIT_TERMS.map(([t]) => r[t].value)).values;
+    const values = f.datasheet.read;
     const parts = FIT_TERMS.map(([t, name], j) => {
       if (r[t].reason) return `${name} ${r[t].reason}`;
       const at = (tau) => `τ = ${Number(tau.toPrecision(3))} s`;
       if (t === 'B') return `${name} (flat bottom / 0.664) at ${at(r.B.tau)} ${values[j].toPrecision(3)} ${units[j]}`;
       return `${name} at τ = ${ANNEX_C_TAU[t]} s ${values[j].toPrecision(3)} ${units[j]} (on the ${ANNEX_C_LINE[t]} line through the curve at ${at(r[t].tau)}, slope ${r[t].slope.toFixed(2)})`;
     });
-    if (f.fit && f.fit.failed) parts.push(`no fit: ${f.fit.failed}`);
+    if (f.failed) parts.push(`no fit: ${f.failed}`);
     return `${channels.length > 1 ? `${c.name}: ` : ''}Read off the curve: ${parts.join('; ')}.`;
   });
   ui.readings.textContent = lines.filter(Boolean).join('\n');
@@ -531,16 +538,16 @@ function bands(current, c) {
 
 /** The windows whose centre lies in the time zoom (all of them without one); per-window rows sliced alike. */
 function inView(current, w) {
-  if (!current.view) return w;
   const taus = current.m ? current.m.length : 0;
+  if (!current.view) return { ...w, start: 0, end: w.k.length, taus };
   const first = w.tCentre.findIndex((t) => t >= current.view[0]);
   const start = first < 0 ? w.tCentre.length : first;
   let end = start;
   while (end < w.tCentre.length && w.tCentre[end] <= current.view[1]) end++;
   const rows = (a, width) => a.subarray(start * width, end * width);
   return {
-    k: rows(w.k, 1), tCentre: rows(w.tCentre, 1), avar: rows(w.avar, taus), termsValid: rows(w.termsValid, taus),
-    coefficients: rows(w.coefficients, 5), errors: rows(w.errors, 5),
+    k: rows(w.k, 1), tCentre: rows(w.tCentre, 1), avar: rows(w.avar, taus), adev: rows(w.adev, taus), termsValid: rows(w.termsValid, taus),
+    coefficients: rows(w.coefficients, 5), errors: rows(w.errors, 5), start, end, taus,
   };
 }
 
@@ -648,20 +655,17 @@ async function drawAll(current) {
     }
     // Every channel's curve and fit on one plot; the table side by side. Each channel's fit in a task of its
     // own: while the workers keep both cores busy, no main-thread task should approach 50 ms.
-    const fits = [];
-    for (const ch of current.channels) {
-      fits.push(noiseFit(ch, range));
-      await nextTask();
-      if (superseded()) return;
-    }
-    showFit(current.channels, fits);
-    showReadings(current.channels, fits);
+    const labels = await labelsOf(ui.unit.value);
+    const fits = await Promise.all(current.channels.map((ch) => noiseFit(current, ch, range)));
+    if (superseded()) return;
+    showFit(current.channels, fits, labels);
+    showReadings(current.channels, fits, labels);
     const many = current.channels.length > 1;
     const curves = current.channels.filter((ch) => ch.overall).map((ch) => {
       const f = fits[current.channels.indexOf(ch)];
       const o = ch.overall;
       const hasExtras = Object.keys(ch.extras || {}).length > 0;
-      return { name: many ? `${ch.name}${hasExtras ? ' ADEV' : ''}` : hasExtras ? 'ADEV' : '', tau: o.tau, adev: o.adev, adevLo: o.adevLo, adevHi: o.adevHi, fit: f && f.fit && !f.fit.failed ? f.fit : null };
+      return { name: many ? `${ch.name}${hasExtras ? ' ADEV' : ''}` : hasExtras ? 'ADEV' : '', tau: o.tau, adev: o.adev, adevLo: o.adevLo, adevHi: o.adevHi, fit: f && f.fit };
     });
     // The further curves asked for, with their intervals (the IEEE-952 fit is of the Allan variance alone).
     for (const ch of current.channels) {
@@ -672,10 +676,10 @@ async function drawAll(current) {
     }
     await nextTask();
     if (superseded()) return;
-    const rateUnit = datasheet([0, 0, 0, 0, 0]).rateUnit;
+    const { rateUnit } = labels;
     const yLabel = `σ(τ)${rateUnit === 'dimensionless' ? '' : ` (${rateUnit})`}`;
     // Redrawn only when something on it changed: the curves arrive less often than the windows.
-    const drawnFrom = [...current.channels.flatMap((ch) => [ch.overall, ...Object.values(ch.extras || {}), ch.fit && ch.fit.fit]), yLabel, String(range), ui.adev.width];
+    const drawnFrom = [...current.channels.flatMap((ch) => [ch.overall, ...Object.values(ch.extras || {}), ch.fit && ch.fit.value]), yLabel, String(range), ui.adev.width];
     if (!current.adevFrom || drawnFrom.length !== current.adevFrom.length || drawnFrom.some((v, i) => v !== current.adevFrom[i])) {
       adevShown = wasm_bindgen.drawAdev(ui.adev, curves, yLabel, range ? Float64Array.from(range, (v) => Math.min(Math.max(v, 1e-300), 1e300)) : none);
       current.adevFrom = drawnFrom;
@@ -688,14 +692,18 @@ async function drawAll(current) {
     if (superseded()) return;
     const w = inView(current, all);
     // The ADEV surface, or one of its confidence surfaces.
-    let surface = w.avar.map(Math.sqrt);
+    let surface = w.adev;
     const estimator = (current.options && current.options.estimator) || 'avar';
     let quantity = DEVIATION[estimator];
     // The confidence surfaces use the Allan variance's EDF.
     if (ui.surface.value !== 'adev' && estimator === 'avar' && current.m && w.avar.length > 0) {
-      const ci = wasm_bindgen.davarIntervals(current.m, w.avar, w.termsValid);
-      surface = ui.surface.value === 'lo' ? ci.adevLo : ci.adevHi;
-      quantity = `ADEV, ${ui.surface.value === 'lo' ? 'lower' : 'upper'} 68.3 % bound`;
+      const ci = await intervalsOf(current, c);
+      if (superseded()) return;
+      const bound = ci && (ui.surface.value === 'lo' ? ci.adevLo : ci.adevHi);
+      if (bound && bound.length >= w.end * w.taus) {
+        surface = bound.subarray(w.start * w.taus, w.end * w.taus);
+        quantity = `ADEV, ${ui.surface.value === 'lo' ? 'lower' : 'upper'} 68.3 % bound`;
+      }
     }
     const frame = wasm_bindgen.drawHeatmap(ui.plotSurface, w.tCentre, current.tau || none, surface, ...bands(current, c), quantity);
     // What the hover readout and the 3-D view read from.
@@ -746,7 +754,7 @@ function davarCsv(current, channel) {
   return csvBlob(CSV_HEADER, w.k.length, m.length, (i, j) => {
     const cell = i * m.length + j;
     const avar = w.avar[cell];
-    return `${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${avar},${Math.sqrt(avar)},${w.termsValid[cell]},${termsPerWindow(current.options, m[j])}`;
+    return `${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${avar},${w.adev[cell]},${w.termsValid[cell]},${termsPerWindow(current.options, m[j])}`;
   });
 }
 
@@ -818,15 +826,14 @@ function plain(value) {
 }
 
 /** A channel's whole-record fit for exports: the fit in the engine's units and in the chosen datasheet units. */
-function exportedFit(c) {
-  const f = noiseFit(c, safeFitRange());
+async function exportedFit(c) {
+  const f = await noiseFit(run, c, safeFitRange());
   if (!f) return null;
-  const fit = f.fit && !f.fit.failed ? f.fit : null;
-  const units = datasheet([0, 0, 0, 0, 0]);
-  const sheet = (terms) => Object.fromEntries(FIT_TERMS.map(([t], j) => [t, datasheet(terms).values[j]]));
+  const sheet = (values) => Object.fromEntries(FIT_TERMS.map(([t], j) => [t, values[j]]));
+  const d = f.datasheet;
   return {
-    fit: plain(fit), failed: f.fit && f.fit.failed, readings: plain(f.readings), rateUnit: units.rateUnit,
-    datasheet: fit && { units: Object.fromEntries(FIT_TERMS.map(([t], j) => [t, units.units[j]])), value: sheet([fit.Q, fit.N, fit.B, fit.K, fit.R]), err: sheet([fit.err.Q, fit.err.N, fit.err.B, fit.err.K, fit.err.R]) },
+    fit: plain(f.fit), failed: f.failed || undefined, readings: plain(f.readings), rateUnit: d.rateUnit,
+    datasheet: f.fit && { units: sheet(d.units), value: sheet(d.fit), err: sheet(d.err) },
   };
 }
 
@@ -840,12 +847,13 @@ function safeFitRange() {
 }
 
 /** Every result of the run as JSON: per channel the DAVAR windows, their fits, the whole-record curve and fit, events. */
-function exportJson() {
+async function exportJson() {
   if (!run) return;
-  const channels = run.channels.map((c) => {
-    const w = windowsOf(c);
-    return { name: c.name, windows: plain(w), overall: plain(c.overall), extras: plain(c.extras), fit: exportedFit(c), events: c.events };
-  });
+  const channels = [];
+  for (const c of run.channels) {
+    const { adev, ...w } = windowsOf(c);
+    channels.push({ name: c.name, windows: plain(w), overall: plain(c.overall), extras: plain(c.extras), fit: await exportedFit(c), events: c.events });
+  }
   const array = (a) => (a ? Array.from(a) : null);
   const result = { file: run.file.name, estimator: run.options.estimator, settings: currentSettings(), tau0: run.tau0, m: array(run.m), tau: array(run.tau), terms: ['Q', 'N', 'B', 'K', 'R'], channels, report: run.report };
   // NaN has no JSON form: written as null.
@@ -877,14 +885,13 @@ function everyChannel(perWindow, row) {
 async function exportCi() {
   if (!run || run.channels.every((c) => c.count === 0)) return;
   const { m, tau } = run;
-  const intervals = new Map(run.channels.filter((c) => c.count > 0).map((c) => {
-    const w = windowsOf(c);
-    return [c, wasm_bindgen.davarIntervals(m, w.avar, w.termsValid)];
-  }));
+  const intervals = new Map();
+  for (const c of run.channels.filter((ch) => ch.count > 0)) intervals.set(c, await intervalsOf(run, c));
+  if ([...intervals.values()].some((ci) => !ci)) return fail('The confidence surfaces need the finished run: run the analysis again.');
   const [count, row] = everyChannel(m.length, (c, w, i, j) => {
     const cell = i * m.length + j;
     const ci = intervals.get(c);
-    return `${c.name},${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${Math.sqrt(w.avar[cell])},${ci.adevLo[cell]},${ci.adevHi[cell]},${ci.edf[cell]}`;
+    return `${c.name},${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${w.adev[cell]},${ci.adevLo[cell]},${ci.adevHi[cell]},${ci.edf[cell]}`;
   });
   download(exportName('davar-confidence', 'csv', true), await csvBlob('channel,window,t_centre_s,m,tau_s,adev,adev_lo,adev_hi,edf', count, m.length, row));
 }
@@ -902,15 +909,15 @@ async function exportCoefficients() {
 }
 
 /** Every channel's whole-record curve with its interval, EDF and noise type, and its fit's model at each τ. */
-function exportOverall() {
+async function exportOverall() {
   if (!run) return;
   const lines = ['channel,estimator,m,tau_s,var,dev,dev_lo,dev_hi,edf,alpha,fit_adev,in_fit_span'];
   const range = safeFitRange();
   for (const c of run.channels) {
     const o = c.overall;
     if (!o) continue;
-    const f = noiseFit(c, range);
-    const fit = f && f.fit && !f.fit.failed ? f.fit : null;
+    const f = await noiseFit(run, c, range);
+    const fit = f && f.fit;
     o.tau.forEach((tau, i) => {
       const model = fit ? Math.sqrt(fit.fitted[i]) : NaN;
       const inSpan = fit && tau >= fit.tauLo && tau <= fit.tauHi ? 1 : 0;
@@ -938,8 +945,8 @@ const SIMULATED = { samples: 720_000, tau0: 0.01, Q: 0.01, N: 0.3, B: 0.05, K: 0
 // The bundled and simulated recordings: rates in °/h, fitted over every τ.
 const GYRO_IN_DEG_H = { input: 'rate', unit: 'deg/h', estimator: 'avar', fitLo: '', fitHi: '' };
 
-function runSimulation() {
-  const rate = wasm_bindgen.simulateGyro(SIMULATED);
+async function runSimulation() {
+  const rate = await engine.tools.call('simulateGyro', SIMULATED);
   const text = `# simulated gyro, °/h at 100 Hz: ${JSON.stringify(SIMULATED)}\nrate_deg_h\n${Array.from(rate, (v) => v.toFixed(6)).join('\n')}\n`;
   applySettings({ ...GYRO_IN_DEG_H, format: 'auto', column: 'rate_deg_h', timeColumn: '', tau0: String(SIMULATED.tau0), window: '36000', step: '3600' });
   start(new File([text], 'simulated-gyro.csv', { type: 'text/csv' }));
@@ -947,7 +954,6 @@ function runSimulation() {
 
 /** The bundled FOG recording, simulated here by the engine (no file to fetch from disk). */
 const PREVIEW_BYTES = 64 * 1024;
-const PREVIEW_LINES = 8;
 
 /**
  * Shows what the reader makes of a chosen file's first 64 KiB (format, header, τ0 from a time column) and its
@@ -958,22 +964,20 @@ async function preview(file) {
   const bytes = new Uint8Array(await file.slice(0, PREVIEW_BYTES).arrayBuffer());
   const notes = [];
   let lines = [];
-  let reader = null;
-  let samples = new Float64Array(0);
   try {
     await listZipEntries(file, bytes);
   } catch (e) {
     notes.push(`its zip directory is unreadable: ${e.message}`);
   }
   const entry = ui.entryBox.hidden ? undefined : ui.entry.value;
+  let seen = null;
   try {
-    reader = new wasm_bindgen.Reader({ format: ui.format.value, channels: Number(ui.channels.value) || 1, ...(entry ? { entry } : {}) });
-    samples = reader.push(bytes);
+    seen = await engine.tools.call('preview', bytes, { format: ui.format.value, channels: Number(ui.channels.value) || 1, ...(entry ? { entry } : {}) }, PREVIEW_BYTES);
   } catch (e) {
     notes.push(`not readable with these options: ${e.message}`);
   }
-  const report = reader ? reader.report() : { format: ui.format.value, unreadable: 0 };
-  if (reader) reader.free();
+  if (seen && seen.error) notes.push(`not readable with these options: ${seen.error}`);
+  const report = seen ? seen.report : { format: ui.format.value, unreadable: 0 };
   const names = report.columns;
   const las = report.format === 'las';
   const timeLike = names && names.length > 1 && /^(t|time)(\b|_)/i.test(names[0]) && !las;
@@ -1000,12 +1004,8 @@ async function preview(file) {
   const inside = report.container ? ` in a ${report.container}${entry ? ` (${entry})` : ''}` : '';
   const kind = las ? 'LAS 2.0 log' : report.format || 'unknown format';
   notes.unshift(`${kind}${inside}${header ? `, ${las ? 'curves' : 'header'}: ${header.join(', ')}` : ''}`);
-  if (['text', 'las', ''].includes(report.format)) {
-    const text = report.container ? wasm_bindgen.plainHead(bytes, entry, PREVIEW_BYTES) : bytes;
-    lines = new TextDecoder().decode(text).split(/\r?\n/).slice(0, PREVIEW_LINES).map((l) => (l.length > 200 ? `${l.slice(0, 200)}…` : l));
-  } else {
-    lines = Array.from(samples.subarray(0, PREVIEW_LINES), (v) => String(v));
-  }
+  if (seen && seen.lines) lines = seen.lines.map((l) => (l.length > 200 ? `${l.slice(0, 200)}…` : l));
+  else if (seen) lines = Array.from(seen.samples, (v) => String(v));
   if (report.unreadable > 0) notes.push(`${report.unreadable} unreadable value(s) in the first ${PREVIEW_BYTES / 1024} KiB`);
   ui.detected.textContent = `${file.name}: ${notes.join('; ')}`;
   ui.preview.textContent = lines.join('\n');
@@ -1029,7 +1029,7 @@ async function listZipEntries(file, head) {
   const previous = ui.entry.value;
   const start = Math.max(0, file.size - ZIP_TAIL_BYTES);
   const tail = new Uint8Array(await file.slice(start).arrayBuffer());
-  const entries = wasm_bindgen.zipEntries(tail, start);
+  const entries = await engine.tools.call('zipEntries', tail, start);
   ui.entry.replaceChildren(...entries.map((name) => new Option(name, name)));
   if (entries.includes(previous)) ui.entry.value = previous;
   ui.entryBox.hidden = entries.length === 0;
@@ -1038,15 +1038,15 @@ async function listZipEntries(file, head) {
 /** The paper's signals (°/h at 100 Hz, simulated by the engine) with the windows the paper uses. */
 const PAPER = { x1: { window: 1000, step: 30 }, x2: { window: 2000, step: 300 }, x3: { window: 1000, step: 100 } };
 
-function runPaperExample(signal) {
-  const rate = wasm_bindgen.paperSignal(signal, 1);
+async function runPaperExample(signal) {
+  const rate = await engine.tools.call('paperSignal', signal, 1);
   const text = `# Wang et al. (2016) signal ${signal}, deg/h at 100 Hz; NaN = lost data\nrate_deg_h\n${Array.from(rate, (v) => (Number.isNaN(v) ? 'NaN' : v.toFixed(6))).join('\n')}\n`;
   applySettings({ ...GYRO_IN_DEG_H, format: 'auto', column: 'rate_deg_h', timeColumn: '', channels: '1', tau0: '0.01', window: String(PAPER[signal].window), step: String(PAPER[signal].step), taus: 'octave', gaps: 'omit' });
   start(new File([text], `paper-${signal}.txt`, { type: 'text/plain' }));
 }
 
-function runExample() {
-  if (!exampleFile) exampleFile = new File([wasm_bindgen.fogExample(1)], 'fog-example-400hz.csv', { type: 'text/csv' });
+async function runExample() {
+  if (!exampleFile) exampleFile = new File([await engine.tools.call('fogExample', 1)], 'fog-example-400hz.csv', { type: 'text/csv' });
   applySettings({ ...GYRO_IN_DEG_H, format: 'auto', column: 'gx,gy,gz', timeColumn: 't_s', window: '40000', step: '4000' });
   start(exampleFile);
 }

@@ -3,26 +3,64 @@
 'use strict';
 const MSG = Object.freeze({
   // page → worker
-  START: 'start', // { wasm: ArrayBuffer, file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn, input, entry?, estimator?, curves?: ('hvar' | 'mvar')[], parts?: ('windows' | 'overall')[] } }
+  INIT: 'init', // { wasm: ArrayBuffer }: first, before anything else
+  START: 'start', // { file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn, input, entry?, estimator?, curves?: ('hvar' | 'mvar')[], parts?: ('windows' | 'overall')[] } }
+  CALL: 'call', // { id, method, args }: one of the worker's CALLS (worker.js), answered by ANSWER
   DEBUG_PANIC: 'debug-panic', // {}: makes the engine panic, to exercise the panic path
   BYTES: 'bytes', // { id, bytes: ArrayBuffer } or { id, error: the DOMException's name }: the answer to a READ
   // worker → page
   META: 'meta', // (windows part) { channels: string[], m: Uint32Array, tau: Float64Array, tau0, tau0Source: 'option' | 'time column' }
-  WINDOWS: 'windows', // (windows part) { channel, k, tCentre, avar, termsValid, coefficients, errors: Float64Array (count × 5: Q…R) }
-  OVERALL: 'overall', // (overall part) { channel, result: allan()-shaped result of everything read so far, extras: { hvar?, mvar?: the same for the further curves asked for } }
+  WINDOWS: 'windows', // (windows part) { channel, count, k, tCentre, avar, adev, termsValid, coefficients, errors: Float64Array (count × 5: Q…R) }
+  OVERALL: 'overall', // (overall part) { channel, result: allan()-shaped result of everything read so far, extras: { hvar?, mvar?: the same for the further curves asked for }, fit: Analysis.noiseFit over every τ, in °/h }
   PROGRESS: 'progress', // { bytes, total, samples, wasmBytes }
-  DONE: 'done', // { parts, report, samples, lost: per channel { start, end, kind, strength } of missing data ([] without the overall part), wasmBytes }
+  DONE: 'done', // { parts, report, samples, events: per channel { start, end, kind, strength } (the windows part's variance and drift episodes, the overall part's lost data), lost: the lost data alone ([] without the overall part), wasmBytes }
+  ANSWER: 'answer', // { id, value } or { id, error }: the answer to a CALL
   ERROR: 'error', // { message }
   READ: 'read', // { id, start, end }: bytes start…end of the File, which this worker may not read itself
 });
 
-/** The typed arrays of successive WINDOWS messages joined into one (once per draw or export, not per message). */
-function concat(parts, Type) {
-  const out = new Type(parts.reduce((n, p) => n + p.length, 0));
-  let offset = 0;
-  for (const p of parts) {
-    out.set(p, offset);
-    offset += p.length;
+/**
+ * A typed array that grows by the WINDOWS messages' arrays appended to it: its capacity doubles, so appending
+ * costs O(1) a value however long the run, and `view()` is the values so far without a copy.
+ */
+class GrowingArray {
+  constructor(Type) {
+    this.data = new Type(1024);
+    this.length = 0;
   }
-  return out;
+
+  push(values) {
+    if (this.length + values.length > this.data.length) {
+      const grown = new this.data.constructor(Math.max(2 * this.data.length, this.length + values.length));
+      grown.set(this.data.subarray(0, this.length));
+      this.data = grown;
+    }
+    this.data.set(values, this.length);
+    this.length += values.length;
+  }
+
+  view() {
+    return this.data.subarray(0, this.length);
+  }
+}
+
+// The per-window arrays of a WINDOWS message, and their element types.
+const WINDOW_ARRAYS = [['k', Uint32Array], ['tCentre', Float64Array], ['avar', Float64Array], ['adev', Float64Array],
+  ['termsValid', Uint32Array], ['coefficients', Float64Array], ['errors', Float64Array]];
+
+/** One channel's windows as they arrive: `add(message)`, `view()` → the arrays so far, `count`. */
+class WindowStore {
+  constructor() {
+    this.arrays = Object.fromEntries(WINDOW_ARRAYS.map(([key, Type]) => [key, new GrowingArray(Type)]));
+    this.count = 0;
+  }
+
+  add(windows) {
+    for (const [key] of WINDOW_ARRAYS) this.arrays[key].push(windows[key]);
+    this.count += windows.k.length;
+  }
+
+  view() {
+    return Object.fromEntries(WINDOW_ARRAYS.map(([key]) => [key, this.arrays[key].view()]));
+  }
 }

@@ -3,7 +3,7 @@
 // (replaced by scripts/build-dist.mjs), so a new build replaces the old files.
 'use strict';
 const CACHE = 'davar-BUILD_DIGEST';
-const FILES = ['./', 'index.html', 'app.js', 'messages.js', 'davar.js', 'bundle.js', 'style.css', 'manifest.webmanifest', 'icon.svg'];
+const FILES = ['./', 'index.html', 'app.js', 'bridge.js', 'messages.js', 'davar.js', 'bundle.js', 'style.css', 'manifest.webmanifest', 'icon.svg'];
 
 self.addEventListener('install', (event) => {
   event.waitUntil(caches.open(CACHE).then((cache) => cache.addAll(FILES)).then(() => self.skipWaiting()));

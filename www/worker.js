@@ -1,12 +1,76 @@
-// Engine worker: runs analyseRecording (analysis.js) on the File the page sends and posts its results. Loaded
+// Engine worker: runs analyseRecording (analysis.js) on the File the page sends, posts its results and answers
+// the page's calls (CALLS: the finished run's fits and intervals, previews, examples). Loaded
 // from a Blob URL after the no-modules wasm glue (wasm_bindgen), messages.js and analysis.js (whose worker helpers
 // post, pause and blobSource it uses). Where the browser refuses this worker the File (WebKit from disk), the page
 // reads it and sends the bytes.
 'use strict';
 
-async function analyse({ wasm, file, options }) {
-  wasm_bindgen.initSync({ module: wasm });
-  await analyseRecording(wasm_bindgen, blobSource(file, pageReader(file.size)), options, post, pause);
+// The analysis of the last run, kept to answer for its results (fits over another τ range, intervals).
+let analysis = null;
+
+async function analyse({ file, options }) {
+  analysis?.free();
+  analysis = null;
+  analysis = await analyseRecording(wasm_bindgen, blobSource(file, pageReader(file.size)), options, post, pause);
+}
+
+// Reader options of a preview, and how many of its first lines or samples it shows.
+const PREVIEW_LINES = 8;
+
+/**
+ * What the reader makes of a file's first bytes: its report, the first few samples and, for text, the first lines
+ * (unwrapped from gzip or zip); `error`, where the reader refused them, with what it had seen up to there.
+ */
+function preview(bytes, options, limit) {
+  const reader = new wasm_bindgen.Reader(options);
+  try {
+    let samples = new Float64Array(0);
+    let error = null;
+    try {
+      samples = reader.push(bytes);
+    } catch (e) {
+      error = describe(e);
+    }
+    const report = reader.report();
+    let lines = null;
+    if (['text', 'las', ''].includes(report.format)) {
+      const plain = report.container ? wasm_bindgen.plainHead(bytes, options.entry, limit) : bytes;
+      lines = new TextDecoder().decode(plain).split(/\r?\n/).slice(0, PREVIEW_LINES);
+    }
+    return { report, samples: samples.subarray(0, PREVIEW_LINES), lines, error };
+  } finally {
+    reader.free();
+  }
+}
+
+// What the page may ask of this worker: the last run's results, and the engine's stateless helpers.
+const CALLS = {
+  noiseFit: (...args) => ran().noiseFit(...args),
+  intervals: (...args) => ran().intervals(...args),
+  preview,
+  zipEntries: (...args) => wasm_bindgen.zipEntries(...args),
+  datasheetTerms: (...args) => wasm_bindgen.datasheetTerms(...args),
+  simulateGyro: (...args) => wasm_bindgen.simulateGyro(...args),
+  paperSignal: (...args) => wasm_bindgen.paperSignal(...args),
+  fogExample: (...args) => wasm_bindgen.fogExample(...args),
+};
+
+function ran() {
+  if (!analysis) throw new Error('no finished analysis in this worker');
+  return analysis;
+}
+
+/** Answers a CALL: its value, or the error's message; typed arrays are moved, not copied. */
+function answer({ id, method, args }) {
+  try {
+    if (!Object.hasOwn(CALLS, method)) throw new Error(`unknown call ${method}`);
+    const value = CALLS[method](...args);
+    const moved = ArrayBuffer.isView(value) ? [value.buffer] : value && typeof value === 'object' ? transferables(value) : [];
+    self.postMessage({ type: MSG.ANSWER, id, value }, moved);
+  } catch (e) {
+    if (e instanceof WebAssembly.RuntimeError) fail(e);
+    else self.postMessage({ type: MSG.ANSWER, id, error: describe(e) });
+  }
 }
 
 /**
@@ -61,6 +125,12 @@ function fail(e) {
 
 self.onmessage = (event) => {
   switch (event.data.type) {
+    case MSG.INIT:
+      wasm_bindgen.initSync({ module: event.data.wasm });
+      break;
+    case MSG.CALL:
+      answer(event.data);
+      break;
     case MSG.START:
       analyse(event.data).catch(fail);
       break;

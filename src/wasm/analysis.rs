@@ -45,6 +45,12 @@ impl AnalysisJs {
         self.inner.samples() as f64
     }
 
+    /// Records decoded and not yet through the engines.
+    #[wasm_bindgen(getter)]
+    pub fn queued(&self) -> f64 {
+        self.inner.queued() as f64
+    }
+
     /// `{ channels, m, tau, tau0, tau0Source }` once the first samples went through, else null.
     #[wasm_bindgen(unchecked_return_type = "AnalysisMeta | null")]
     pub fn meta(&self) -> JsValue {

@@ -24,7 +24,7 @@ test('assemble inlines the wasm byte for byte and builds the worker from glue, s
   assert.ok(context.worker.startsWith('let wasm_bindgen = "glue";'));
   assert.match(context.worker, /const MSG = Object\.freeze/);
   assert.match(context.worker, /self\.onmessage/);
-  assert.deepEqual(readdirSync(out).sort(), ['app.js', 'bundle.js', 'davar.js', 'icon.svg', 'index.html', 'manifest.webmanifest', 'messages.js', 'style.css', 'sw.js']);
+  assert.deepEqual(readdirSync(out).sort(), ['app.js', 'bridge.js', 'bundle.js', 'davar.js', 'icon.svg', 'index.html', 'manifest.webmanifest', 'messages.js', 'style.css', 'sw.js']);
   // The service worker's cache is named after this build.
   assert.match(readFileSync(join(out, 'sw.js'), 'utf8'), /const CACHE = 'davar-[0-9a-f]{16}';/);
 });
@@ -32,7 +32,7 @@ test('assemble inlines the wasm byte for byte and builds the worker from glue, s
 test('the built page loads only its own files and the built wasm', () => {
   const html = readFileSync(join(root, 'dist', 'index.html'), 'utf8');
   const sources = [...html.matchAll(/(?:src|href)="([^"]+)"/g)].map((m) => m[1]);
-  assert.deepEqual(sources, ['style.css', 'manifest.webmanifest', 'icon.svg', 'davar.js', 'bundle.js', 'messages.js', 'app.js']);
+  assert.deepEqual(sources, ['style.css', 'manifest.webmanifest', 'icon.svg', 'davar.js', 'bundle.js', 'messages.js', 'bridge.js', 'app.js']);
   assert.doesNotMatch(html, /type="module"/, 'module scripts are blocked from file://');
   const bundle = readFileSync(join(root, 'dist', 'bundle.js'), 'utf8');
   const b64 = bundle.match(/DAVAR_WASM_BASE64 = "([^"]+)"/)[1];

@@ -67,7 +67,9 @@ const shown = () => {
   };
 };
 
-const takeDownloads = async () => {
+/** The next `count` downloads (exports that ask the engine worker first finish a little later). */
+const takeDownloads = async (count) => {
+  for (let tries = 0; tries < 100 && window.capturedDownloads.length < count; tries++) await new Promise((resolve) => setTimeout(resolve, 100));
   const all = await Promise.all(window.capturedDownloads);
   window.capturedDownloads = [];
   return all;
@@ -109,9 +111,10 @@ for (const [name, engine] of Object.entries(ENGINES)) {
         assert.ok(view.fitRows.some((row) => /N/.test(row) && /\d/.test(row)), view.fitRows.join(' | '));
 
         for (const id of ['export-csv', 'export-ci', 'export-coeffs', 'export-overall']) await page.click(id);
-        const files = await page.evaluate(takeDownloads);
+        // Each export finishes in its own time (some ask the engine worker first): compared by name.
+        const files = (await page.evaluate(takeDownloads, 4)).sort((a, b) => (a.name < b.name ? -1 : 1));
         assert.equal(files.length, 4, files.map((f) => f.name).join(', '));
-        const rows = files[0].text.trim().split('\n');
+        const rows = files.find((f) => f.name.endsWith('-davar.csv')).text.trim().split('\n');
         assert.equal(rows[0], 'window,t_centre_s,m,tau_s,avar,adev,terms_valid,terms_total');
         assert.ok(rows.length > 100, `${rows.length} DAVAR rows`);
         // Windows over the lost stretches have fewer valid terms than in all.
@@ -152,7 +155,7 @@ for (const [name, engine] of Object.entries(ENGINES)) {
         const end = await run(page);
         assert.equal(end.state, 'done', `${end.status} ${end.error}`);
         await page.click('export-csv');
-        const [fromDisk] = await page.evaluate(takeDownloads);
+        const [fromDisk] = await page.evaluate(takeDownloads, 1);
         assert.ok(fromDisk.text.split('\n').length > 1000, `${fromDisk.text.split('\n').length} rows`);
         fogByEngine[name] = fromDisk;
       });

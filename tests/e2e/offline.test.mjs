@@ -37,7 +37,7 @@ test('served over http the page installs, then opens and analyses with no networ
     const cache = await caches.open(keys.find((k) => k.startsWith('davar-')));
     return (await cache.keys()).map((r) => new URL(r.url).pathname).sort();
   });
-  assert.deepEqual(cached, ['/', '/app.js', '/bundle.js', '/davar.js', '/icon.svg', '/index.html', '/manifest.webmanifest', '/messages.js', '/style.css']);
+  assert.deepEqual(cached, ['/', '/app.js', '/bridge.js', '/bundle.js', '/davar.js', '/icon.svg', '/index.html', '/manifest.webmanifest', '/messages.js', '/style.css']);
 
   await context.setOffline(true);
   server.closeAllConnections();

@@ -73,11 +73,20 @@ test('analyse a recording from file://, draw, export the CSV, run again, with no
   const nan = compareCsv(await exportCsv(page), davarRows(w, { ...first, grid: octave }));
   // The lower and upper confidence surfaces can be drawn in place of the ADEV surface.
   const surfaceImage = () => page.$eval('[data-testid=plot-surface]', (c) => c.toDataURL());
+  // The bounds come from the run's worker: the surface is redrawn once they arrive.
+  const redrawnFrom = async (before) => {
+    for (let tries = 0; tries < 50; tries++) {
+      const now = await surfaceImage();
+      if (now !== before) return now;
+      await page.waitForTimeout(100);
+    }
+    return before;
+  };
   const adevImage = await surfaceImage();
   await page.selectOption('[data-testid=opt-surface]', 'lo');
-  const lowImage = await surfaceImage();
+  const lowImage = await redrawnFrom(adevImage);
   await page.selectOption('[data-testid=opt-surface]', 'hi');
-  assert.ok(lowImage !== adevImage && (await surfaceImage()) !== lowImage, 'the confidence surfaces are drawn');
+  assert.ok(lowImage !== adevImage && (await redrawnFrom(lowImage)) !== lowImage, 'the confidence surfaces are drawn');
   await page.selectOption('[data-testid=opt-surface]', 'adev');
   // The confidence surfaces bracket every finite ADEV; the coefficients have a row per window.
   const ciRows = (await download(page, 'export-ci')).text.trim().split('\n');
