@@ -23,13 +23,15 @@
 
 use crate::ingest::{ReadError, ReadReport, Reader, ReaderOptions};
 use crate::stats::coefficients::WindowFitter;
-use crate::stats::events::{find_events, Event, GapFinder};
+use crate::stats::events::{column_events, drift_column, Column, Event, GapFinder};
 use crate::stats::input::ToRate;
 use crate::stats::noise_fit::{fit_noise, FitSettings, NoiseFit};
 use crate::stats::readings::{annex_c_readings, line_readings, LineReadings, Reading};
 use crate::stats::{AllanResult, AllanStream, Davar, DavarConfig, DavarEstimator, DavarWindows};
 use crate::stats::{InputKind, TauGrid};
 use crate::OptionError;
+use std::cell::RefCell;
+use std::rc::Rc;
 
 /// Largest m of the whole-record curves: a stream holds about 2·m samples (16 MiB a channel at this cap).
 pub const OVERALL_MAX_M: u32 = 1 << 20;
@@ -119,14 +121,33 @@ struct Channel {
     to_rate: ToRate,
     davar: Option<Davar>,
     fitter: Option<WindowFitter>,
-    /// Every window so far (the episodes and the interval surfaces need them all) and how many were taken.
-    windows: DavarWindows,
-    coefficients: Vec<f64>,
-    errors: Vec<f64>,
-    taken: usize,
+    /// Windows not yet taken.
+    pending: WindowBatch,
+    /// What the episodes need of every window so far: its centre and two columns of the DAVAR.
+    centres: Vec<f64>,
+    short: Column,
+    long: Option<(usize, Column)>,
     overall: Option<AllanStream>,
+    /// The whole-record curve as last computed, and the record count it is of: the curve and its fit are asked
+    /// for together, and computing it (with its intervals) is the costly part.
+    curve: RefCell<Option<(u64, Rc<AllanResult>)>>,
     extras: Vec<(DavarEstimator, AllanStream)>,
     gaps: GapFinder,
+}
+
+impl Channel {
+    fn curve(&self, records: u64) -> Option<Rc<AllanResult>> {
+        let stream = self.overall.as_ref()?;
+        let mut cached = self.curve.borrow_mut();
+        match &*cached {
+            Some((at, curve)) if *at == records => Some(curve.clone()),
+            _ => {
+                let curve = Rc::new(stream.result(true));
+                *cached = Some((records, curve.clone()));
+                Some(curve)
+            }
+        }
+    }
 }
 
 pub struct Analysis {
@@ -204,18 +225,26 @@ impl Analysis {
             }
             _ => None,
         };
+        let m = davar.as_ref().map_or(Vec::new(), |d| d.m().to_vec());
+        let long_j = drift_column(&m, c.davar.window);
+        let column = |m| Column {
+            avar: Vec::new(),
+            valid: Vec::new(),
+            m,
+        };
         Ok(Channel {
             to_rate: ToRate::new(c.davar.input, tau0),
             davar,
             fitter,
-            windows: DavarWindows::default(),
-            coefficients: Vec::new(),
-            errors: Vec::new(),
-            taken: 0,
+            pending: WindowBatch::default(),
+            centres: Vec::new(),
+            short: column(m.first().copied().unwrap_or(0)),
+            long: (long_j > 0).then(|| (long_j, column(m[long_j]))),
             overall: c
                 .overall
                 .then(|| stream(DavarEstimator::Avar))
                 .transpose()?,
+            curve: RefCell::new(None),
             extras: if c.overall {
                 c.curves
                     .iter()
@@ -275,16 +304,23 @@ impl Analysis {
                     .push(&rate)
                     .map_err(|e| AnalysisError(e.to_string()))?;
                 let batch = davar.take();
+                let pending = &mut channel.pending;
                 if let Some(fitter) = &channel.fitter {
                     let fits = fitter.fit_rows(&batch.avar, &batch.terms_valid);
-                    channel.coefficients.extend(fits.coefficients);
-                    channel.errors.extend(fits.errors);
+                    pending.coefficients.extend(fits.coefficients);
+                    pending.errors.extend(fits.errors);
                 } else {
                     let nan = std::iter::repeat_n(f64::NAN, 5 * batch.count());
-                    channel.coefficients.extend(nan.clone());
-                    channel.errors.extend(nan);
+                    pending.coefficients.extend(nan.clone());
+                    pending.errors.extend(nan);
                 }
-                append(&mut channel.windows, batch);
+                let taus = davar.m().len();
+                channel.centres.extend(&batch.t_centre);
+                append_column(&mut channel.short, &batch, taus, 0);
+                if let Some((j, long)) = &mut channel.long {
+                    append_column(long, &batch, taus, *j);
+                }
+                append(&mut pending.windows, batch);
             }
             if let Some(overall) = &mut channel.overall {
                 overall.push(&rate)?;
@@ -354,37 +390,19 @@ impl Analysis {
 
     /// The windows of `channel` completed since the last take, with their fits.
     pub fn take_windows(&mut self, channel: usize) -> WindowBatch {
-        let Some(c) = self.channels.get_mut(channel) else {
-            return WindowBatch::default();
-        };
-        let (from, to) = (c.taken, c.windows.count());
-        c.taken = to;
-        let taus = self.meta.as_ref().map_or(0, |m| m.m.len());
-        let w = &c.windows;
-        WindowBatch {
-            windows: DavarWindows {
-                k: w.k[from..to].to_vec(),
-                t_centre: w.t_centre[from..to].to_vec(),
-                avar: w.avar[from * taus..to * taus].to_vec(),
-                terms_valid: w.terms_valid[from * taus..to * taus].to_vec(),
-            },
-            coefficients: c.coefficients[5 * from..5 * to].to_vec(),
-            errors: c.errors[5 * from..5 * to].to_vec(),
-        }
-    }
-
-    /// Every window of `channel` so far.
-    pub fn windows(&self, channel: usize) -> Option<&DavarWindows> {
-        self.channels.get(channel).map(|c| &c.windows)
+        self.channels
+            .get_mut(channel)
+            .map(|c| std::mem::take(&mut c.pending))
+            .unwrap_or_default()
     }
 
     /// The whole-record Allan curve of `channel` so far and the further curves asked for, by estimator.
     pub fn overall(
         &self,
         channel: usize,
-    ) -> Option<(AllanResult, Vec<(DavarEstimator, AllanResult)>)> {
+    ) -> Option<(Rc<AllanResult>, Vec<(DavarEstimator, AllanResult)>)> {
         let c = self.channels.get(channel)?;
-        let overall = c.overall.as_ref()?.result(true);
+        let overall = c.curve(self.records)?;
         let extras = c.extras.iter().map(|(e, s)| (*e, s.result(true))).collect();
         Some((overall, extras))
     }
@@ -392,7 +410,7 @@ impl Analysis {
     /// The IEEE-952 fit of `channel`'s whole-record curve inside `tau_range` (all τ when None) and the readings
     /// off it; None without the overall part or before the first samples.
     pub fn noise_fit(&self, channel: usize, tau_range: Option<(f64, f64)>) -> Option<OverallFit> {
-        let o = self.channels.get(channel)?.overall.as_ref()?.result(true);
+        let o = self.channels.get(channel)?.curve(self.records)?;
         let settings = FitSettings {
             tau_range,
             ..FitSettings::default()
@@ -411,15 +429,9 @@ impl Analysis {
             return Vec::new();
         };
         let mut events = Vec::new();
-        if c.windows.count() > 0 && self.config.davar.estimator == DavarEstimator::Avar {
-            let w = &c.windows;
-            events = find_events(
-                &w.t_centre,
-                &meta.m,
-                &w.avar,
-                &w.terms_valid,
-                self.config.davar.window,
-            );
+        if !c.centres.is_empty() && self.config.davar.estimator == DavarEstimator::Avar {
+            let long = c.long.as_ref().map(|(_, column)| column);
+            events = column_events(&c.centres, &c.short, long);
         }
         if c.overall.is_some() {
             events.extend(c.gaps.events(meta.tau0));
@@ -442,6 +454,14 @@ impl Analysis {
         }
         report
     }
+}
+
+/// Column `j` of a batch's windows (rows of `taus`) appended to `column`.
+fn append_column(column: &mut Column, batch: &DavarWindows, taus: usize, j: usize) {
+    column.avar.extend(batch.avar.iter().skip(j).step_by(taus));
+    column
+        .valid
+        .extend(batch.terms_valid.iter().skip(j).step_by(taus));
 }
 
 fn append(all: &mut DavarWindows, batch: DavarWindows) {

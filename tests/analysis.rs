@@ -1,11 +1,11 @@
 //! The one-object analysis against the engines it drives, run separately on the same samples: equal results for
 //! any chunking of the bytes and any work budget, names and τ0 from the file, and bad input said with its place.
 
-use davar::analysis::{Analysis, AnalysisConfig};
+use davar::analysis::{Analysis, AnalysisConfig, WindowBatch};
 use davar::ingest::ColumnSelector;
 use davar::simulate;
 use davar::stats::coefficients::fit_windows;
-use davar::stats::events::GapFinder;
+use davar::stats::events::{find_events, GapFinder};
 use davar::stats::{
     AllanResult, AllanStream, Davar, DavarConfig, DavarEstimator, DavarWindows, GapPolicy, TauGrid,
 };
@@ -100,6 +100,21 @@ fn equals_the_engines_run_separately() {
         assert!(same_curve(&overall, &stream.result(true)));
         assert_eq!(extras.len(), 1);
         assert_eq!(extras[0].0, DavarEstimator::Hvar);
+        // The episodes from the two columns kept equal those of the whole DAVAR.
+        let episodes = find_events(
+            &expected.t_centre,
+            &meta.m,
+            &expected.avar,
+            &expected.terms_valid,
+            800,
+        );
+        let ours: Vec<_> = analysis
+            .events(channel)
+            .into_iter()
+            .filter(|e| e.kind.name() != "lost data")
+            .collect();
+        assert_eq!(ours, episodes);
+        assert!(channel == 0 || !episodes.is_empty(), "the growing noise is an episode");
         let mut gaps = GapFinder::default();
         gaps.push(rate);
         let lost: Vec<_> = analysis
@@ -124,17 +139,41 @@ fn equals_the_engines_run_separately() {
 #[test]
 fn chunking_and_budget_change_nothing() {
     let (bytes, _, _) = two_channel_text();
-    let reference = analyse(two_channels(), &bytes, bytes.len(), usize::MAX);
+    let mut reference = analyse(two_channels(), &bytes, bytes.len(), usize::MAX);
+    let expected: Vec<_> = (0..2).map(|c| reference.take_windows(c)).collect();
     for (chunk, budget) in [(1, 7), (333, 1), (65536, 257)] {
-        let other = analyse(two_channels(), &bytes, chunk, budget);
+        // Windows taken as they complete, as the page's worker takes them.
+        let mut other = Analysis::new(two_channels()).unwrap();
+        let mut taken = vec![WindowBatch::default(), WindowBatch::default()];
+        let mut take = |other: &mut Analysis| {
+            for (c, all) in taken.iter_mut().enumerate() {
+                let batch = other.take_windows(c);
+                all.windows.k.extend(batch.windows.k);
+                all.windows.t_centre.extend(batch.windows.t_centre);
+                all.windows.avar.extend(batch.windows.avar);
+                all.windows.terms_valid.extend(batch.windows.terms_valid);
+                all.coefficients.extend(batch.coefficients);
+            }
+        };
+        for piece in bytes.chunks(chunk) {
+            other.push(piece).unwrap();
+            while other.work(budget).unwrap() {
+                take(&mut other);
+            }
+        }
+        other.finish().unwrap();
+        while other.work(budget).unwrap() {}
+        take(&mut other);
         for channel in 0..2 {
             assert!(
-                same_windows(
-                    other.windows(channel).unwrap(),
-                    reference.windows(channel).unwrap()
-                ),
+                same_windows(&taken[channel].windows, &expected[channel].windows)
+                    && same(
+                        &taken[channel].coefficients,
+                        &expected[channel].coefficients
+                    ),
                 "chunk {chunk}, budget {budget}"
             );
+            assert_eq!(other.events(channel), reference.events(channel));
             assert!(same_curve(
                 &other.overall(channel).unwrap().0,
                 &reference.overall(channel).unwrap().0

@@ -1,9 +1,10 @@
 // Service worker, registered when the page is served over http(s): it keeps every file of the page in a cache, so
 // that once visited the page opens and works with no network. The cache name carries the build's digest
-// (replaced by scripts/build-dist.mjs), so a new build replaces the old files.
+// (written by scripts/build-dist.mjs), so a new build replaces the old files.
 'use strict';
 const CACHE = 'davar-BUILD_DIGEST';
-const FILES = ['./', 'index.html', 'app.js', 'bridge.js', 'messages.js', 'davar.js', 'bundle.js', 'style.css', 'manifest.webmanifest', 'icon.svg'];
+// Every file of the page (written by scripts/build-dist.mjs from the page's own list).
+const FILES = BUILD_FILES;
 
 self.addEventListener('install', (event) => {
   event.waitUntil(caches.open(CACHE).then((cache) => cache.addAll(FILES)).then(() => self.skipWaiting()));

@@ -238,15 +238,18 @@ pub fn find_events(
     valid: &[u32],
     window: usize,
 ) -> Vec<Event> {
-    let short_flags = flags(&Column::of(m, avar, valid, 0));
-    let mut events = episodes(t_centre, &short_flags, EventKind::Variance);
     let long_j = drift_column(m, window);
-    if long_j > 0 {
-        events.extend(drifts_beside(
-            t_centre,
-            &short_flags,
-            &Column::of(m, avar, valid, long_j),
-        ));
+    let long = (long_j > 0).then(|| Column::of(m, avar, valid, long_j));
+    column_events(t_centre, &Column::of(m, avar, valid, 0), long.as_ref())
+}
+
+/// Variance episodes at the shortest τ (`short`) and drifts at `long` (the [`drift_column`], absent when that is
+/// the shortest itself), sorted by start: all a stream of windows needs to keep for its episodes.
+pub fn column_events(t_centre: &[f64], short: &Column, long: Option<&Column>) -> Vec<Event> {
+    let short_flags = flags(short);
+    let mut events = episodes(t_centre, &short_flags, EventKind::Variance);
+    if let Some(long) = long {
+        events.extend(drifts_beside(t_centre, &short_flags, long));
     }
     events.sort_by(|a, b| a.start.total_cmp(&b.start));
     events

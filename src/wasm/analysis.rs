@@ -162,19 +162,6 @@ impl AnalysisJs {
         ]))
     }
 
-    /// The confidence surfaces of every window so far: `{ edf, adevLo, adevHi }` at `confidence` (default 68.3 %).
-    #[wasm_bindgen(unchecked_return_type = "DavarIntervals")]
-    pub fn intervals(&self, channel: usize, confidence: Option<f64>) -> Result<JsValue, JsError> {
-        let (Some(w), Some(meta)) = (self.inner.windows(channel), self.inner.meta()) else {
-            return Ok(object(vec![
-                ("edf", f64s(&[])),
-                ("adevLo", f64s(&[])),
-                ("adevHi", f64s(&[])),
-            ]));
-        };
-        davar::davar_intervals(&meta.m, &w.avar, &w.terms_valid, confidence)
-    }
-
     /// Episodes of `channel` (variance changes and drifts of an Allan surface, lost data), sorted by start.
     #[wasm_bindgen(unchecked_return_type = "Events")]
     pub fn events(&self, channel: usize) -> JsValue {

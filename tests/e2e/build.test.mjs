@@ -8,6 +8,9 @@ import vm from 'node:vm';
 import { assemble } from '../../scripts/build-dist.mjs';
 import { root } from './browser.mjs';
 
+// The page's scripts, by concern, in the order they load.
+const PAGE_SCRIPTS = ['page/dom.js', 'page/options.js', 'page/bridge.js', 'page/results.js', 'page/plots.js', 'page/interaction.js', 'page/exports.js', 'page/examples.js', 'page/app.js'];
+
 test('assemble inlines the wasm byte for byte and builds the worker from glue, schema and worker', () => {
   const dir = mkdtempSync(join(tmpdir(), 'davar-build-'));
   const pkg = join(dir, 'pkg');
@@ -24,7 +27,11 @@ test('assemble inlines the wasm byte for byte and builds the worker from glue, s
   assert.ok(context.worker.startsWith('let wasm_bindgen = "glue";'));
   assert.match(context.worker, /const MSG = Object\.freeze/);
   assert.match(context.worker, /self\.onmessage/);
-  assert.deepEqual(readdirSync(out).sort(), ['app.js', 'bridge.js', 'bundle.js', 'davar.js', 'icon.svg', 'index.html', 'manifest.webmanifest', 'messages.js', 'style.css', 'sw.js']);
+  assert.deepEqual(readdirSync(out).sort(), ['bundle.js', 'davar.js', 'icon.svg', 'index.html', 'manifest.webmanifest', 'page', 'shared', 'style.css', 'sw.js']);
+  assert.deepEqual(readdirSync(join(out, 'page')).sort(), PAGE_SCRIPTS.map((f) => f.replace('page/', '')).sort());
+  // The worker's source holds the analysis, and the page's scripts are not in it.
+  assert.match(context.worker, /function analyseRecording/);
+  assert.doesNotMatch(context.worker, /function drawAll/);
   // The service worker's cache is named after this build.
   assert.match(readFileSync(join(out, 'sw.js'), 'utf8'), /const CACHE = 'davar-[0-9a-f]{16}';/);
 });
@@ -32,7 +39,7 @@ test('assemble inlines the wasm byte for byte and builds the worker from glue, s
 test('the built page loads only its own files and the built wasm', () => {
   const html = readFileSync(join(root, 'dist', 'index.html'), 'utf8');
   const sources = [...html.matchAll(/(?:src|href)="([^"]+)"/g)].map((m) => m[1]);
-  assert.deepEqual(sources, ['style.css', 'manifest.webmanifest', 'icon.svg', 'davar.js', 'bundle.js', 'messages.js', 'bridge.js', 'app.js']);
+  assert.deepEqual(sources, ['style.css', 'manifest.webmanifest', 'icon.svg', 'davar.js', 'bundle.js', 'shared/messages.js', ...PAGE_SCRIPTS]);
   assert.doesNotMatch(html, /type="module"/, 'module scripts are blocked from file://');
   const bundle = readFileSync(join(root, 'dist', 'bundle.js'), 'utf8');
   const b64 = bundle.match(/DAVAR_WASM_BASE64 = "([^"]+)"/)[1];

@@ -37,7 +37,10 @@ test('served over http the page installs, then opens and analyses with no networ
     const cache = await caches.open(keys.find((k) => k.startsWith('davar-')));
     return (await cache.keys()).map((r) => new URL(r.url).pathname).sort();
   });
-  assert.deepEqual(cached, ['/', '/app.js', '/bridge.js', '/bundle.js', '/davar.js', '/icon.svg', '/index.html', '/manifest.webmanifest', '/messages.js', '/style.css']);
+  // Every file of the page: its scripts as index.html lists them, and the rest.
+  const html = await readFile(join(root, 'dist', 'index.html'), 'utf8');
+  const scripts = [...html.matchAll(/<script src="([^"]+)">/g)].map((m) => `/${m[1]}`);
+  assert.deepEqual(cached, ['/', '/icon.svg', '/index.html', '/manifest.webmanifest', '/style.css', ...scripts].sort());
 
   await context.setOffline(true);
   server.closeAllConnections();

@@ -1,11 +1,11 @@
 // Engine worker: runs analyseRecording (analysis.js) on the File the page sends, posts its results and answers
-// the page's calls (CALLS: the finished run's fits and intervals, previews, examples). Loaded
+// the page's calls (CALLS: the finished run's fits over another τ range, interval surfaces, previews, examples). Loaded
 // from a Blob URL after the no-modules wasm glue (wasm_bindgen), messages.js and analysis.js (whose worker helpers
 // post, pause and blobSource it uses). Where the browser refuses this worker the File (WebKit from disk), the page
 // reads it and sends the bytes.
 'use strict';
 
-// The analysis of the last run, kept to answer for its results (fits over another τ range, intervals).
+// The analysis of the last run, kept to answer for its results (fits over another τ range).
 let analysis = null;
 
 async function analyse({ file, options }) {
@@ -46,7 +46,7 @@ function preview(bytes, options, limit) {
 // What the page may ask of this worker: the last run's results, and the engine's stateless helpers.
 const CALLS = {
   noiseFit: (...args) => ran().noiseFit(...args),
-  intervals: (...args) => ran().intervals(...args),
+  davarIntervals: (...args) => wasm_bindgen.davarIntervals(...args),
   preview,
   zipEntries: (...args) => wasm_bindgen.zipEntries(...args),
   datasheetTerms: (...args) => wasm_bindgen.datasheetTerms(...args),

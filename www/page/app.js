@@ -1,0 +1,99 @@
+// Main thread: the page's start and the wiring of its controls. The page's scripts, by concern: dom.js, options.js,
+// bridge.js (engine workers), results.js, plots.js, interaction.js, exports.js, examples.js, then this one.
+'use strict';
+
+// A run waits for the preview of its file: the zip entry to read is chosen there.
+let previewing = Promise.resolve();
+ui.run.addEventListener('click', () => engine.ready.then(() => previewing).then(() => start(ui.file.files[0])));
+ui.file.addEventListener('change', () => {
+  if (ui.file.files[0]) previewing = engine.ready.then(() => preview(ui.file.files[0])).catch(() => {});
+});
+ui.entry.addEventListener('change', () => {
+  if (ui.file.files[0]) previewing = preview(ui.file.files[0]).catch(() => {});
+});
+ui.example.addEventListener('click', () => engine.ready.then(runExample));
+ui.simulate.addEventListener('click', () => engine.ready.then(runSimulation));
+ui.cancel.addEventListener('click', cancel);
+ui.exportCsv.addEventListener('click', exportCsv);
+ui.exportEvents.addEventListener('click', exportEvents);
+ui.exportCi.addEventListener('click', exportCi);
+ui.exportCoeffs.addEventListener('click', exportCoefficients);
+ui.exportOverall.addEventListener('click', exportOverall);
+// The unit and the fit range change only what is shown: redrawn, not recomputed.
+for (const field of [ui.unit, ui.fitLo, ui.fitHi]) {
+  field.addEventListener('change', () => {
+    clearFieldMarks();
+    if (run) drawAll(run);
+  });
+}
+ui.fitRangeReset.addEventListener('click', () => {
+  ui.fitLo.value = '';
+  ui.fitHi.value = '';
+  clearFieldMarks();
+  if (run) drawAll(run);
+});
+ui.exportJson.addEventListener('click', exportJson);
+ui.exportSettings.addEventListener('click', exportSettings);
+ui.settingsInput.addEventListener('change', async () => {
+  const file = ui.settingsInput.files[0];
+  if (!file) return;
+  try {
+    applySettings(parseSettings(await file.text()));
+    ui.error.textContent = '';
+    setState(ui.status.dataset.state === 'running' ? 'running' : 'idle', `Settings loaded from ${file.name}.`);
+  } catch (e) {
+    fail(e.message);
+  }
+  ui.settingsInput.value = '';
+});
+for (const b of document.querySelectorAll('button.example')) b.addEventListener('click', () => engine.ready.then(() => runPaperExample(b.dataset.signal)));
+for (const b of document.querySelectorAll('button.png[data-canvas]')) b.addEventListener('click', () => exportPng($(b.dataset.canvas)));
+// A recording dropped anywhere on the page is analysed with the current options.
+document.addEventListener('dragover', (e) => {
+  e.preventDefault();
+  document.body.classList.add('dropping');
+});
+document.addEventListener('dragleave', () => document.body.classList.remove('dropping'));
+document.addEventListener('drop', (e) => {
+  e.preventDefault();
+  document.body.classList.remove('dropping');
+  const file = e.dataTransfer && e.dataTransfer.files[0];
+  if (file) {
+    engine.ready.then(async () => {
+      await preview(file);
+      start(file);
+    });
+  }
+});
+ui.surface.addEventListener('change', () => {
+  if (run) drawAll(run);
+});
+ui.channel.addEventListener('change', () => {
+  if (run) drawAll(run);
+  setState(ui.status.dataset.state, ui.status.textContent);
+});
+sizeForDevice();
+watchRatio();
+setState('idle', ui.status.textContent);
+ui.run.disabled = true;
+ui.example.disabled = true;
+ui.simulate.disabled = true;
+engine.ready = loadEngine().then(
+  () => {
+    warmUpDrawing();
+    ui.run.disabled = false;
+    ui.example.disabled = false;
+    ui.simulate.disabled = false;
+    drawAll(newRun(null, null));
+  },
+  (e) => fail(`The engine could not start: ${e.message}`),
+);
+ui.taus.addEventListener('change', () => {
+  ui.mList.disabled = ui.taus.value !== 'list';
+  if (!ui.mList.disabled) ui.mList.focus();
+});
+
+// Served over http(s), the page installs as an app that works offline (sw.js); from disk it needs nothing.
+if (location.protocol.startsWith('http') && 'serviceWorker' in navigator) {
+  navigator.serviceWorker.register('sw.js').catch((e) => console.warn(`offline install unavailable: ${e.message}`));
+}

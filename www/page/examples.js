@@ -1,0 +1,117 @@
+// Main thread: the preview of a chosen file and the bundled and simulated examples (made by the engine worker).
+'use strict';
+
+let exampleFile = null;
+
+/** Two simulated hours of the "Simulate a gyro" button, in the fit's units for °/h: N 0.3 (°/h)·√s = 0.005 °/√h,
+ *  B 0.05 °/h, K 0.002 (°/h)/√s = 0.12 °/h/√h, Q 0.01 (°/h)·s = 0.01 arcsec. */
+const SIMULATED = { samples: 720_000, tau0: 0.01, Q: 0.01, N: 0.3, B: 0.05, K: 0.002, R: 0, seed: 7 };
+
+// The bundled and simulated recordings: rates in °/h, fitted over every τ.
+const GYRO_IN_DEG_H = { input: 'rate', unit: 'deg/h', estimator: 'avar', fitLo: '', fitHi: '' };
+
+async function runSimulation() {
+  const rate = await engine.tools.call('simulateGyro', SIMULATED);
+  const text = `# simulated gyro, °/h at 100 Hz: ${JSON.stringify(SIMULATED)}\nrate_deg_h\n${Array.from(rate, (v) => v.toFixed(6)).join('\n')}\n`;
+  applySettings({ ...GYRO_IN_DEG_H, format: 'auto', column: 'rate_deg_h', timeColumn: '', tau0: String(SIMULATED.tau0), window: '36000', step: '3600' });
+  start(new File([text], 'simulated-gyro.csv', { type: 'text/csv' }));
+}
+
+/** The bundled FOG recording, simulated here by the engine (no file to fetch from disk). */
+const PREVIEW_BYTES = 64 * 1024;
+
+/**
+ * Shows what the reader makes of a chosen file's first 64 KiB (format, header, τ0 from a time column) and its
+ * first lines; when the header's first column looks like time stamps, offers to use it as the time column.
+ */
+async function preview(file) {
+  previewed = fileKey(file);
+  const bytes = new Uint8Array(await file.slice(0, PREVIEW_BYTES).arrayBuffer());
+  const notes = [];
+  let lines = [];
+  try {
+    await listZipEntries(file, bytes);
+  } catch (e) {
+    notes.push(`its zip directory is unreadable: ${e.message}`);
+  }
+  const entry = ui.entryBox.hidden ? undefined : ui.entry.value;
+  let seen = null;
+  try {
+    seen = await engine.tools.call('preview', bytes, { format: ui.format.value, channels: Number(ui.channels.value) || 1, ...(entry ? { entry } : {}) }, PREVIEW_BYTES);
+  } catch (e) {
+    notes.push(`not readable with these options: ${e.message}`);
+  }
+  if (seen && seen.error) notes.push(`not readable with these options: ${seen.error}`);
+  const report = seen ? seen.report : { format: ui.format.value, unreadable: 0 };
+  const names = report.columns;
+  const las = report.format === 'las';
+  const timeLike = names && names.length > 1 && /^(t|time)(\b|_)/i.test(names[0]) && !las;
+  ui.applyDetected.hidden = !(timeLike || (las && names && names.length > 1));
+  if (timeLike) {
+    notes.push(`the first column looks like time stamps`);
+    ui.applyDetected.textContent = `Use "${names[0]}" as time column and "${names.slice(1).join(',')}" as data`;
+    ui.applyDetected.onclick = () => {
+      ui.timeColumn.value = names[0];
+      ui.column.value = names.slice(1).join(',');
+      ui.applyDetected.hidden = true;
+    };
+  } else if (!ui.applyDetected.hidden) {
+    // LAS: the first curve is the index (a time index is the time column); the others are the data.
+    ui.applyDetected.textContent = `Use the curves "${names.slice(1).join(',')}" as data`;
+    ui.applyDetected.onclick = () => {
+      ui.timeColumn.value = '';
+      ui.column.value = names.slice(1).join(',');
+      ui.applyDetected.hidden = true;
+      preview(file);
+    };
+  }
+  const header = names && names.map((n, i) => (report.units && report.units[i] ? `${n} (${report.units[i]})` : n));
+  const inside = report.container ? ` in a ${report.container}${entry ? ` (${entry})` : ''}` : '';
+  const kind = las ? 'LAS 2.0 log' : report.format || 'unknown format';
+  notes.unshift(`${kind}${inside}${header ? `, ${las ? 'curves' : 'header'}: ${header.join(', ')}` : ''}`);
+  if (seen && seen.lines) lines = seen.lines.map((l) => (l.length > 200 ? `${l.slice(0, 200)}…` : l));
+  else if (seen) lines = Array.from(seen.samples, (v) => String(v));
+  if (report.unreadable > 0) notes.push(`${report.unreadable} unreadable value(s) in the first ${PREVIEW_BYTES / 1024} KiB`);
+  ui.detected.textContent = `${file.name}: ${notes.join('; ')}`;
+  ui.preview.textContent = lines.join('\n');
+  ui.previewBox.hidden = false;
+}
+
+// The file last previewed: its zip entry choice applies to it alone.
+let previewed = null;
+const fileKey = (file) => `${file.name}\u0000${file.size}\u0000${file.lastModified}`;
+
+// The zip directory is at the end of the file: its last 4 MiB hold it for any archive of recordings.
+const ZIP_TAIL_BYTES = 4 << 20;
+
+/** A zip's files, listed from its central directory, to choose from (the first is preselected). */
+async function listZipEntries(file, head) {
+  const zip = head[0] === 0x50 && head[1] === 0x4b && head[2] === 3 && head[3] === 4;
+  if (!zip) {
+    ui.entryBox.hidden = true;
+    return;
+  }
+  const previous = ui.entry.value;
+  const start = Math.max(0, file.size - ZIP_TAIL_BYTES);
+  const tail = new Uint8Array(await file.slice(start).arrayBuffer());
+  const entries = await engine.tools.call('zipEntries', tail, start);
+  ui.entry.replaceChildren(...entries.map((name) => new Option(name, name)));
+  if (entries.includes(previous)) ui.entry.value = previous;
+  ui.entryBox.hidden = entries.length === 0;
+}
+
+/** The paper's signals (°/h at 100 Hz, simulated by the engine) with the windows the paper uses. */
+const PAPER = { x1: { window: 1000, step: 30 }, x2: { window: 2000, step: 300 }, x3: { window: 1000, step: 100 } };
+
+async function runPaperExample(signal) {
+  const rate = await engine.tools.call('paperSignal', signal, 1);
+  const text = `# Wang et al. (2016) signal ${signal}, deg/h at 100 Hz; NaN = lost data\nrate_deg_h\n${Array.from(rate, (v) => (Number.isNaN(v) ? 'NaN' : v.toFixed(6))).join('\n')}\n`;
+  applySettings({ ...GYRO_IN_DEG_H, format: 'auto', column: 'rate_deg_h', timeColumn: '', channels: '1', tau0: '0.01', window: String(PAPER[signal].window), step: String(PAPER[signal].step), taus: 'octave', gaps: 'omit' });
+  start(new File([text], `paper-${signal}.txt`, { type: 'text/plain' }));
+}
+
+async function runExample() {
+  if (!exampleFile) exampleFile = new File([await engine.tools.call('fogExample', 1)], 'fog-example-400hz.csv', { type: 'text/csv' });
+  applySettings({ ...GYRO_IN_DEG_H, format: 'auto', column: 'gx,gy,gz', timeColumn: 't_s', window: '40000', step: '4000' });
+  start(exampleFile);
+}

@@ -1,0 +1,108 @@
+// Main thread: the analysis options read from the form (only what the user set goes to the engine, whose own
+// types check it and fill the defaults), the fit's τ range, and settings files.
+'use strict';
+
+/** A column given as text: an index when it is a whole number, else a header name. */
+function columnRef(text) {
+  const t = text.trim();
+  return /^\d+$/.test(t) ? Number(t) : t;
+}
+
+/** The explicit τ grid: whole numbers ≥ 1 separated by commas or spaces. */
+function mList(text) {
+  const parts = text.split(/[\s,;]+/).filter((p) => p !== '');
+  if (parts.length === 0) throw new Error('option m list: give at least one averaging factor m, e.g. "1, 10, 100"');
+  return parts.map((p) => {
+    const m = Number(p);
+    if (!Number.isInteger(m) || m < 1) throw new Error(`option m list: "${p}" is not a whole number ≥ 1`);
+    return m;
+  });
+}
+
+function readOptions() {
+  const number = (input, name, integer) => {
+    const v = Number(input.value);
+    if (input.value.trim() === '' || !Number.isFinite(v) || (integer && !Number.isInteger(v))) {
+      throw new Error(`option ${name}: "${input.value}" is not ${integer ? 'a whole number' : 'a number'}`);
+    }
+    return v;
+  };
+  const columns = (ui.column.value.trim() || '0').split(',').map(columnRef);
+  if (columns.some((c) => c === '')) throw new Error(`option column: "${ui.column.value}" has an empty entry`);
+  return {
+    tau0: number(ui.tau0, 'τ0', false),
+    window: number(ui.window, 'window', true),
+    step: number(ui.step, 'step', true),
+    taus: ui.taus.value === 'list' ? mList(ui.mList.value) : ui.taus.value,
+    gaps: ui.gaps.value,
+    columns,
+    timeColumn: ui.timeColumn.value.trim() === '' ? null : columnRef(ui.timeColumn.value),
+    format: ui.format.value,
+    channels: number(ui.channels, 'channels', true),
+    input: ui.input.value,
+    estimator: ui.estimator.value,
+    curves: [ui.curveHvar, ui.curveMvar].filter((b) => b.checked).map((b) => b.value),
+    entry: ui.entryBox.hidden ? null : ui.entry.value,
+  };
+}
+
+/** The fit's τ range from its two fields: null for every τ; an empty field leaves that end open. */
+function fitRange() {
+  const end = (input, open) => {
+    const text = input.value.trim();
+    if (text === '') return open;
+    const v = Number(text);
+    if (!Number.isFinite(v) || v <= 0) throw new Error(`option fit τ range: "${text}" is not a positive number of seconds`);
+    return v;
+  };
+  const [lo, hi] = [end(ui.fitLo, Number.MIN_VALUE), end(ui.fitHi, Infinity)];
+  if (lo === Number.MIN_VALUE && hi === Infinity) return null;
+  if (lo > hi) throw new Error(`option fit τ range: from ${lo} s to ${hi} s is empty (the first must not exceed the second)`);
+  return [lo, hi];
+}
+
+// The option controls, as "Export settings" saves them and "Load settings" restores them.
+const SETTINGS = ['format', 'column', 'timeColumn', 'channels', 'input', 'unit', 'tau0', 'window', 'step', 'taus', 'mList', 'gaps', 'estimator', 'fitLo', 'fitHi'];
+const SETTINGS_VERSION = 1;
+
+/** The option controls' values, by setting name. */
+function currentSettings() {
+  return Object.fromEntries(SETTINGS.map((k) => [k, ui[k].value]));
+}
+
+/** The settings of a file "Export settings" wrote. */
+function parseSettings(text) {
+  let settings;
+  try {
+    settings = JSON.parse(text);
+  } catch (e) {
+    throw new Error(`settings file: not JSON (${e.message})`);
+  }
+  if (!settings || settings.davarSettings !== SETTINGS_VERSION) throw new Error(`settings file: "davarSettings": ${SETTINGS_VERSION} is missing; is this a davar settings file?`);
+  const { davarSettings, ...values } = settings;
+  return values;
+}
+
+/** Sets the option controls; anything unknown or out of the choices is refused with its name, changing nothing. */
+function applySettings(settings) {
+  const entries = Object.entries(settings);
+  for (const [key, value] of entries) {
+    if (!SETTINGS.includes(key)) throw new Error(`settings file: unknown setting "${key}"`);
+    if (typeof value !== 'string') throw new Error(`settings file: "${key}" must be a string (got ${JSON.stringify(value)})`);
+    const field = ui[key];
+    if (field.tagName === 'SELECT' && ![...field.options].some((o) => o.value === value)) {
+      throw new Error(`settings file: "${key}" is "${value}", which is not one of ${[...field.options].map((o) => o.value).join(', ')}`);
+    }
+  }
+  for (const [key, value] of entries) ui[key].value = value;
+  ui.mList.disabled = ui.taus.value !== 'list';
+}
+
+/** The fit range, or every τ when its fields do not make one (the page says why). */
+function safeFitRange() {
+  try {
+    return fitRange();
+  } catch (e) {
+    return null;
+  }
+}

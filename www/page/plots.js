@@ -1,0 +1,282 @@
+// Main thread: drawing the results (the engine's plotters code on canvas) and the fit table.
+'use strict';
+
+function showEvents(channel) {
+  const describe = (e) => {
+    const span = `${e.start.toFixed(2)}–${e.end.toFixed(2)} s`;
+    if (e.kind === 'lost data') return `lost data ${span} (${e.strength.toLocaleString()} samples)`;
+    if (e.kind === 'drift') return `drift ${span}: long-τ variance ${e.strength.toPrecision(3)}× the typical`;
+    const how = e.strength > 1 ? `${e.strength.toPrecision(3)}× the typical variance` : `${(1 / e.strength).toPrecision(3)}× quieter`;
+    return `variance ${span}: ${how}`;
+  };
+  ui.events.replaceChildren(...channel.events.map((e) => Object.assign(document.createElement('li'), { textContent: describe(e) })));
+}
+
+// Redraws while results stream in: a few a second is enough to watch them grow, and leaves the CPU to the worker.
+const REDRAW_EVERY_MS = 150;
+
+function scheduleDraw(current) {
+  if (current.drawPending) return;
+  current.drawPending = true;
+  const wait = Math.max(0, current.lastDraw + REDRAW_EVERY_MS - performance.now());
+  setTimeout(() => {
+    current.lastDraw = performance.now();
+    const drawn = run === current ? drawAll(current) : Promise.resolve();
+    drawn.then(() => {
+      current.drawPending = false;
+    });
+  }, wait);
+}
+
+const FIT_TERMS = [['Q', 'quantization'], ['N', 'angle random walk'], ['B', 'bias instability'], ['K', 'rate random walk'], ['R', 'rate ramp']];
+
+/**
+ * The fit table: per channel side by side the fitted value, its ±1σ and the Annex C reading off the curve; a term
+ * not more than 2σ above zero is marked absent. Below, each fit's τ span and how closely it follows the curve.
+ */
+function showFit(channels, fits, units) {
+  const table = ui.fitTable;
+  ui.fitUnits.textContent = `(rate in ${units.rateUnit}, τ in s; ±1σ; “read” = IEEE-952 Annex C reading off the curve)`;
+  const cell = (tag, text, attrs = {}) => Object.assign(document.createElement(tag), { textContent: text }, attrs);
+  const shownChannels = channels.map((c, i) => ({ c, f: fits[i] })).filter((x) => x.f);
+  if (shownChannels.length === 0) {
+    table.tHead.replaceChildren();
+    table.tBodies[0].replaceChildren();
+    table.tFoot.replaceChildren();
+    return;
+  }
+  const many = shownChannels.length > 1;
+  const head = [];
+  if (many) {
+    const names = document.createElement('tr');
+    names.append(cell('th', 'term', { rowSpan: 2 }), ...shownChannels.map((x) => cell('th', x.c.name, { colSpan: 3 })), cell('th', 'unit', { rowSpan: 2 }));
+    const columns = document.createElement('tr');
+    for (let k = 0; k < shownChannels.length; k++) columns.append(cell('th', 'fit'), cell('th', '±1σ'), cell('th', 'read'));
+    head.push(names, columns);
+  } else {
+    const row = document.createElement('tr');
+    row.append(...['term', 'value', '±1σ', 'read', 'unit'].map((t) => cell('th', t)));
+    head.push(row);
+  }
+  table.tHead.replaceChildren(...head);
+  const per = shownChannels.map(({ f }) => ({
+    fit: f.fit,
+    value: f.fit ? f.datasheet.fit : null,
+    error: f.fit ? f.datasheet.err : null,
+    read: f.datasheet.read,
+    reasons: FIT_TERMS.map(([t]) => f.readings[t].reason),
+  }));
+  table.tBodies[0].replaceChildren(...FIT_TERMS.map(([term, name], j) => {
+    const row = document.createElement('tr');
+    row.dataset.term = term;
+    row.append(cell('td', `${term} (${name})`));
+    for (const p of per) {
+      const present = p.fit && p.value[j] > 2 * p.error[j];
+      const absent = { className: present ? '' : 'absent', title: present ? '' : 'not more than 2σ above zero: not present in this record' };
+      row.append(cell('td', p.fit ? precise(p.value[j]) : '—', absent), cell('td', p.fit ? precise(p.error[j]) : '—', absent),
+        cell('td', precise(p.read[j]), p.reasons[j] ? { title: p.reasons[j] } : {}));
+    }
+    row.append(cell('td', units.units[j]));
+    return row;
+  }));
+  const footer = (label, key, text) => {
+    const row = document.createElement('tr');
+    row.dataset.row = key;
+    row.append(cell('td', label), ...per.map((p) => cell('td', text(p), { colSpan: 3 })), cell('td', ''));
+    return row;
+  };
+  const span = (p) => (p.fit && Number.isFinite(p.fit.tauLo) ? `${p.fit.tauLo.toPrecision(3)}–${p.fit.tauHi.toPrecision(3)} s (${Math.log10(p.fit.tauHi / p.fit.tauLo).toFixed(1)} decades)` : 'describes no τ span');
+  table.tFoot.replaceChildren(
+    footer('fit span', 'span', span),
+    footer('worst |fit/measured − 1| in it', 'worst', (p) => (p.fit && Number.isFinite(p.fit.worstDeviation) ? `${(100 * p.fit.worstDeviation).toFixed(1)} %` : '—')),
+    footer('reduced χ²', 'chi2', (p) => (p.fit ? precise(p.fit.reducedChi2) : '—')),
+  );
+}
+
+// Where IEEE-952 Annex C reads each term on its line, and the line's slope.
+const ANNEX_C_TAU = { Q: '√3', N: '1', K: '3', R: '√2' };
+const ANNEX_C_LINE = { Q: '−1', N: '−½', K: '+½', R: '+1' };
+
+/** The Annex C readings in words: where each term was read, or why it could not be. */
+function showReadings(channels, fits, { units }) {
+  const lines = channels.map((c, i) => {
+    const f = fits[i];
+    if (!f) return null;
+    const r = f.readings;
+    const values = f.datasheet.read;
+    const parts = FIT_TERMS.map(([t, name], j) => {
+      if (r[t].reason) return `${name} ${r[t].reason}`;
+      const at = (tau) => `τ = ${Number(tau.toPrecision(3))} s`;
+      if (t === 'B') return `${name} (flat bottom / 0.664) at ${at(r.B.tau)} ${values[j].toPrecision(3)} ${units[j]}`;
+      return `${name} at τ = ${ANNEX_C_TAU[t]} s ${values[j].toPrecision(3)} ${units[j]} (on the ${ANNEX_C_LINE[t]} line through the curve at ${at(r[t].tau)}, slope ${r[t].slope.toFixed(2)})`;
+    });
+    if (f.failed) parts.push(`no fit: ${f.failed}`);
+    return `${channels.length > 1 ? `${c.name}: ` : ''}Read off the curve: ${parts.join('; ')}.`;
+  });
+  ui.readings.textContent = lines.filter(Boolean).join('\n');
+}
+
+/** Episode bands of a channel for the drawing functions, clipped to the time zoom. */
+function bands(current, c) {
+  const [from, to] = current.view || [-Infinity, Infinity];
+  const shown = c.events.filter((e) => e.end >= from && e.start <= to);
+  return [Float64Array.from(shown, (e) => Math.max(e.start, from)), Float64Array.from(shown, (e) => Math.min(e.end, to))];
+}
+
+/** The windows whose centre lies in the time zoom (all of them without one); per-window rows sliced alike. */
+function inView(current, w) {
+  const taus = current.m ? current.m.length : 0;
+  if (!current.view) return { ...w, start: 0, end: w.k.length, taus };
+  const first = w.tCentre.findIndex((t) => t >= current.view[0]);
+  const start = first < 0 ? w.tCentre.length : first;
+  let end = start;
+  while (end < w.tCentre.length && w.tCentre[end] <= current.view[1]) end++;
+  const rows = (a, width) => a.subarray(start * width, end * width);
+  return {
+    k: rows(w.k, 1), tCentre: rows(w.tCentre, 1), avar: rows(w.avar, taus), adev: rows(w.adev, taus), termsValid: rows(w.termsValid, taus),
+    coefficients: rows(w.coefficients, 5), errors: rows(w.errors, 5), start, end, taus,
+  };
+}
+
+// The surface as last drawn, for the hover readout: its frame on the canvas and the values under it.
+let surfaceShown = null;
+// The ADEV plot's frame as last drawn, for dragging the fit's τ range.
+let adevShown = null;
+
+// Plots draw in CSS pixels on a backing store of devicePixelRatio device pixels each, so they stay sharp on
+// high-DPI screens; the canvases' width and height attributes give their CSS size.
+const PLOTS = ['plot-adev', 'plot-surface', 'plot-surface-3d', 'plot-coeffs'].map((id) => $(id));
+
+function sizeForDevice() {
+  const ratio = window.devicePixelRatio || 1;
+  for (const canvas of PLOTS) {
+    canvas.dataset.cssWidth ||= String(canvas.width);
+    canvas.dataset.cssHeight ||= String(canvas.height);
+    const [w, h] = [Number(canvas.dataset.cssWidth), Number(canvas.dataset.cssHeight)];
+    canvas.style.width = `${w}px`;
+    canvas.width = Math.round(w * ratio);
+    canvas.height = Math.round(h * ratio);
+  }
+}
+
+// The 3-D view's orientation (radians), turned by dragging or the arrow keys.
+const view3d = { yaw: 0.6, pitch: 0.35 };
+
+function drawSurface3d(tCentre, tau, values, quantity) {
+  view3d.drawn = { tCentre, tau, values, quantity };
+  wasm_bindgen.drawSurface3d(ui.surface3d, tCentre, tau, values, quantity, view3d.yaw, view3d.pitch);
+}
+
+/**
+ * Draws the ADEV (with the fit table), the surface and the coefficients, each in its own task so that none holds
+ * the page for long; resolves when all three are drawn. A newer run's drawing supersedes it.
+ */
+async function drawAll(current) {
+  const superseded = () => run && run !== current;
+  try {
+    await nextTask();
+    if (superseded()) return;
+    const c = shown(current) || newChannel('');
+    const none = new Float64Array(0);
+    let range = null;
+    try {
+      range = fitRange();
+      if (ui.error.textContent.startsWith('option fit τ range')) ui.error.textContent = '';
+    } catch (e) {
+      ui.error.textContent = e.message;
+      markField(e.message);
+    }
+    // Every channel's curve and fit on one plot; the table side by side. Each channel's fit in a task of its
+    // own: while the workers keep both cores busy, no main-thread task should approach 50 ms.
+    const labels = await labelsOf(ui.unit.value);
+    const fits = await Promise.all(current.channels.map((ch) => noiseFit(current, ch, range)));
+    if (superseded()) return;
+    showFit(current.channels, fits, labels);
+    showReadings(current.channels, fits, labels);
+    const many = current.channels.length > 1;
+    const curves = current.channels.filter((ch) => ch.overall).map((ch) => {
+      const f = fits[current.channels.indexOf(ch)];
+      const o = ch.overall;
+      const hasExtras = Object.keys(ch.extras || {}).length > 0;
+      return { name: many ? `${ch.name}${hasExtras ? ' ADEV' : ''}` : hasExtras ? 'ADEV' : '', tau: o.tau, adev: o.adev, adevLo: o.adevLo, adevHi: o.adevHi, fit: f && f.fit };
+    });
+    // The further curves asked for, with their intervals (the IEEE-952 fit is of the Allan variance alone).
+    for (const ch of current.channels) {
+      for (const [estimator, x] of Object.entries(ch.extras || {})) {
+        const label = DEVIATION[estimator];
+        curves.push({ name: many ? `${ch.name} ${label}` : label, tau: x.tau, adev: x.adev, adevLo: x.adevLo, adevHi: x.adevHi, fit: null });
+      }
+    }
+    await nextTask();
+    if (superseded()) return;
+    const { rateUnit } = labels;
+    const yLabel = `σ(τ)${rateUnit === 'dimensionless' ? '' : ` (${rateUnit})`}`;
+    // Redrawn only when something on it changed: the curves arrive less often than the windows.
+    const drawnFrom = [...current.channels.flatMap((ch) => [ch.overall, ...Object.values(ch.extras || {}), ch.fit && ch.fit.value]), yLabel, String(range), ui.adev.width];
+    if (!current.adevFrom || drawnFrom.length !== current.adevFrom.length || drawnFrom.some((v, i) => v !== current.adevFrom[i])) {
+      adevShown = wasm_bindgen.drawAdev(ui.adev, curves, yLabel, range ? Float64Array.from(range, (v) => Math.min(Math.max(v, 1e-300), 1e300)) : none);
+      current.adevFrom = drawnFrom;
+    }
+    await nextTask();
+    if (superseded()) return;
+    showEvents(c);
+    const all = windowsOf(c);
+    await nextTask();
+    if (superseded()) return;
+    const w = inView(current, all);
+    // The ADEV surface, or one of its confidence surfaces.
+    let surface = w.adev;
+    const estimator = (current.options && current.options.estimator) || 'avar';
+    let quantity = DEVIATION[estimator];
+    // The confidence surfaces use the Allan variance's EDF.
+    if (ui.surface.value !== 'adev' && estimator === 'avar' && current.m && w.avar.length > 0) {
+      const ci = await intervalsOf(current, c);
+      if (superseded()) return;
+      const bound = ci && (ui.surface.value === 'lo' ? ci.adevLo : ci.adevHi);
+      if (bound && bound.length >= w.end * w.taus) {
+        surface = bound.subarray(w.start * w.taus, w.end * w.taus);
+        quantity = `ADEV, ${ui.surface.value === 'lo' ? 'lower' : 'upper'} 68.3 % bound`;
+      }
+    }
+    const frame = wasm_bindgen.drawHeatmap(ui.plotSurface, w.tCentre, current.tau || none, surface, ...bands(current, c), quantity);
+    // What the hover readout and the 3-D view read from.
+    surfaceShown = frame && { frame, tCentre: w.tCentre, k: w.k, tau: current.tau, values: surface, quantity };
+    await nextTask();
+    if (superseded()) return;
+    drawSurface3d(w.tCentre, current.tau || none, surface, quantity);
+    await nextTask();
+    if (superseded()) return;
+    const latest = inView(current, windowsOf(c));
+    wasm_bindgen.drawCoefficients(ui.coeffs, latest.tCentre, latest.coefficients, latest.errors, ...bands(current, c), ui.unit.value);
+  } catch (e) {
+    fail(`Drawing failed: ${e.message}`);
+  }
+}
+
+// The surface's deviation by the window variance chosen, and the terms a full window holds at m (W + 1 angle
+// points: N − 2m second differences, N − 3m third differences, N − 3m + 1 modified sums).
+const DEVIATION = { avar: 'ADEV', hvar: 'HDEV', mvar: 'MDEV' };
+// A move to a screen of another pixel ratio (or a browser zoom) resizes the backing stores and redraws.
+function watchRatio() {
+  matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener('change', () => {
+    sizeForDevice();
+    if (run) drawAll(run);
+    watchRatio();
+  }, { once: true });
+}
+// The first drawing of each kind compiles its code and loads fonts (tens of ms): paid once at load, on a canvas
+// that is never shown, so that no task of a run does.
+function warmUpDrawing() {
+  const canvas = Object.assign(document.createElement('canvas'), { width: 320, height: 200 });
+  const [t, tau, none] = [Float64Array.of(1, 2, 3), Float64Array.of(0.01, 0.02), new Float64Array(0)];
+  const cells = Float64Array.of(1, 0.7, 1.1, 0.8, 0.9, 0.6);
+  // A curve of the usual length with a fit over part of it, as a run draws it.
+  const octaves = Float64Array.from({ length: 20 }, (_, i) => 0.01 * 2 ** i);
+  const sigma = octaves.map((t) => 0.1 / Math.sqrt(t));
+  const fit = { Q: 0, N: 0.1, B: 0, K: 0, R: 0, tauLo: 0.04, tauHi: 100 };
+  wasm_bindgen.drawAdev(canvas, [{ name: 'x', tau: octaves, adev: sigma, adevLo: sigma.map((v) => 0.9 * v), adevHi: sigma.map((v) => 1.1 * v), fit }], 'σ(τ) (°/h)', Float64Array.of(0.1, 10));
+  wasm_bindgen.drawHeatmap(canvas, t, tau, cells, Float64Array.of(1), Float64Array.of(2), 'ADEV');
+  wasm_bindgen.drawSurface3d(canvas, t, tau, cells, 'ADEV', 0.6, 0.35);
+  const terms = Float64Array.from({ length: 15 }, (_, i) => 0.01 * (1 + (i % 5)));
+  wasm_bindgen.drawCoefficients(canvas, t, terms, terms.map((v) => v / 10), none, none, 'deg/h');
+}

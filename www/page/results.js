@@ -1,0 +1,253 @@
+// Main thread: a run's lifecycle and its results as they stream in from the engine workers (bridge.js).
+'use strict';
+
+// The engine: its wasm (drawing runs on this thread), the workers' source, and a worker for the calls that belong
+// to no run (previews, examples, unit labels).
+const engine = { ready: null, wasmBytes: null, workerUrl: null, tools: null, labels: new Map() };
+let run = null; // the analysis in progress or last finished
+function base64ToBytes(b64) {
+  const bin = atob(b64);
+  const bytes = new Uint8Array(bin.length);
+  for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+  return bytes;
+}
+
+async function loadEngine() {
+  engine.wasmBytes = base64ToBytes(DAVAR_WASM_BASE64);
+  engine.workerUrl = URL.createObjectURL(new Blob([DAVAR_WORKER_SOURCE], { type: 'text/javascript' }));
+  engine.tools = new EngineWorker(engine.workerUrl, engine.wasmBytes, () => {}, fail);
+  await wasm_bindgen({ module_or_path: engine.wasmBytes });
+  // The first number formatted loads the locale's data (tens of ms): here at load rather than in the first
+  // progress message of a run.
+  (1234.5).toLocaleString();
+}
+
+/** Results of one run, grown as windows arrive: one entry per analysed column. */
+function newRun(file, options) {
+  return { file, options, started: performance.now(), lastDraw: 0, controller: new AbortController(), worker: null, byPart: {}, finished: [], earlyOverall: [], wasmBytes: new Map(), m: null, tau: null, tau0: null, channels: [], drawPending: false };
+}
+
+function newChannel(name) {
+  return {
+    name, windows: new WindowStore(), overall: null, extras: {}, fit: null, intervals: null, events: [],
+    get count() {
+      return this.windows.count;
+    },
+  };
+}
+
+/** The datasheet unit labels of a rate unit (`datasheetTerms`' units and rateUnit), asked of the engine once. */
+function labelsOf(unit) {
+  if (!engine.labels.has(unit)) engine.labels.set(unit, engine.tools.call('datasheetTerms', 0, 0, 0, 0, 0, unit));
+  return engine.labels.get(unit);
+}
+
+/** The channel on display. */
+function shown(current) {
+  return current.channels[Number(ui.channel.value) || 0] || null;
+}
+
+function start(file) {
+  ui.error.textContent = '';
+  clearFieldMarks();
+  if (!file) return fail('Choose a recording file first.');
+  if (fileKey(file) !== previewed) ui.entryBox.hidden = true;
+  let options;
+  try {
+    options = readOptions();
+  } catch (e) {
+    return fail(e.message);
+  }
+  if (run) finishWorker(run);
+  run = newRun(file, options);
+  ui.zoomReset.disabled = true;
+  const current = run;
+  setChannels([]);
+  setState('running', `Reading ${file.name}…`);
+  ui.progress.value = 0;
+  drawAll(current);
+  for (const parts of WORKER_PARTS) {
+    const worker = new EngineWorker(engine.workerUrl, engine.wasmBytes, (msg, w) => {
+      if (run === current) onWorkerMessage(current, msg, w);
+    }, (message) => {
+      if (run !== current) return;
+      finishWorker(current);
+      fail(message);
+    });
+    worker.start(file, { ...options, parts }, current.controller.signal);
+    current.byPart[parts[0]] = worker;
+  }
+  // The windows worker leads: progress, cancel and the debug panic go by it.
+  current.worker = current.byPart.windows;
+}
+
+/** Stops the run's workers (after a run they stay, to answer for its results, until the next one). */
+function finishWorker(current) {
+  current.controller.abort();
+  current.worker = null;
+}
+
+// An analysis runs in two workers, one core each: the DAVAR windows with their fits, and the whole-record curve
+// with the lost-data runs.
+const WORKER_PARTS = [['windows'], ['overall']];
+
+/** Engine memory of all the run's workers. */
+function memoryOf(current) {
+  return [...current.wasmBytes.values()].reduce((a, b) => a + b, 0);
+}
+
+/** Answers a worker that may not read the File itself (WebKit from disk) with the bytes it asked for. */
+async function answerRead(file, { id, start, end }, worker) {
+  try {
+    const bytes = await file.slice(start, end).arrayBuffer();
+    worker.post({ type: MSG.BYTES, id, bytes }, [bytes]);
+  } catch (e) {
+    worker.post({ type: MSG.BYTES, id, error: e.name || 'NotReadableError' });
+  }
+}
+
+function onWorkerMessage(current, msg, worker) {
+  switch (msg.type) {
+    case MSG.READ:
+      answerRead(current.file, msg, worker);
+      break;
+    case MSG.META:
+      current.m = msg.m;
+      current.tau = msg.tau;
+      current.tau0 = msg.tau0;
+      current.channels = msg.channels.map(newChannel);
+      current.earlyOverall.forEach((early, i) => {
+        if (current.channels[i]) Object.assign(current.channels[i], early);
+      });
+      setChannels(msg.channels);
+      if (msg.tau0Source === 'time column') ui.tau0.value = String(msg.tau0);
+      break;
+    case MSG.WINDOWS: {
+      current.channels[msg.channel].windows.add(msg);
+      scheduleDraw(current);
+      break;
+    }
+    case MSG.OVERALL: {
+      // With its fit over every τ in °/h, the default view's; the overall worker may be ahead of the META.
+      const curves = { overall: msg.result, extras: msg.extras || {}, fit: { of: msg.result, key: fitKey(null, 'deg/h'), value: msg.fit } };
+      if (current.channels[msg.channel]) Object.assign(current.channels[msg.channel], curves);
+      else current.earlyOverall[msg.channel] = curves;
+      scheduleDraw(current);
+      break;
+    }
+    case MSG.PROGRESS: {
+      current.wasmBytes.set(worker, msg.wasmBytes);
+      if (worker !== current.worker) break;
+      ui.progress.value = msg.total > 0 ? msg.bytes / msg.total : 1;
+      showMemory(memoryOf(current));
+      const windows = current.channels.length ? current.channels[0].count : 0;
+      const seconds = (performance.now() - current.started) / 1000;
+      const rate = msg.samples / Math.max(seconds, 1e-3);
+      const left = msg.bytes > 0 ? seconds * (msg.total - msg.bytes) / msg.bytes : NaN;
+      ui.status.textContent = `Reading ${current.file.name}: ${(100 * ui.progress.value).toFixed(0)} %, ${msg.samples.toLocaleString()} samples, ${windows.toLocaleString()} windows, ${formatRate(rate)} samples/s${Number.isFinite(left) ? `, about ${formatDuration(left)} left` : ''}`;
+      break;
+    }
+    case MSG.DONE: {
+      current.wasmBytes.set(worker, msg.wasmBytes);
+      current.finished.push(msg);
+      if (current.finished.length < WORKER_PARTS.length) break;
+      current.worker = null;
+      findEvents(current, current.finished.map((d) => d.events));
+      msg = { ...current.finished.find((d) => d.parts.includes('windows')), wasmBytes: memoryOf(current), entry: current.options.entry };
+      ui.progress.value = 1;
+      showMemory(msg.wasmBytes);
+      drawAll(current).then(() => {
+        if (run === current) finishRun(current, msg);
+      });
+      break;
+    }
+    case MSG.ERROR:
+      finishWorker(current);
+      fail(msg.message);
+      break;
+  }
+}
+
+/** The status and the reader's findings once a run's results are all in and drawn. */
+function finishRun(current, msg) {
+  const r = msg.report;
+  current.report = r;
+  const seconds = (performance.now() - current.started) / 1000;
+  const notes = [`${msg.samples.toLocaleString()} samples in ${formatDuration(seconds)} (${formatRate(msg.samples / Math.max(seconds, 1e-3))} samples/s)`, `${(current.channels[0] || { count: 0 }).count.toLocaleString()} windows`];
+  if (current.channels.length > 1) notes.push(`${current.channels.length} channels`);
+  if (r.container) notes.push(`read from a ${r.container}${msg.entry ? ` (${msg.entry})` : ''}`);
+  if (r.format === 'las') notes.push('LAS log');
+  if (r.tau0 !== undefined) notes.push(`τ0 = ${r.tau0} s from the time column`);
+  if (r.unreadable > 0) notes.push(`${r.unreadable.toLocaleString()} unreadable values (treated as missing)`);
+  if (r.inserted > 0) notes.push(`${r.dropouts} dropouts filled with ${r.inserted.toLocaleString()} missing samples`);
+  setState('done', `Done: ${notes.join(', ')}.`);
+  // The first few findings, each with its place; the rest counted.
+  const shownWarnings = 5;
+  const warnings = r.warnings.slice(0, shownWarnings);
+  const more = r.warnings.length - warnings.length + r.moreWarnings;
+  if (more > 0) warnings.push(`… and ${more.toLocaleString()} more`);
+  if (warnings.length) ui.error.textContent = warnings.join('\n');
+}
+
+/** Episodes of each channel, as each worker found them (variance changes and drifts, lost data), merged. */
+function findEvents(current, byWorker) {
+  const rows = (e) => (e ? Array.from(e.start, (start, i) => ({ kind: e.kind[i], start, end: e.end[i], strength: e.strength[i] })) : []);
+  current.channels.forEach((c, i) => {
+    c.events = byWorker.flatMap((events) => rows(events[i])).sort((a, b) => a.start - b.start);
+  });
+}
+
+function cancel() {
+  if (!run || !run.worker) return;
+  finishWorker(run);
+  const windows = run.channels.length ? run.channels[0].count : 0;
+  setState('cancelled', `Cancelled; ${windows.toLocaleString()} windows had been computed.`);
+}
+
+/** A channel's windows so far. */
+function windowsOf(channel) {
+  return channel.windows.view();
+}
+
+const fitKey = (range, unit) => `${range ? range.join(',') : 'all'} ${unit}`;
+
+/**
+ * The IEEE-952 fit of a channel's whole-record curve in `range` (null: every τ) with its Annex C readings and
+ * their datasheet values in the chosen unit (`Analysis.noiseFit`, asked of the run's overall worker), or null while
+ * there is no curve; asked once per curve, range and unit.
+ */
+async function noiseFit(current, channel, range) {
+  const o = channel.overall;
+  if (!o || o.tau.length === 0) return null;
+  const unit = ui.unit.value;
+  const key = fitKey(range, unit);
+  if (channel.fit && channel.fit.of === o && channel.fit.key === key) return channel.fit.value;
+  const worker = current.byPart.overall;
+  if (!worker) return null;
+  let value = null;
+  try {
+    value = await worker.call('noiseFit', current.channels.indexOf(channel), range, unit);
+  } catch {
+    // The run's worker has stopped (cancelled or superseded): the fit it last sent stays the one shown.
+    return channel.fit && channel.fit.value;
+  }
+  if (channel.overall === o) channel.fit = { of: o, key, value };
+  return value;
+}
+
+/**
+ * The confidence surfaces of a channel's windows so far (`davarIntervals`, computed by the engine worker once
+ * per count of windows), or null when it could not be asked.
+ */
+async function intervalsOf(current, channel) {
+  if (channel.intervals && channel.intervals.count === channel.count) return channel.intervals.value;
+  const count = channel.count;
+  try {
+    const w = windowsOf(channel);
+    const value = await engine.tools.call('davarIntervals', current.m, w.avar, w.termsValid);
+    channel.intervals = { count, value };
+    return value;
+  } catch {
+    return null;
+  }
+}
