@@ -114,7 +114,10 @@ fn equals_the_engines_run_separately() {
             .filter(|e| e.kind.name() != "lost data")
             .collect();
         assert_eq!(ours, episodes);
-        assert!(channel == 0 || !episodes.is_empty(), "the growing noise is an episode");
+        assert!(
+            channel == 0 || !episodes.is_empty(),
+            "the growing noise is an episode"
+        );
         let mut gaps = GapFinder::default();
         gaps.push(rate);
         let lost: Vec<_> = analysis

@@ -2,7 +2,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use davar::simulate;
-use davar::wasm::{allan, stability, AllanStreamJs, DavarJs, ReaderJs};
+use davar::wasm::{allan, stability, AllanStreamJs, AnalysisJs, DavarJs, ReaderJs};
 use js_sys::{Float64Array, Reflect, Uint32Array, JSON};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -608,5 +608,92 @@ fn stability_computes_the_family_and_refuses_what_it_does_not() {
         stability(&w, opts(r#"{"tau0": 0.1}"#)),
         "estimator",
         "estimator",
+    );
+}
+
+#[wasm_bindgen_test]
+fn one_analysis_from_bytes_to_results_through_the_api() {
+    let rate = simulate::white(6000, 1.0, 9);
+    let text: String = std::iter::once("t,gx\n".to_string())
+        .chain(
+            rate.iter()
+                .enumerate()
+                .map(|(i, w)| format!("{},{w}\n", i as f64 * 0.01)),
+        )
+        .collect();
+    let mut analysis = AnalysisJs::new(opts(
+        r#"{"tau0": 1, "window": 1000, "step": 250, "column": ["gx"], "timeColumn": "t", "curves": ["hvar"]}"#,
+    ))
+    .unwrap();
+    assert!(analysis.meta().is_null());
+    for piece in text.as_bytes().chunks(7000) {
+        analysis.push(piece).unwrap();
+        while analysis.work(500).unwrap() {}
+    }
+    analysis.finish().unwrap();
+    while analysis.work(500).unwrap() {}
+    let meta = analysis.meta();
+    assert_eq!(get(&meta, "tau0").as_f64(), Some(0.01));
+    assert_eq!(
+        get(&meta, "tau0Source").as_string().as_deref(),
+        Some("time column")
+    );
+    // The windows equal a Davar's on the same rates, with their ADEV and fits.
+    let windows = analysis.take_windows(0);
+    let mut davar = DavarJs::new(opts(r#"{"tau0": 0.01, "window": 1000, "step": 250}"#)).unwrap();
+    davar.push(&rate).unwrap();
+    let expected = davar.finish();
+    assert!(same(&f64s(&windows, "avar"), &f64s(&expected, "avar")));
+    let adev: Vec<f64> = f64s(&expected, "avar").iter().map(|v| v.sqrt()).collect();
+    assert!(same(&f64s(&windows, "adev"), &adev));
+    assert_eq!(
+        f64s(&windows, "coefficients").len(),
+        5 * u32s(&expected, "k").len()
+    );
+    let overall = analysis.overall(0);
+    assert!(!get(&get(&overall, "extras"), "hvar").is_undefined());
+    let fit = analysis
+        .noise_fit(0, Some(vec![0.01, 1.0]), Some("deg/s".into()))
+        .unwrap();
+    let n = get(&get(&fit, "fit"), "N").as_f64().unwrap();
+    assert!((n / 0.1 - 1.0).abs() < 0.15, "N = {n}");
+    assert_eq!(
+        get(&get(&fit, "datasheet"), "rateUnit")
+            .as_string()
+            .as_deref(),
+        Some("°/s")
+    );
+    assert_rejected(
+        analysis.noise_fit(0, Some(vec![1.0]), None),
+        "noiseFit",
+        "tauRange",
+    );
+    assert_rejected(
+        AnalysisJs::new(opts(
+            r#"{"tau0": 1, "window": 1000, "step": 10, "parts": ["curve"]}"#,
+        )),
+        "Analysis",
+        "parts",
+    );
+    assert_rejected(
+        AnalysisJs::new(opts(
+            r#"{"tau0": 1, "window": 1000, "step": 10, "colum": 0}"#,
+        )),
+        "Analysis",
+        "colum",
+    );
+    assert_rejected(
+        AnalysisJs::new(opts(r#"{"tau0": 1, "window": 3, "step": 10}"#)),
+        "Analysis",
+        "window",
+    );
+    let mut bad = AnalysisJs::new(opts(
+        r#"{"tau0": 1, "window": 100, "step": 10, "column": "gz"}"#,
+    ))
+    .unwrap();
+    assert_rejected(
+        bad.push(b"gx,gy\n1,2\n").and_then(|_| bad.finish()),
+        "Analysis.push",
+        "gz",
     );
 }

@@ -19,7 +19,7 @@ ui.exportEvents.addEventListener('click', exportEvents);
 ui.exportCi.addEventListener('click', exportCi);
 ui.exportCoeffs.addEventListener('click', exportCoefficients);
 ui.exportOverall.addEventListener('click', exportOverall);
-// The unit and the fit range change only what is shown: redrawn, not recomputed.
+// The unit and the fit range change the fit alone: refitted by the run's worker and redrawn, the analysis not rerun.
 for (const field of [ui.unit, ui.fitLo, ui.fitHi]) {
   field.addEventListener('change', () => {
     clearFieldMarks();
