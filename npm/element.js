@@ -3,10 +3,11 @@
 // results arrive as events davar-meta, davar-windows, davar-overall, davar-progress, davar-done, davar-error.
 import init, * as api from './web/davar.js';
 import { analyse } from './stream.js';
-import { WindowStore } from './analysis.js';
+import { RunResults, adevCurves } from './client.js';
 
 const ready = init();
 const REDRAW_EVERY_MS = 200;
+const EMPTY = { k: new Uint32Array(0), tCentre: new Float64Array(0), avar: new Float64Array(0), adev: new Float64Array(0), termsValid: new Uint32Array(0), coefficients: new Float64Array(0), errors: new Float64Array(0) };
 const TEMPLATE = `
 <style>
   :host { display: block; font: 13px system-ui, sans-serif; }
@@ -66,21 +67,19 @@ export class DavarSurface extends HTMLElement {
     this.cancel();
     const controller = new AbortController();
     this.controller = controller;
-    const r = { m: null, tau: null, tau0: null, channels: [], windows: new WindowStore(), overall: null, fit: null, report: null };
+    // One worker computes both parts: its DONE completes the run.
+    const r = new RunResults(1);
     this.results = r;
     let lastDraw = 0;
     this.setStatus('running', `Reading ${file.name || 'the recording'}…`);
     try {
       await ready;
       for await (const event of analyse(file, this.options, { signal: controller.signal })) {
-        if (event.type === 'meta') Object.assign(r, { m: event.m, tau: event.tau, tau0: event.tau0, channels: event.channels });
-        if (event.type === 'windows' && event.channel === 0) r.windows.add(event);
-        if (event.type === 'overall' && event.channel === 0) Object.assign(r, { overall: event.result, fit: event.fit && event.fit.fit });
+        r.apply(event);
         if (event.type === 'progress') {
           this.ui.progress.value = event.total > 0 ? event.bytes / event.total : 1;
           this.setStatus('running', `${event.samples.toLocaleString()} samples read`);
         }
-        if (event.type === 'done') r.report = event.report;
         this.dispatchEvent(new CustomEvent(`davar-${event.type}`, { detail: event }));
         if (event.type === 'done' || performance.now() - lastDraw > REDRAW_EVERY_MS) {
           this.draw();
@@ -88,7 +87,7 @@ export class DavarSurface extends HTMLElement {
         }
       }
       this.ui.progress.value = 1;
-      this.setStatus('done', `Done: ${r.report.samples.toLocaleString()} samples, ${this.windows().tCentre.length.toLocaleString()} windows.`);
+      this.setStatus('done', `Done: ${r.done.report.samples.toLocaleString()} samples, ${this.windows().tCentre.length.toLocaleString()} windows.`);
       return this.windows();
     } catch (e) {
       const cancelled = e.name === 'AbortError';
@@ -102,7 +101,8 @@ export class DavarSurface extends HTMLElement {
   /** The windows of the first channel so far (with its whole-record curve and fit). */
   windows() {
     const r = this.results;
-    return { m: r.m, tau: r.tau, overall: r.overall, fit: r.fit, ...r.windows.view() };
+    const c = r.channels[0];
+    return { m: r.m, tau: r.tau, overall: c ? c.overall : null, fit: c && c.fit && c.fit.value ? c.fit.value.fit : null, ...(c ? c.windows.view() : EMPTY) };
   }
 
   setStatus(state, text) {
@@ -113,9 +113,9 @@ export class DavarSurface extends HTMLElement {
   draw() {
     const w = this.windows();
     const none = new Float64Array(0);
-    const o = w.overall;
-    // The fit comes with the curve from the worker (null while there are too few points for one).
-    api.drawAdev(this.ui.adev, o ? [{ tau: o.tau, adev: o.adev, adevLo: o.adevLo, adevHi: o.adevHi, fit: w.fit }] : [], 'σ(τ)', none);
+    // The first channel's curve with the fit that comes with it from the worker (null while too few points).
+    const first = this.results.channels.slice(0, 1);
+    api.drawAdev(this.ui.adev, adevCurves(first, first.map((c) => c.fit && c.fit.value)), 'σ(τ)', none);
     api.drawHeatmap(this.ui.surface, w.tCentre, w.tau || none, w.adev, none, none, 'ADEV');
     api.drawCoefficients(this.ui.coefficients, w.tCentre, w.coefficients, w.errors, none, none);
   }

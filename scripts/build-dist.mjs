@@ -3,7 +3,7 @@
 // From file:// Chromium refuses ES-module imports, fetch() of the .wasm and workers from file URLs, so the
 // no-modules wasm-bindgen glue is loaded as a classic script, the wasm is inlined as base64 and the worker's
 // source (glue + message schema + analysis + worker) is a string that the page starts from a Blob URL.
-import { readFileSync, writeFileSync, mkdirSync, copyFileSync, rmSync } from 'node:fs';
+import { readFileSync, writeFileSync, mkdirSync, copyFileSync, readdirSync, rmSync } from 'node:fs';
 import { createHash } from 'node:crypto';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -19,7 +19,9 @@ export function assemble({ pkgDir = join(root, 'pkg/no-modules'), wwwDir = join(
   const wasm = readFileSync(join(pkgDir, 'davar_bg.wasm'));
   const html = readFileSync(join(wwwDir, 'index.html'), 'utf8');
   // The page's own scripts, in the order index.html loads them (davar.js and bundle.js are made here).
-  rmSync(outDir, { recursive: true, force: true });
+  // A fresh page (no file of an earlier layout left behind); the examples, made by `make examples`, stay.
+  mkdirSync(outDir, { recursive: true });
+  for (const entry of readdirSync(outDir)) if (entry !== 'examples') rmSync(join(outDir, entry), { recursive: true, force: true });
   const scripts = [...html.matchAll(/<script src="([^"]+)"><\/script>/g)].map((m) => m[1]).filter((f) => !GENERATED.includes(f));
   const statics = ['index.html', 'style.css', 'manifest.webmanifest', 'icon.svg', ...scripts];
   for (const file of statics) {

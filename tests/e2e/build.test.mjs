@@ -27,7 +27,7 @@ test('assemble inlines the wasm byte for byte and builds the worker from glue, s
   assert.ok(context.worker.startsWith('let wasm_bindgen = "glue";'));
   assert.match(context.worker, /const MSG = Object\.freeze/);
   assert.match(context.worker, /self\.onmessage/);
-  assert.deepEqual(readdirSync(out).sort(), ['bundle.js', 'davar.js', 'icon.svg', 'index.html', 'manifest.webmanifest', 'page', 'shared', 'style.css', 'sw.js']);
+  assert.deepEqual(readdirSync(out).sort(), ['bundle.js', 'client', 'davar.js', 'icon.svg', 'index.html', 'manifest.webmanifest', 'page', 'shared', 'style.css', 'sw.js']);
   assert.deepEqual(readdirSync(join(out, 'page')).sort(), PAGE_SCRIPTS.map((f) => f.replace('page/', '')).sort());
   // The worker's source holds the analysis, and the page's scripts are not in it.
   assert.match(context.worker, /function analyseRecording/);
@@ -39,7 +39,7 @@ test('assemble inlines the wasm byte for byte and builds the worker from glue, s
 test('the built page loads only its own files and the built wasm', () => {
   const html = readFileSync(join(root, 'dist', 'index.html'), 'utf8');
   const sources = [...html.matchAll(/(?:src|href)="([^"]+)"/g)].map((m) => m[1]);
-  assert.deepEqual(sources, ['style.css', 'manifest.webmanifest', 'icon.svg', 'davar.js', 'bundle.js', 'shared/messages.js', ...PAGE_SCRIPTS]);
+  assert.deepEqual(sources, ['style.css', 'manifest.webmanifest', 'icon.svg', 'davar.js', 'bundle.js', 'shared/messages.js', 'client/results.js', ...PAGE_SCRIPTS]);
   assert.doesNotMatch(html, /type="module"/, 'module scripts are blocked from file://');
   const bundle = readFileSync(join(root, 'dist', 'bundle.js'), 'utf8');
   const b64 = bundle.match(/DAVAR_WASM_BASE64 = "([^"]+)"/)[1];

@@ -12,6 +12,8 @@ function exportEvents() {
 
 const CSV_HEADER = 'window,t_centre_s,m,tau_s,avar,adev,terms_valid,terms_total';
 
+// The terms a full window holds at m (W + 1 angle points: N − 2m second differences, N − 3m third differences,
+// N − 3m + 1 modified sums).
 function termsPerWindow(options, m) {
   return options.window + 1 - (options.estimator === 'avar' ? 2 * m : options.estimator === 'hvar' ? 3 * m : 3 * m - 1);
 }

@@ -176,7 +176,7 @@ async function drawAll(current) {
   try {
     await nextTask();
     if (superseded()) return;
-    const c = shown(current) || newChannel('');
+    const c = shown(current) || new ChannelResults('');
     const none = new Float64Array(0);
     let range = null;
     try {
@@ -193,20 +193,7 @@ async function drawAll(current) {
     if (superseded()) return;
     showFit(current.channels, fits, labels);
     showReadings(current.channels, fits, labels);
-    const many = current.channels.length > 1;
-    const curves = current.channels.filter((ch) => ch.overall).map((ch) => {
-      const f = fits[current.channels.indexOf(ch)];
-      const o = ch.overall;
-      const hasExtras = Object.keys(ch.extras || {}).length > 0;
-      return { name: many ? `${ch.name}${hasExtras ? ' ADEV' : ''}` : hasExtras ? 'ADEV' : '', tau: o.tau, adev: o.adev, adevLo: o.adevLo, adevHi: o.adevHi, fit: f && f.fit };
-    });
-    // The further curves asked for, with their intervals (the IEEE-952 fit is of the Allan variance alone).
-    for (const ch of current.channels) {
-      for (const [estimator, x] of Object.entries(ch.extras || {})) {
-        const label = DEVIATION[estimator];
-        curves.push({ name: many ? `${ch.name} ${label}` : label, tau: x.tau, adev: x.adev, adevLo: x.adevLo, adevHi: x.adevHi, fit: null });
-      }
-    }
+    const curves = adevCurves(current.channels, fits);
     await nextTask();
     if (superseded()) return;
     const { rateUnit } = labels;
@@ -253,9 +240,6 @@ async function drawAll(current) {
   }
 }
 
-// The surface's deviation by the window variance chosen, and the terms a full window holds at m (W + 1 angle
-// points: N − 2m second differences, N − 3m third differences, N − 3m + 1 modified sums).
-const DEVIATION = { avar: 'ADEV', hvar: 'HDEV', mvar: 'MDEV' };
 // A move to a screen of another pixel ratio (or a browser zoom) resizes the backing stores and redraws.
 function watchRatio() {
   matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener('change', () => {

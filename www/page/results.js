@@ -22,17 +22,15 @@ async function loadEngine() {
   (1234.5).toLocaleString();
 }
 
-/** Results of one run, grown as windows arrive: one entry per analysed column. */
+/** One run: its file and options, its workers and their results (RunResults, client/results.js). */
 function newRun(file, options) {
-  return { file, options, started: performance.now(), lastDraw: 0, controller: new AbortController(), worker: null, byPart: {}, finished: [], earlyOverall: [], wasmBytes: new Map(), m: null, tau: null, tau0: null, channels: [], drawPending: false };
-}
-
-function newChannel(name) {
   return {
-    name, windows: new WindowStore(), overall: null, extras: {}, fit: null, intervals: null, events: [],
-    get count() {
-      return this.windows.count;
-    },
+    file, options, started: performance.now(), lastDraw: 0, controller: new AbortController(), worker: null, byPart: {},
+    results: new RunResults(WORKER_PARTS.length), wasmBytes: new Map(), drawPending: false,
+    get channels() { return this.results.channels; },
+    get m() { return this.results.m; },
+    get tau() { return this.results.tau; },
+    get tau0() { return this.results.tau0; },
   };
 }
 
@@ -107,34 +105,19 @@ async function answerRead(file, { id, start, end }, worker) {
 }
 
 function onWorkerMessage(current, msg, worker) {
+  const complete = current.results.apply(msg);
   switch (msg.type) {
     case MSG.READ:
       answerRead(current.file, msg, worker);
       break;
     case MSG.META:
-      current.m = msg.m;
-      current.tau = msg.tau;
-      current.tau0 = msg.tau0;
-      current.channels = msg.channels.map(newChannel);
-      current.earlyOverall.forEach((early, i) => {
-        if (current.channels[i]) Object.assign(current.channels[i], early);
-      });
       setChannels(msg.channels);
       if (msg.tau0Source === 'time column') ui.tau0.value = String(msg.tau0);
       break;
-    case MSG.WINDOWS: {
-      current.channels[msg.channel].windows.add(msg);
+    case MSG.WINDOWS:
+    case MSG.OVERALL:
       scheduleDraw(current);
       break;
-    }
-    case MSG.OVERALL: {
-      // With its fit over every τ in °/h, the default view's; the overall worker may be ahead of the META.
-      const curves = { overall: msg.result, extras: msg.extras || {}, fit: { of: msg.result, key: fitKey(null, 'deg/h'), value: msg.fit } };
-      if (current.channels[msg.channel]) Object.assign(current.channels[msg.channel], curves);
-      else current.earlyOverall[msg.channel] = curves;
-      scheduleDraw(current);
-      break;
-    }
     case MSG.PROGRESS: {
       current.wasmBytes.set(worker, msg.wasmBytes);
       if (worker !== current.worker) break;
@@ -149,11 +132,9 @@ function onWorkerMessage(current, msg, worker) {
     }
     case MSG.DONE: {
       current.wasmBytes.set(worker, msg.wasmBytes);
-      current.finished.push(msg);
-      if (current.finished.length < WORKER_PARTS.length) break;
+      if (!complete) break;
       current.worker = null;
-      findEvents(current, current.finished.map((d) => d.events));
-      msg = { ...current.finished.find((d) => d.parts.includes('windows')), wasmBytes: memoryOf(current), entry: current.options.entry };
+      msg = { ...current.results.done, wasmBytes: memoryOf(current), entry: current.options.entry };
       ui.progress.value = 1;
       showMemory(msg.wasmBytes);
       drawAll(current).then(() => {
@@ -189,14 +170,6 @@ function finishRun(current, msg) {
   if (warnings.length) ui.error.textContent = warnings.join('\n');
 }
 
-/** Episodes of each channel, as each worker found them (variance changes and drifts, lost data), merged. */
-function findEvents(current, byWorker) {
-  const rows = (e) => (e ? Array.from(e.start, (start, i) => ({ kind: e.kind[i], start, end: e.end[i], strength: e.strength[i] })) : []);
-  current.channels.forEach((c, i) => {
-    c.events = byWorker.flatMap((events) => rows(events[i])).sort((a, b) => a.start - b.start);
-  });
-}
-
 function cancel() {
   if (!run || !run.worker) return;
   finishWorker(run);
@@ -208,8 +181,6 @@ function cancel() {
 function windowsOf(channel) {
   return channel.windows.view();
 }
-
-const fitKey = (range, unit) => `${range ? range.join(',') : 'all'} ${unit}`;
 
 /**
  * The IEEE-952 fit of a channel's whole-record curve in `range` (null: every τ) with its Annex C readings and

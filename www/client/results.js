@@ -1,0 +1,155 @@
+// Main thread, shared by the page and <davar-surface>: a run's results as the engine workers' messages (MSG,
+// shared/messages.js) build them, and the ADEV plot's curves. The page loads it as a classic script; the npm
+// package as an ES module (scripts/build-npm.mjs).
+'use strict';
+
+/**
+ * A typed array that grows by the WINDOWS messages' arrays appended to it: its capacity doubles, so appending
+ * costs O(1) a value however long the run, and `view()` is the values so far without a copy.
+ */
+class GrowingArray {
+  constructor(Type) {
+    this.data = new Type(1024);
+    this.length = 0;
+  }
+
+  push(values) {
+    if (this.length + values.length > this.data.length) {
+      const grown = new this.data.constructor(Math.max(2 * this.data.length, this.length + values.length));
+      grown.set(this.data.subarray(0, this.length));
+      this.data = grown;
+    }
+    this.data.set(values, this.length);
+    this.length += values.length;
+  }
+
+  view() {
+    return this.data.subarray(0, this.length);
+  }
+}
+
+// The per-window arrays of a WINDOWS message, and their element types.
+const WINDOW_ARRAYS = [['k', Uint32Array], ['tCentre', Float64Array], ['avar', Float64Array], ['adev', Float64Array],
+  ['termsValid', Uint32Array], ['coefficients', Float64Array], ['errors', Float64Array]];
+
+/** One channel's windows as they arrive: `add(message)`, `view()` → the arrays so far, `count`. */
+class WindowStore {
+  constructor() {
+    this.arrays = Object.fromEntries(WINDOW_ARRAYS.map(([key, Type]) => [key, new GrowingArray(Type)]));
+    this.count = 0;
+  }
+
+  add(windows) {
+    for (const [key] of WINDOW_ARRAYS) this.arrays[key].push(windows[key]);
+    this.count += windows.k.length;
+  }
+
+  view() {
+    return Object.fromEntries(WINDOW_ARRAYS.map(([key]) => [key, this.arrays[key].view()]));
+  }
+}
+
+/** The key of a fit over `range` (null: every τ) in `unit`, under which a channel keeps its last fit. */
+const fitKey = (range, unit) => `${range ? range.join(',') : 'all'} ${unit}`;
+
+/** One analysed channel's results so far. */
+class ChannelResults {
+  /** @param {string} name */
+  constructor(name) {
+    this.name = name;
+    this.windows = new WindowStore();
+    /** The whole-record Allan curve (allan()'s shape), the further curves by estimator, and the last fit. */
+    this.overall = null;
+    this.extras = {};
+    this.fit = null;
+    /** Episodes, { kind, start, end, strength }, sorted by start, once the run is done. */
+    this.events = [];
+  }
+
+  get count() {
+    return this.windows.count;
+  }
+}
+
+/**
+ * A run's results from its workers' messages, whatever part each computes: `apply(msg)` takes META, WINDOWS,
+ * OVERALL and DONE and returns true for the DONE that completes the run (one from each of `workers`).
+ */
+class RunResults {
+  /** @param {number} workers how many workers share the run */
+  constructor(workers) {
+    this.workers = workers;
+    /** @type {Uint32Array | null} */
+    this.m = null;
+    /** @type {Float64Array | null} */
+    this.tau = null;
+    this.tau0 = null;
+    /** @type {ChannelResults[]} */
+    this.channels = [];
+    /** Curves that arrived before the META (the overall worker may be ahead of the windows worker). */
+    this.early = [];
+    this.finished = [];
+    /** The windows part's DONE (or the only one), once the run is complete. */
+    this.done = null;
+  }
+
+  /** @param {{ type: string, [key: string]: any }} msg @returns {boolean} */
+  apply(msg) {
+    switch (msg.type) {
+      case MSG.META:
+        Object.assign(this, { m: msg.m, tau: msg.tau, tau0: msg.tau0 });
+        this.channels = msg.channels.map((name) => new ChannelResults(name));
+        this.early.forEach((curves, i) => this.channels[i] && Object.assign(this.channels[i], curves));
+        return false;
+      case MSG.WINDOWS:
+        this.channels[msg.channel].windows.add(msg);
+        return false;
+      case MSG.OVERALL: {
+        // With its fit over every τ in °/h, the default view's.
+        const curves = { overall: msg.result, extras: msg.extras || {}, fit: { of: msg.result, key: fitKey(null, 'deg/h'), value: msg.fit } };
+        if (this.channels[msg.channel]) Object.assign(this.channels[msg.channel], curves);
+        else this.early[msg.channel] = curves;
+        return false;
+      }
+      case MSG.DONE: {
+        this.finished.push(msg);
+        if (this.finished.length < this.workers) return false;
+        const rows = (e) => (e ? Array.from(e.start, (start, i) => ({ kind: e.kind[i], start, end: e.end[i], strength: e.strength[i] })) : []);
+        this.channels.forEach((c, i) => {
+          c.events = this.finished.flatMap((d) => rows(d.events[i])).sort((a, b) => a.start - b.start);
+        });
+        this.done = this.finished.find((d) => d.parts.includes('windows')) || msg;
+        return true;
+      }
+      default:
+        return false;
+    }
+  }
+}
+
+// The deviation of each surface variance.
+const DEVIATION = { avar: 'ADEV', hvar: 'HDEV', mvar: 'MDEV' };
+
+/**
+ * The ADEV plot's curves (drawAdev's input): every channel's whole-record curve with its fit (`fits[i]`, an
+ * Analysis.noiseFit answer or null), then the further curves; named by channel when there are several.
+ * @param {ChannelResults[]} channels
+ * @param {({ fit: object | null } | null)[]} fits
+ */
+function adevCurves(channels, fits) {
+  const many = channels.length > 1;
+  const curve = (name, x, fit) => ({ name, tau: x.tau, adev: x.adev, adevLo: x.adevLo, adevHi: x.adevHi, fit });
+  const curves = channels.filter((ch) => ch.overall).map((ch) => {
+    const f = fits[channels.indexOf(ch)];
+    const hasExtras = Object.keys(ch.extras).length > 0;
+    return curve(many ? `${ch.name}${hasExtras ? ' ADEV' : ''}` : hasExtras ? 'ADEV' : '', ch.overall, f && f.fit);
+  });
+  // The further curves asked for, with their intervals (the IEEE-952 fit is of the Allan variance alone).
+  for (const ch of channels) {
+    for (const [estimator, x] of Object.entries(ch.extras)) {
+      const label = DEVIATION[estimator];
+      curves.push(curve(many ? `${ch.name} ${label}` : label, x, null));
+    }
+  }
+  return curves;
+}
