@@ -5,6 +5,7 @@ import { mkdtempSync, readFileSync, writeFileSync, mkdirSync, readdirSync } from
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import vm from 'node:vm';
+import { execFileSync } from 'node:child_process';
 import { assemble } from '../../scripts/build-dist.mjs';
 import { root } from './browser.mjs';
 
@@ -44,4 +45,9 @@ test('the built page loads only its own files and the built wasm', () => {
   const bundle = readFileSync(join(root, 'dist', 'bundle.js'), 'utf8');
   const b64 = bundle.match(/DAVAR_WASM_BASE64 = "([^"]+)"/)[1];
   assert.deepEqual(Buffer.from(b64, 'base64'), readFileSync(join(root, 'pkg', 'no-modules', 'davar_bg.wasm')));
+});
+
+test('the page\'s typed modules (bridge, results core, message schema) type-check', () => {
+  // tsc prints nothing and exits 0 when every JSDoc type holds; a type error throws here with its report.
+  execFileSync(join(root, 'node_modules', '.bin', 'tsc'), ['-p', join(root, 'www')], { encoding: 'utf8' });
 });

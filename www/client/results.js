@@ -1,6 +1,7 @@
 // Main thread, shared by the page and <davar-surface>: a run's results as the engine workers' messages (MSG,
 // shared/messages.js) build them, and the ADEV plot's curves. The page loads it as a classic script; the npm
 // package as an ES module (scripts/build-npm.mjs).
+// @ts-check
 'use strict';
 
 /**
@@ -29,6 +30,7 @@ class GrowingArray {
 }
 
 // The per-window arrays of a WINDOWS message, and their element types.
+/** @type {[string, Float64ArrayConstructor | Uint32ArrayConstructor][]} */
 const WINDOW_ARRAYS = [['k', Uint32Array], ['tCentre', Float64Array], ['avar', Float64Array], ['adev', Float64Array],
   ['termsValid', Uint32Array], ['coefficients', Float64Array], ['errors', Float64Array]];
 

@@ -1,5 +1,6 @@
 // Main thread: the typed bridge to the engine workers (worker.js). Every engine computation runs in a worker; the
 // page asks for results with `call` and gets the analysis's stream of messages through `onMessage`.
+// @ts-check
 'use strict';
 
 /**

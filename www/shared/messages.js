@@ -1,5 +1,6 @@
 // Message schema between the page (app.js) and the engine worker (worker.js); loaded by both. The npm package's
 // helpers use it too.
+// @ts-check
 'use strict';
 const MSG = Object.freeze({
   // page → worker
