@@ -10,7 +10,7 @@ export interface SurfaceResults extends Pick<WindowsEvent, "k" | "tCentre" | "av
 }
 
 export declare class DavarSurface extends HTMLElement {
-  /** The analysis options read from the attributes tau0, window, step, taus, gaps, column, time-column, format, channels, input. */
+  /** The analysis options read from the attributes tau0, window, step (these three required), taus, gaps, column, time-column, format, channels, input. */
   readonly options: AnalysisOptions;
   /** Analyses a File or Blob; resolves with the first channel's results. */
   analyse(file: Blob): Promise<SurfaceResults>;

@@ -32,7 +32,7 @@ export class DavarSurface extends HTMLElement {
     this.results = null;
   }
 
-  /** The options of `analyse` (stream.js) from the attributes; τ0 is required. */
+  /** The options of `analyse` (stream.js) from the attributes; tau0, window and step are required. */
   get options() {
     const number = (name, fallback) => {
       const text = this.getAttribute(name);
@@ -45,8 +45,9 @@ export class DavarSurface extends HTMLElement {
       return v;
     };
     const ref = (text) => (/^\d+$/.test(text.trim()) ? Number(text) : text.trim());
-    // Only the attributes set are passed on: the other options take the engine's defaults.
-    const options = { tau0: number('tau0'), window: number('window', 1000), step: number('step', 100) };
+    // Only the attributes set are passed on: the other options take the engine's defaults (it has none for τ0,
+    // the window and the step).
+    const options = { tau0: number('tau0'), window: number('window'), step: number('step') };
     const taus = this.getAttribute('taus');
     if (taus !== null) options.taus = /^[\d\s,]+$/.test(taus) ? taus.split(/[\s,]+/).filter(Boolean).map(Number) : taus;
     if (this.hasAttribute('channels')) options.channels = number('channels');

@@ -22,7 +22,7 @@ pub struct CoefficientTraces<'a> {
 
 const LINE: RGBColor = RGBColor(44, 110, 73);
 /// Windows drawn at most (thinned evenly beyond).
-const MAX_POINTS: usize = 1500;
+pub const MAX_POINTS: usize = 1500;
 const EVENT: RGBColor = RGBColor(230, 40, 40);
 
 pub fn draw_coefficients<DB: DrawingBackend>(

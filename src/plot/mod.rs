@@ -1,9 +1,9 @@
 //! Plots drawn with plotters, generic over its `DrawingBackend`: the page draws on a canvas.
 
 mod adev;
-mod coefficients;
+pub mod coefficients;
 mod heatmap;
-mod surface3d;
+pub mod surface3d;
 
 pub use adev::{draw_adev, AdevCurve, AdevPlot, FitLine};
 pub use coefficients::{draw_coefficients, CoefficientTraces};

@@ -10,7 +10,7 @@ use plotters::style::colors::colormaps::{ColorMap, ViridisRGB};
 
 use super::{placeholder, plot_error, PlotResult};
 
-const MAX_COLUMNS: usize = 80;
+pub const MAX_COLUMNS: usize = 80;
 const MISSING: RGBColor = RGBColor(200, 200, 200);
 
 pub struct Surface3d<'a> {

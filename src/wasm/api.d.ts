@@ -332,3 +332,9 @@ export interface AnalysisFit {
   /** The fit's values, their ±1σ and the Annex C readings in datasheet units. */
   datasheet: { fit?: Float64Array; err?: Float64Array; read: Float64Array; units: string[]; rateUnit: string };
 }
+
+/** plotLimits(): the most windows the 3-D surface and the coefficient traces draw. */
+export interface PlotLimits {
+  surface3d: number;
+  coefficients: number;
+}

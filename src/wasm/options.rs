@@ -251,21 +251,29 @@ pub fn davar_config(value: JsValue) -> Result<DavarConfig, String> {
     davar_fields(parse(value, "Davar options", &DAVAR_KEYS)?)
 }
 
+/// What is not set keeps `DavarConfig::new`'s default, the engine's one place for them.
 fn davar_fields(o: DavarJs) -> Result<DavarConfig, String> {
+    let base = DavarConfig::new(o.tau0, o.window, o.step);
     Ok(DavarConfig {
-        input: input(o.input)?,
+        input: o
+            .input
+            .map_or(Ok(base.input), |n| InputKind::from_name(&n))
+            .map_err(option_error)?,
         estimator: o
             .estimator
-            .map_or(Ok(DavarEstimator::Avar), |e| DavarEstimator::from_name(&e))
+            .map_or(Ok(base.estimator), |e| DavarEstimator::from_name(&e))
             .map_err(option_error)?,
-        taus: o.taus.map_or(TauGrid::Octave, |t| t.0),
+        taus: o.taus.map_or(base.taus.clone(), |t| t.0),
         algorithm: o
             .algorithm
-            .map_or(Ok(Algorithm::Fast), |a| Algorithm::from_name(&a))
+            .map_or(Ok(base.algorithm), |a| Algorithm::from_name(&a))
             .map_err(option_error)?,
-        gaps: gaps(o.gaps)?,
-        min_coverage: o.min_coverage.unwrap_or(Coverage::DEFAULT_MIN_COVERAGE),
-        ..DavarConfig::new(o.tau0, o.window, o.step)
+        gaps: o
+            .gaps
+            .map_or(Ok(base.gaps), |n| GapPolicy::from_name(&n))
+            .map_err(option_error)?,
+        min_coverage: o.min_coverage.unwrap_or(base.min_coverage),
+        ..base
     })
 }
 

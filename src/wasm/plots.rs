@@ -219,3 +219,19 @@ pub fn draw_coefficients(
         )
     })
 }
+
+/// The most windows each thinned plot draws: `{ surface3d, coefficients }`. Beyond them every stride-th window
+/// (stride = ⌈windows / most⌉) is drawn, so a caller may pass only those and copy less into the module.
+#[wasm_bindgen(js_name = plotLimits, unchecked_return_type = "PlotLimits")]
+pub fn plot_limits() -> JsValue {
+    object(vec![
+        (
+            "surface3d",
+            JsValue::from(plot::surface3d::MAX_COLUMNS as u32),
+        ),
+        (
+            "coefficients",
+            JsValue::from(plot::coefficients::MAX_POINTS as u32),
+        ),
+    ])
+}

@@ -92,4 +92,12 @@ function showMemory(bytes) {
 
 const precise = (v) => (Number.isFinite(v) ? v.toPrecision(3) : '—');
 
-const nextTask = () => new Promise((resolve) => setTimeout(resolve, 0));
+// A task boundary: a MessageChannel round trip, which (unlike a nested setTimeout, clamped to 4 ms) costs no more
+// than the tasks waiting before it.
+const taskChannel = new MessageChannel();
+const taskQueue = [];
+taskChannel.port1.onmessage = () => taskQueue.shift()();
+const nextTask = () => new Promise((resolve) => {
+  taskQueue.push(resolve);
+  taskChannel.port2.postMessage(null);
+});

@@ -12,17 +12,23 @@ function showEvents(channel) {
   ui.events.replaceChildren(...channel.events.map((e) => Object.assign(document.createElement('li'), { textContent: describe(e) })));
 }
 
-// Redraws while results stream in: a few a second is enough to watch them grow, and leaves the CPU to the worker.
+// Redraws while results stream in: a few a second is enough to watch them grow. A redraw's cost grows with the
+// windows drawn (their arrays cross into the drawing code), so redraws are spaced to REDRAW_SHARE of the time at
+// most: the cores stay with the workers.
 const REDRAW_EVERY_MS = 150;
+const REDRAW_SHARE = 0.35;
 
 function scheduleDraw(current) {
   if (current.drawPending) return;
   current.drawPending = true;
-  const wait = Math.max(0, current.lastDraw + REDRAW_EVERY_MS - performance.now());
+  const spacing = Math.max(REDRAW_EVERY_MS, (current.lastDrawMs || 0) / REDRAW_SHARE);
+  const wait = Math.max(0, current.lastDraw + spacing - performance.now());
   setTimeout(() => {
-    current.lastDraw = performance.now();
+    const started = performance.now();
+    current.lastDraw = started;
     const drawn = run === current ? drawAll(current) : Promise.resolve();
     drawn.then(() => {
+      current.lastDrawMs = performance.now() - started;
       current.drawPending = false;
     });
   }, wait);
@@ -162,6 +168,20 @@ function sizeForDevice() {
 // The 3-D view's orientation (radians), turned by dragging or the arrow keys.
 const view3d = { yaw: 0.6, pitch: 0.35 };
 
+/**
+ * Every stride-th row (`width` values each) of `rows`, stride = ⌈windows / most⌉: the windows a thinned plot
+ * draws (plotLimits), so only those are copied into the drawing code.
+ */
+function thinned(windows, most, arrays) {
+  const stride = Math.ceil(windows / most);
+  if (stride <= 1) return arrays.map(([a]) => a);
+  return arrays.map(([a, width]) => {
+    const out = new a.constructor(Math.ceil(windows / stride) * width);
+    for (let i = 0, k = 0; i < windows; i += stride, k++) out.set(a.subarray(i * width, (i + 1) * width), k * width);
+    return out;
+  });
+}
+
 function drawSurface3d(tCentre, tau, values, quantity) {
   view3d.drawn = { tCentre, tau, values, quantity };
   wasm_bindgen.drawSurface3d(ui.surface3d, tCentre, tau, values, quantity, view3d.yaw, view3d.pitch);
@@ -230,11 +250,14 @@ async function drawAll(current) {
     surfaceShown = frame && { frame, tCentre: w.tCentre, k: w.k, tau: current.tau, values: surface, quantity };
     await nextTask();
     if (superseded()) return;
-    drawSurface3d(w.tCentre, current.tau || none, surface, quantity);
+    const limits = wasm_bindgen.plotLimits();
+    const [shownT, shownValues] = thinned(w.tCentre.length, limits.surface3d, [[w.tCentre, 1], [surface, w.taus]]);
+    drawSurface3d(shownT, current.tau || none, shownValues, quantity);
     await nextTask();
     if (superseded()) return;
     const latest = inView(current, windowsOf(c));
-    wasm_bindgen.drawCoefficients(ui.coeffs, latest.tCentre, latest.coefficients, latest.errors, ...bands(current, c), ui.unit.value);
+    const traces = thinned(latest.tCentre.length, limits.coefficients, [[latest.tCentre, 1], [latest.coefficients, 5], [latest.errors, 5]]);
+    wasm_bindgen.drawCoefficients(ui.coeffs, ...traces, ...bands(current, c), ui.unit.value);
   } catch (e) {
     fail(`Drawing failed: ${e.message}`);
   }
