@@ -15,11 +15,20 @@ function base64ToBytes(b64) {
 async function loadEngine() {
   engine.wasmBytes = base64ToBytes(DAVAR_WASM_BASE64);
   engine.workerUrl = URL.createObjectURL(new Blob([DAVAR_WORKER_SOURCE], { type: 'text/javascript' }));
-  engine.tools = new EngineWorker(engine.workerUrl, engine.wasmBytes, () => {}, fail);
+  startTools();
   await wasm_bindgen({ module_or_path: engine.wasmBytes });
   // The first number formatted loads the locale's data (tens of ms): here at load rather than in the first
   // progress message of a run.
   (1234.5).toLocaleString();
+}
+
+/** The worker for calls that belong to no run; started again after an engine failure in it. */
+function startTools() {
+  engine.tools?.stop();
+  engine.labels.clear();
+  engine.tools = new EngineWorker(engine.workerUrl, engine.wasmBytes, (msg) => {
+    if (msg.type === MSG.ERROR) startTools();
+  }, startTools);
 }
 
 /** One run: its file and options, its workers and their results (RunResults, client/results.js). */

@@ -68,8 +68,9 @@ function answer({ id, method, args }) {
     const moved = ArrayBuffer.isView(value) ? [value.buffer] : value && typeof value === 'object' ? transferables(value) : [];
     self.postMessage({ type: MSG.ANSWER, id, value }, moved);
   } catch (e) {
+    self.postMessage({ type: MSG.ANSWER, id, error: describe(e) });
+    // After a trap this instance is unusable: the page starts another.
     if (e instanceof WebAssembly.RuntimeError) fail(e);
-    else self.postMessage({ type: MSG.ANSWER, id, error: describe(e) });
   }
 }
 
