@@ -117,3 +117,39 @@ fn the_whole_record_stream_equals_allan() {
         }
     }
 }
+
+/// The whole-record stream re-centres once per reach of its largest τ (about 2.1 M samples at m = 2²⁰): a record
+/// of several such periods, with a large bias and a drift, still equals the classical recomputation.
+#[test]
+fn the_long_stream_equals_allan_across_recentring() {
+    let mut g = Gaussian::new(23);
+    let w: Vec<f64> = (0..5_000_000)
+        .map(|j| {
+            1e4 + 1e-3 * j as f64 + if j % 1_000_000 < 500_000 { 100.0 } else { 1.0 } * g.next()
+        })
+        .collect();
+    let opts = AllanOptions::new(0.01);
+    let reference = allan(&w, &opts).unwrap();
+    let mut stream = AllanStream::new(
+        0.01,
+        &opts.taus,
+        GapPolicy::Omit,
+        opts.min_coverage,
+        1 << 20,
+    )
+    .unwrap();
+    for chunk in w.chunks(1_234_567) {
+        stream.push(chunk).unwrap();
+    }
+    let got = stream.result(false);
+    // The stream's grid stops at its largest m.
+    assert_eq!(got.m[..], reference.m[..got.m.len()]);
+    assert_eq!(*got.m.last().unwrap(), 1 << 20);
+    let worst = got
+        .avar
+        .iter()
+        .zip(&reference.avar)
+        .map(|(a, b)| (a / b - 1.0).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-9, "worst relative difference {worst:e}");
+}

@@ -89,6 +89,9 @@ impl AllanStream {
         const SLICE: u64 = 1 << 16;
         let largest = *self.m.last().expect("resolve never returns an empty grid");
         let reach = self.estimator.span(largest as usize) as u64 + 1;
+        // Re-centring touches every value held (`reach` of them): done once per `reach` samples or more, its cost
+        // stays below one operation a sample, and the values' magnitude at most doubles in between.
+        let recentre_every = SLICE * reach.div_ceil(SLICE);
         while !rate.is_empty() {
             // Slices end at multiples of SLICE samples, so re-centring happens at the same samples (and the
             // result is bit-identical) whatever the chunking.
@@ -110,8 +113,11 @@ impl AllanStream {
                         .accumulate(&self.prefix, m, first, end, 1.0, &mut self.sums[mi]);
             }
             if newest % SLICE == 0 {
-                // Nothing is ever removed here, so the sums may be re-centred at any sample.
-                self.prefix.recentre();
+                // Nothing is ever removed here, so the sums may be re-centred at any sample; both happen at
+                // multiples of SLICE only, so the same samples whatever the chunking.
+                if newest % recentre_every == 0 {
+                    self.prefix.recentre();
+                }
                 self.prefix
                     .discard_before((newest + 1).saturating_sub(reach));
             }
