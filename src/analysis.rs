@@ -214,17 +214,13 @@ impl Analysis {
             )
         };
         let davar = c.windows.then(|| Davar::new(&davar_cfg)).transpose()?;
-        let fitter = match &davar {
-            Some(d) if c.davar.estimator == DavarEstimator::Avar => {
-                let terms: Vec<u64> = d
-                    .m()
-                    .iter()
-                    .map(|&m| (c.davar.window - 2 * m as usize + 1) as u64)
-                    .collect();
-                Some(WindowFitter::new(&d.tau(), d.m(), &terms, [true; 5]))
-            }
-            _ => None,
-        };
+        let fitter =
+            match &davar {
+                Some(d) if c.davar.estimator == DavarEstimator::Avar => Some(
+                    WindowFitter::for_window(&d.tau(), d.m(), c.davar.window as u64, [true; 5]),
+                ),
+                _ => None,
+            };
         let m = davar.as_ref().map_or(Vec::new(), |d| d.m().to_vec());
         let long_j = drift_column(&m, c.davar.window);
         let column = |m| Column {

@@ -77,6 +77,12 @@ impl WindowFitter {
         }
     }
 
+    /// The fitter of a DAVAR whose windows hold `window` rate samples: W − 2m + 1 terms at each m.
+    pub fn for_window(tau: &[f64], m: &[u32], window: u64, enabled: [bool; 5]) -> Self {
+        let terms: Vec<u64> = m.iter().map(|&m| window + 1 - 2 * m as u64).collect();
+        Self::new(tau, m, &terms, enabled)
+    }
+
     /// Fits each row of `avar` (with its `terms_valid`), rows of the fitter's τ grid.
     pub fn fit_rows(&self, avar: &[f64], terms_valid: &[u32]) -> WindowCoefficients {
         let width = self.grid.max(1);

@@ -134,18 +134,8 @@ impl AnalysisJs {
             return Ok(JsValue::NULL);
         };
         let in_units = |values: [f64; 5]| f64s(&stats::units::datasheet_values(values, unit));
-        let units = js_sys::Array::new();
-        for label in stats::units::datasheet_labels(unit) {
-            units.push(&label.into());
-        }
-        let mut datasheet = vec![
-            ("read", in_units(annex_c.each_ref().map(|r| r.value))),
-            ("units", units.into()),
-            (
-                "rateUnit",
-                unit.map_or("dimensionless", |u| u.label()).into(),
-            ),
-        ];
+        let mut datasheet = vec![("read", in_units(annex_c.each_ref().map(|r| r.value)))];
+        datasheet.extend(fit::datasheet_units(unit));
         let (fit, failed) = match &fit {
             Ok(f) => {
                 datasheet.push(("fit", in_units(f.coefficients)));

@@ -87,12 +87,8 @@ impl WindowFitter {
                 "WindowFitter: m must match tau, and every m be at most half the window",
             ));
         }
-        let terms: Vec<u64> = m
-            .iter()
-            .map(|&m| window as u64 - 2 * m as u64 + 1)
-            .collect();
         Ok(WindowFitter {
-            inner: stats::coefficients::WindowFitter::new(tau, m, &terms, [true; 5]),
+            inner: stats::coefficients::WindowFitter::for_window(tau, m, window as u64, [true; 5]),
         })
     }
 
@@ -205,16 +201,24 @@ pub fn datasheet_terms(
 ) -> Result<JsValue, JsError> {
     let unit = display_unit("datasheetTerms", unit)?;
     let values = stats::units::datasheet_values([q, n, b, k, r], unit);
+    let mut entries = vec![("values", f64s(&values))];
+    entries.extend(datasheet_units(unit));
+    Ok(object(entries))
+}
+
+/// `units` (Q…R's datasheet units) and `rateUnit` (the rate's, or "dimensionless") of a display unit.
+pub(super) fn datasheet_units(
+    unit: Option<stats::units::RateUnit>,
+) -> [(&'static str, JsValue); 2] {
     let units = js_sys::Array::new();
     for label in stats::units::datasheet_labels(unit) {
         units.push(&label.into());
     }
-    Ok(object(vec![
-        ("values", f64s(&values)),
+    [
         ("units", units.into()),
         (
             "rateUnit",
             unit.map_or("dimensionless", |u| u.label()).into(),
         ),
-    ]))
+    ]
 }
