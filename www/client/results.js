@@ -64,6 +64,8 @@ class ChannelResults {
     this.overall = null;
     this.extras = {};
     this.fit = null;
+    /** The interval surfaces as last asked for, and the window count they are of (the page's). */
+    this.intervals = null;
     /** Episodes, { kind, start, end, strength }, sorted by start, once the run is done. */
     this.events = [];
   }

@@ -32,7 +32,7 @@ function engineOptions(options, size) {
  * Streams `source` ({ name, size, read(start, end) → Promise<Uint8Array>, empty at the end; size may be Infinity
  * for a stream, read then being called with consecutive ranges only}) through an `Analysis` of `api` (the wasm
  * module) and reports with `emit(type, payload)` in the MSG schema; `pause()` → a Promise that yields to the event
- * loop. Resolves to the Analysis, which still answers for its results (fits over another τ range, intervals);
+ * loop. Resolves to the Analysis, which still answers for its results (fits over another τ range or unit);
  * the caller frees it.
  */
 async function analyseRecording(api, source, options, emit, pause) {
