@@ -12,23 +12,24 @@ function showEvents(channel) {
   ui.events.replaceChildren(...channel.events.map((e) => Object.assign(document.createElement('li'), { textContent: describe(e) })));
 }
 
-// Redraws while results stream in: a few a second is enough to watch them grow. A redraw's cost grows with the
-// windows drawn (their arrays cross into the drawing code), so redraws are spaced to REDRAW_SHARE of the time at
-// most: the cores stay with the workers.
+// Redraws while results stream in: at least 4 a second while the file streams, to watch them grow. A redraw's
+// main-thread time grows with the windows drawn (their arrays cross into the drawing code), so once it passes
+// REDRAW_SHARE of REDRAW_EVERY_MS the redraws space out, up to REDRAW_AT_MOST_MS: the cores stay with the workers.
+// Only the time the main thread spends drawing counts, not the waits between its tasks.
 const REDRAW_EVERY_MS = 150;
+const REDRAW_AT_MOST_MS = 220;
 const REDRAW_SHARE = 0.35;
 
 function scheduleDraw(current) {
   if (current.drawPending) return;
   current.drawPending = true;
-  const spacing = Math.max(REDRAW_EVERY_MS, (current.lastDrawMs || 0) / REDRAW_SHARE);
+  const spacing = Math.min(REDRAW_AT_MOST_MS, Math.max(REDRAW_EVERY_MS, (current.lastDrawBusyMs || 0) / REDRAW_SHARE));
   const wait = Math.max(0, current.lastDraw + spacing - performance.now());
   setTimeout(() => {
-    const started = performance.now();
-    current.lastDraw = started;
-    const drawn = run === current ? drawAll(current) : Promise.resolve();
-    drawn.then(() => {
-      current.lastDrawMs = performance.now() - started;
+    current.lastDraw = performance.now();
+    const drawn = run === current ? drawAll(current) : Promise.resolve(0);
+    drawn.then((busyMs) => {
+      current.lastDrawBusyMs = busyMs;
       current.drawPending = false;
     });
   }, wait);
@@ -189,13 +190,23 @@ function drawSurface3d(tCentre, tau, values, quantity) {
 
 /**
  * Draws the ADEV (with the fit table), the surface and the coefficients, each in its own task so that none holds
- * the page for long; resolves when all three are drawn. A newer run's drawing supersedes it.
+ * the page for long; resolves when all three are drawn, with the milliseconds the main thread spent on them. A newer
+ * run's drawing supersedes it.
  */
 async function drawAll(current) {
   const superseded = () => run && run !== current;
+  let busy = 0;
+  let since = performance.now();
+  /** Awaits `promise` (a task boundary or a worker's answer) with the main thread's time so far counted. */
+  const awaitFree = async (promise) => {
+    busy += performance.now() - since;
+    const value = await promise;
+    since = performance.now();
+    return value;
+  };
   try {
-    await nextTask();
-    if (superseded()) return;
+    await awaitFree(nextTask());
+    if (superseded()) return busy;
     const c = shown(current) || new ChannelResults('');
     const none = new Float64Array(0);
     let range = null;
@@ -208,14 +219,14 @@ async function drawAll(current) {
     }
     // Every channel's curve and fit on one plot; the table side by side. Each channel's fit in a task of its
     // own: while the workers keep both cores busy, no main-thread task should approach 50 ms.
-    const labels = await labelsOf(ui.unit.value);
-    const fits = await Promise.all(current.channels.map((ch) => noiseFit(current, ch, range)));
-    if (superseded()) return;
+    const labels = await awaitFree(labelsOf(ui.unit.value));
+    const fits = await awaitFree(Promise.all(current.channels.map((ch) => noiseFit(current, ch, range))));
+    if (superseded()) return busy;
     showFit(current.channels, fits, labels);
     showReadings(current.channels, fits, labels);
     const curves = adevCurves(current.channels, fits);
-    await nextTask();
-    if (superseded()) return;
+    await awaitFree(nextTask());
+    if (superseded()) return busy;
     const { rateUnit } = labels;
     const yLabel = `σ(τ)${rateUnit === 'dimensionless' ? '' : ` (${rateUnit})`}`;
     // Redrawn only when something on it changed: the curves arrive less often than the windows.
@@ -224,12 +235,12 @@ async function drawAll(current) {
       adevShown = wasm_bindgen.drawAdev(ui.adev, curves, yLabel, range ? Float64Array.from(range, (v) => Math.min(Math.max(v, 1e-300), 1e300)) : none);
       current.adevFrom = drawnFrom;
     }
-    await nextTask();
-    if (superseded()) return;
+    await awaitFree(nextTask());
+    if (superseded()) return busy;
     showEvents(c);
     const all = windowsOf(c);
-    await nextTask();
-    if (superseded()) return;
+    await awaitFree(nextTask());
+    if (superseded()) return busy;
     const w = inView(current, all);
     // The ADEV surface, or one of its confidence surfaces.
     let surface = w.adev;
@@ -237,8 +248,8 @@ async function drawAll(current) {
     let quantity = DEVIATION[estimator];
     // The confidence surfaces use the Allan variance's EDF.
     if (ui.surface.value !== 'adev' && estimator === 'avar' && current.m && w.avar.length > 0) {
-      const ci = await intervalsOf(current, c);
-      if (superseded()) return;
+      const ci = await awaitFree(intervalsOf(current, c));
+      if (superseded()) return busy;
       const bound = ci && (ui.surface.value === 'lo' ? ci.adevLo : ci.adevHi);
       if (bound && bound.length >= w.end * w.taus) {
         surface = bound.subarray(w.start * w.taus, w.end * w.taus);
@@ -248,19 +259,20 @@ async function drawAll(current) {
     const frame = wasm_bindgen.drawHeatmap(ui.plotSurface, w.tCentre, current.tau || none, surface, ...bands(current, c), quantity);
     // What the hover readout and the 3-D view read from.
     surfaceShown = frame && { frame, tCentre: w.tCentre, k: w.k, tau: current.tau, values: surface, quantity };
-    await nextTask();
-    if (superseded()) return;
+    await awaitFree(nextTask());
+    if (superseded()) return busy;
     const limits = wasm_bindgen.plotLimits();
     const [shownT, shownValues] = thinned(w.tCentre.length, limits.surface3d, [[w.tCentre, 1], [surface, w.taus]]);
     drawSurface3d(shownT, current.tau || none, shownValues, quantity);
-    await nextTask();
-    if (superseded()) return;
+    await awaitFree(nextTask());
+    if (superseded()) return busy;
     const latest = inView(current, windowsOf(c));
     const traces = thinned(latest.tCentre.length, limits.coefficients, [[latest.tCentre, 1], [latest.coefficients, 5], [latest.errors, 5]]);
     wasm_bindgen.drawCoefficients(ui.coeffs, ...traces, ...bands(current, c), ui.unit.value);
   } catch (e) {
     fail(`Drawing failed: ${e.message}`);
   }
+  return busy + performance.now() - since;
 }
 
 // A move to a screen of another pixel ratio (or a browser zoom) resizes the backing stores and redraws.
