@@ -145,7 +145,8 @@ fn windows_of(d: &mut DavarJs, w: &[f64], chunk: usize) -> (Vec<u32>, Vec<f64>, 
 
 #[wasm_bindgen_test]
 fn davar_fast_and_classical_agree_for_both_policies_and_any_chunking() {
-    let mut w = simulate::white(3000, 1.0, 2);
+    // Long enough for the segments' plain runs to fold (every 4096 terms), with lost data in the middle.
+    let mut w = simulate::white(9000, 1.0, 2);
     for x in &mut w[1000..1300] {
         *x = f64::NAN;
     }
@@ -158,7 +159,13 @@ fn davar_fast_and_classical_agree_for_both_policies_and_any_chunking() {
         assert_eq!(fast.tau()[7], 1.28);
         let a = windows_of(&mut fast, &w, 1);
         let b = windows_of(&mut classical, &w, 3000);
-        assert_eq!(a.0.len(), (3000 - 400) / 25 + 1);
+        let mut chunked = DavarJs::new(opts(&format!("{{{base}}}"))).unwrap();
+        let c = windows_of(&mut chunked, &w, 4093);
+        assert!(
+            a.1.iter().zip(&c.1).all(|(x, y)| x.to_bits() == y.to_bits()),
+            "{gaps}: the same bits whatever the chunking"
+        );
+        assert_eq!(a.0.len(), (9000 - 400) / 25 + 1);
         assert_eq!(a.0, b.0);
         assert_eq!(a.2, b.2);
         for (x, y) in a.1.iter().zip(&b.1) {

@@ -115,6 +115,31 @@ impl PrefixBuffer {
         sign: f64,
         acc: &mut LaneSum,
     ) -> u64 {
+        self.third::<false>(m, from, to, of_double, sign, acc)
+    }
+
+    /// [`accumulate_third`](Self::accumulate_third) adding `H²` plainly to the lanes of `partial` (a
+    /// [`BlockedSum`](super::summation::BlockedSum)'s).
+    pub fn accumulate_third_plain(
+        &self,
+        m: u64,
+        from: u64,
+        to: u64,
+        of_double: bool,
+        partial: &mut LaneSum,
+    ) -> u64 {
+        self.third::<true>(m, from, to, of_double, 1.0, partial)
+    }
+
+    fn third<const PLAIN: bool>(
+        &self,
+        m: u64,
+        from: u64,
+        to: u64,
+        of_double: bool,
+        sign: f64,
+        acc: &mut LaneSum,
+    ) -> u64 {
         if from >= to {
             return 0;
         }
@@ -127,23 +152,48 @@ impl PrefixBuffer {
         };
         let (lo, m) = ((from - self.base) as usize, m as usize);
         let reach = if of_double { 3 * m - 1 } else { 3 * m };
-        let before = acc.value();
+        let before = if PLAIN { 0.0 } else { acc.value() };
         let mut valid = 0;
         for k in lo..lo + (to - from) as usize {
             if self.missing[k] != self.missing[k + reach] {
                 continue;
             }
             let h = v[k + 3 * m] - 3.0 * v[k + 2 * m] + 3.0 * v[k + m] - v[k];
-            acc.add(self.base + k as u64, sign * (h * h));
+            if PLAIN {
+                acc.add_plain(self.base + k as u64, h * h);
+            } else {
+                acc.add(self.base + k as u64, sign * (h * h));
+            }
             valid += 1;
         }
-        acc.note((acc.value() - before).abs(), valid);
+        if !PLAIN {
+            acc.note((acc.value() - before).abs(), valid);
+        }
         valid
     }
 
     /// Adds `sign·(D_m[i]/τ0)²` for the valid terms `i` in `from..to` to `acc`; returns how many were valid.
     #[inline]
     pub fn accumulate(&self, m: u64, from: u64, to: u64, sign: f64, acc: &mut LaneSum) -> u64 {
+        self.second::<false>(m, from, to, sign, acc)
+    }
+
+    /// [`accumulate`](Self::accumulate) adding plainly to the lanes of `partial` (a
+    /// [`BlockedSum`](super::summation::BlockedSum)'s).
+    #[inline]
+    pub fn accumulate_plain(&self, m: u64, from: u64, to: u64, partial: &mut LaneSum) -> u64 {
+        self.second::<true>(m, from, to, 1.0, partial)
+    }
+
+    #[inline(always)]
+    fn second<const PLAIN: bool>(
+        &self,
+        m: u64,
+        from: u64,
+        to: u64,
+        sign: f64,
+        acc: &mut LaneSum,
+    ) -> u64 {
         if from >= to {
             return 0;
         }
@@ -162,9 +212,9 @@ impl PrefixBuffer {
         };
         // The missing count never decreases, so when it is the same at both ends of the span no term has a gap.
         if terms.g0[0] == terms.g2[n - 1] {
-            terms.accumulate::<false>(from, sign, acc)
+            terms.accumulate::<false, PLAIN>(from, sign, acc)
         } else {
-            terms.accumulate::<true>(from, sign, acc)
+            terms.accumulate::<true, PLAIN>(from, sign, acc)
         }
     }
 }
@@ -179,20 +229,28 @@ struct Terms<'a> {
 }
 
 impl Terms<'_> {
-    /// All terms (the first is term number `first`); `GAPS` = whether any may be invalid.
+    /// All terms (the first is term number `first`); `GAPS` = whether any may be invalid, `PLAIN` = added
+    /// without compensation (`sign` is then +1).
     #[inline(always)]
-    fn accumulate<const GAPS: bool>(&self, first: u64, sign: f64, acc: &mut LaneSum) -> u64 {
+    fn accumulate<const GAPS: bool, const PLAIN: bool>(
+        &self,
+        first: u64,
+        sign: f64,
+        acc: &mut LaneSum,
+    ) -> u64 {
         let n = self.s0.len();
-        let before = acc.value();
+        let before = if PLAIN { 0.0 } else { acc.value() };
         // Terms up to a multiple of 4 one by one, then four at a time (lanes i mod 4), then the rest.
         let head = (((4 - first % 4) % 4) as usize).min(n);
         let body = head + (n - head) / 4 * 4;
-        let valid = self.scalar::<GAPS>(0..head, first, sign, acc)
-            + self.blocks::<GAPS>(head..body, sign, acc)
-            + self.scalar::<GAPS>(body..n, first, sign, acc);
+        let valid = self.scalar::<GAPS, PLAIN>(0..head, first, sign, acc)
+            + self.blocks::<GAPS, PLAIN>(head..body, sign, acc)
+            + self.scalar::<GAPS, PLAIN>(body..n, first, sign, acc);
         // The terms are squares of one sign, so the sum's change is their magnitude Σ|x| (to far better than
-        // the error bound needs), without a per-term accumulation.
-        acc.note((acc.value() - before).abs(), valid);
+        // the error bound needs), without a per-term accumulation. A plain partial's bound is its owner's.
+        if !PLAIN {
+            acc.note((acc.value() - before).abs(), valid);
+        }
         valid
     }
 
@@ -204,7 +262,7 @@ impl Terms<'_> {
 
     /// Terms `k` in `range` (term number `first + k`) one at a time; returns how many were valid.
     #[inline(always)]
-    fn scalar<const GAPS: bool>(
+    fn scalar<const GAPS: bool, const PLAIN: bool>(
         &self,
         range: std::ops::Range<usize>,
         first: u64,
@@ -215,7 +273,11 @@ impl Terms<'_> {
         for k in range {
             if self.is_valid::<GAPS>(k) {
                 let d = self.s2[k] - 2.0 * self.s1[k] + self.s0[k];
-                acc.add(first + k as u64, sign * (d * d));
+                if PLAIN {
+                    acc.add_plain(first + k as u64, d * d);
+                } else {
+                    acc.add(first + k as u64, sign * (d * d));
+                }
                 valid += 1;
             }
         }
@@ -225,7 +287,7 @@ impl Terms<'_> {
     /// Terms in `range`, whose length is a multiple of 4 and whose first term number is a multiple of 4.
     #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
     #[inline(always)]
-    fn blocks<const GAPS: bool>(
+    fn blocks<const GAPS: bool, const PLAIN: bool>(
         &self,
         range: std::ops::Range<usize>,
         sign: f64,
@@ -244,7 +306,11 @@ impl Terms<'_> {
             for lane in 0..4 {
                 if self.is_valid::<GAPS>(r.start + 4 * b + lane) {
                     let d = s2[lane] - 2.0 * s1[lane] + s0[lane];
-                    acc.add(lane as u64, sign * (d * d));
+                    if PLAIN {
+                        acc.add_plain(lane as u64, d * d);
+                    } else {
+                        acc.add(lane as u64, sign * (d * d));
+                    }
                     valid += 1;
                 }
             }
@@ -254,16 +320,18 @@ impl Terms<'_> {
 
     #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
     #[inline(always)]
-    fn blocks<const GAPS: bool>(
+    fn blocks<const GAPS: bool, const PLAIN: bool>(
         &self,
         range: std::ops::Range<usize>,
         sign: f64,
         acc: &mut LaneSum,
     ) -> u64 {
-        if sign < 0.0 {
-            self.simd_blocks::<GAPS, true>(range, acc)
+        if PLAIN {
+            self.simd_blocks::<GAPS, false, true>(range, acc)
+        } else if sign < 0.0 {
+            self.simd_blocks::<GAPS, true, false>(range, acc)
         } else {
-            self.simd_blocks::<GAPS, false>(range, acc)
+            self.simd_blocks::<GAPS, false, false>(range, acc)
         }
     }
 
@@ -272,7 +340,7 @@ impl Terms<'_> {
     /// scalar path.
     #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
     #[inline(always)]
-    fn simd_blocks<const GAPS: bool, const SUBTRACT: bool>(
+    fn simd_blocks<const GAPS: bool, const SUBTRACT: bool, const PLAIN: bool>(
         &self,
         range: std::ops::Range<usize>,
         acc: &mut LaneSum,
@@ -311,6 +379,10 @@ impl Terms<'_> {
                     let ok = mask(j);
                     x = v128_and(x, ok);
                     valid = i64x2_sub(valid, ok);
+                }
+                if PLAIN {
+                    sum[half] = f64x2_add(sum[half], x);
+                    continue;
                 }
                 // TwoSum (see `summation::neumaier`) of s + x, or of s + (−x) with the negation folded in.
                 let s = sum[half];

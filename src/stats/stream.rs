@@ -2,8 +2,9 @@
 //! while it streams.
 //!
 //! Same estimator as [`allan`](super::allan), but fed in chunks with state bounded by the largest m: the last
-//! `2·max_m + 1` integrated values (3·max_m + 1 for the others, plus one slice) and one compensated sum per τ. The
-//! page uses it for the overall curves of a file that is never held in memory.
+//! `2·max_m + 1` integrated values (3·max_m + 1 for the others, plus one slice) and one blocked sum per τ
+//! (compensated, its terms added plainly in runs of FOLD_TERMS). The page uses it for the overall curves of a
+//! file that is never held in memory.
 
 use super::avar::{
     allan_from_sums, alpha_from_slopes, check_samples, sample_message, validate_tau0, AllanResult,
@@ -12,7 +13,7 @@ use super::avar::{
 use super::davar::DavarEstimator;
 use super::edf::CONFIDENCE;
 use super::prefix::PrefixBuffer;
-use super::summation::LaneSum;
+use super::summation::BlockedSum;
 use super::taus::TauGrid;
 use crate::OptionError;
 
@@ -25,7 +26,7 @@ pub struct AllanStream {
     coverage: Coverage,
     m: Vec<u32>,
     prefix: PrefixBuffer,
-    sums: Vec<LaneSum>,
+    sums: Vec<BlockedSum>,
     valid: Vec<u64>,
 }
 
@@ -71,7 +72,7 @@ impl AllanStream {
             estimator,
             coverage,
             prefix: estimator.buffer(),
-            sums: vec![LaneSum::default(); m.len()],
+            sums: vec![BlockedSum::default(); m.len()],
             valid: vec![0; m.len()],
             m,
         })
@@ -108,9 +109,13 @@ impl AllanStream {
                     (before + 1).saturating_sub(span),
                     (newest + 1).saturating_sub(span),
                 );
-                self.valid[mi] +=
-                    self.estimator
-                        .accumulate(&self.prefix, m, first, end, 1.0, &mut self.sums[mi]);
+                self.valid[mi] += self.estimator.accumulate_blocked(
+                    &self.prefix,
+                    m,
+                    first,
+                    end,
+                    &mut self.sums[mi],
+                );
             }
             if newest % SLICE == 0 {
                 // Nothing is ever removed here, so the sums may be re-centred at any sample; both happen at

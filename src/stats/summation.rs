@@ -56,6 +56,12 @@ impl LaneSum {
         neumaier(&mut self.sum[lane], &mut self.compensation[lane], x);
     }
 
+    /// Adds term number `i`'s value without compensation (the partial sums of a [`BlockedSum`]).
+    #[inline(always)]
+    pub fn add_plain(&mut self, i: u64, x: f64) {
+        self.sum[(i & 3) as usize] += x;
+    }
+
     pub fn value(&self) -> f64 {
         let lane = |l: usize| self.sum[l] + self.compensation[l];
         (lane(0) + lane(1)) + (lane(2) + lane(3))
@@ -79,6 +85,62 @@ impl LaneSum {
     }
 }
 
+/// Terms a [`BlockedSum`] adds plainly before folding them into its compensated sum: 1024 a lane.
+pub(crate) const FOLD_TERMS: u64 = 4096;
+
+/// A sum of non-negative terms that is only ever added to (a segment of the fast DAVAR, a whole-record sum), at
+/// half the cost of compensating every term: each lane is a plain running sum over the terms from a multiple of
+/// FOLD_TERMS, folded into a compensated [`LaneSum`] when the caller reaches the next multiple. Folding at term
+/// numbers, never where a run or chunk happens to end, gives the same bits whatever the chunking. A plain sum of
+/// n non-negative terms is within (n − 1)u of the exact one (Higham, 2nd ed., eq. 4.4), so with n ≤ 1024 a
+/// lane the sum stays within 1.2e-13 of the exact one, relative.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct BlockedSum {
+    /// The plain lane sums since the last fold (only `sum` is used).
+    partial: LaneSum,
+    folded: LaneSum,
+}
+
+impl BlockedSum {
+    /// Adds the terms `from..to` (in order, after those added before) through `add(a, b, partial)`, which adds
+    /// terms `a..b` plainly to the lanes of `partial` and returns how many were valid; returns that count.
+    #[inline]
+    pub fn add_terms(
+        &mut self,
+        from: u64,
+        to: u64,
+        mut add: impl FnMut(u64, u64, &mut LaneSum) -> u64,
+    ) -> u64 {
+        let mut valid = 0;
+        let mut at = from;
+        while at < to {
+            let fold_at = (at / FOLD_TERMS + 1) * FOLD_TERMS;
+            let end = to.min(fold_at);
+            valid += add(at, end, &mut self.partial);
+            if end == fold_at {
+                self.fold();
+            }
+            at = end;
+        }
+        valid
+    }
+
+    fn fold(&mut self) {
+        for lane in 0..4 {
+            let x = self.partial.sum[lane];
+            self.folded.add(lane as u64, x);
+            self.folded.note(x, 1);
+        }
+        self.partial = LaneSum::default();
+    }
+
+    pub fn value(&self) -> f64 {
+        let lane =
+            |l: usize| self.folded.sum[l] + (self.folded.compensation[l] + self.partial.sum[l]);
+        (lane(0) + lane(1)) + (lane(2) + lane(3))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -92,6 +154,34 @@ mod tests {
         assert_eq!(s.value(), 1.0);
         let plain = 1e16 + 1.0 - 1e16;
         assert_ne!(plain, 1.0, "the case must defeat plain summation");
+    }
+
+    #[test]
+    fn a_blocked_sum_has_the_same_bits_however_its_runs_are_cut_and_stays_within_its_bound() {
+        // Positive terms over twelve orders of magnitude, past several folds.
+        let terms: Vec<f64> = (0..20_000u64)
+            .map(|i| (1.0 + (i * 7919 % 1000) as f64) * 10f64.powi((i % 13) as i32 - 6))
+            .collect();
+        let sum_in_runs = |cut: usize| {
+            let mut s = BlockedSum::default();
+            let mut from = 0;
+            while from < terms.len() {
+                let to = (from + cut).min(terms.len());
+                s.add_terms(from as u64, to as u64, |a, b, partial| {
+                    (a..b).for_each(|i| partial.add_plain(i, terms[i as usize]));
+                    b - a
+                });
+                from = to;
+            }
+            s.value()
+        };
+        let whole = sum_in_runs(terms.len());
+        for cut in [1, 3, 4095, 4096, 4097, 10_000] {
+            assert_eq!(sum_in_runs(cut).to_bits(), whole.to_bits(), "runs of {cut}");
+        }
+        let mut exact = LaneSum::default();
+        terms.iter().enumerate().for_each(|(i, &x)| exact.add(i as u64, x));
+        assert!((whole / exact.value() - 1.0).abs() < 1.2e-13);
     }
 
     #[test]

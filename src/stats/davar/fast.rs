@@ -11,7 +11,8 @@
 //! Missing data (the paper's improved fast DAVAR): an invalid term adds nothing, and a valid-term counter per τ
 //! is kept beside the sum so that both gap policies come from the same pass.
 //!
-//! Drift: sums of squares use compensated summation; every `REANCHOR_SAMPLES_PER_WINDOW·W` samples the buffer
+//! Drift: sums of squares use compensated summation (a segment's terms, only ever added, plainly in runs of
+//! FOLD_TERMS folded into a compensated sum: within 1.2e-13 of exact, at half the cost); every `REANCHOR_SAMPLES_PER_WINDOW·W` samples the buffer
 //! of the integrated signal is re-centred (so it never grows with the record) and each sum is recomputed
 //! exactly from it, at an amortised cost of 1/8 of the recursion. Every segment sum subtracted is the very value
 //! added, and the compensated sums cancel exactly enough to keep even a window whose variance is 10⁻¹⁰ of its
@@ -21,7 +22,7 @@ use std::collections::VecDeque;
 
 use super::{DavarWindows, Plan, WindowEngine};
 use crate::stats::prefix::PrefixBuffer;
-use crate::stats::summation::LaneSum;
+use crate::stats::summation::{BlockedSum, LaneSum};
 
 /// Relative accuracy every emitted sum is guaranteed to (else it is recomputed exactly).
 const ACCURACY: f64 = 1e-12;
@@ -46,7 +47,7 @@ struct TauSums {
     /// The complete segments' sums and valid terms, from the window's first.
     segments: VecDeque<(f64, u64)>,
     /// The segment still filling (it follows the complete ones) and its valid terms.
-    filling: LaneSum,
+    filling: BlockedSum,
     filling_valid: u64,
     /// Index (first term / step) of the window's first segment.
     front: u64,
@@ -61,7 +62,7 @@ impl TauSums {
         Self {
             segmented,
             segments: VecDeque::new(),
-            filling: LaneSum::default(),
+            filling: BlockedSum::default(),
             filling_valid: 0,
             front: 0,
             complete: LaneSum::default(),
@@ -72,7 +73,7 @@ impl TauSums {
     /// Starts afresh at segment `front`.
     fn reset(&mut self, front: u64) {
         self.segments.clear();
-        self.filling = LaneSum::default();
+        self.filling = BlockedSum::default();
         self.filling_valid = 0;
         self.front = front;
         self.complete = LaneSum::default();
@@ -96,14 +97,14 @@ impl TauSums {
             let piece_end = to.min(segment_end);
             self.filling_valid +=
                 plan.estimator
-                    .accumulate(prefix, m, at, piece_end, 1.0, &mut self.filling);
+                    .accumulate_blocked(prefix, m, at, piece_end, &mut self.filling);
             if piece_end == segment_end {
                 let value = self.filling.value();
                 self.complete.add(index, value);
                 self.complete.note(value.abs(), 1);
                 self.complete_valid += self.filling_valid;
                 self.segments.push_back((value, self.filling_valid));
-                self.filling = LaneSum::default();
+                self.filling = BlockedSum::default();
                 self.filling_valid = 0;
             }
             at = piece_end;

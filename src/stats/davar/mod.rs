@@ -93,6 +93,24 @@ impl DavarEstimator {
         }
     }
 
+    /// Adds `(term/τ0)²` for the valid terms `from..to` at m to `sum` (terms only ever added, each once);
+    /// returns how many were valid.
+    pub(crate) fn accumulate_blocked(
+        self,
+        prefix: &crate::stats::prefix::PrefixBuffer,
+        m: u32,
+        from: u64,
+        to: u64,
+        sum: &mut crate::stats::summation::BlockedSum,
+    ) -> u64 {
+        let m64 = m as u64;
+        sum.add_terms(from, to, |a, b, partial| match self {
+            Self::Avar => prefix.accumulate_plain(m64, a, b, partial),
+            Self::Hvar => prefix.accumulate_third_plain(m64, a, b, false, partial),
+            Self::Mvar => prefix.accumulate_third_plain(m64, a, b, true, partial),
+        })
+    }
+
     /// The variance from the sum of squared terms, relative to the Allan variance's Σ/(2τ²C) (NIST SP 1065
     /// eq. 11): Σ/(6τ²C) for the Hadamard (eq. 18), Σ/(2m²τ²C) for the modified Allan (eq. 14).
     pub(crate) fn scale(self, m: u32) -> f64 {
