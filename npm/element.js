@@ -68,7 +68,7 @@ export class DavarSurface extends HTMLElement {
     this.cancel();
     const controller = new AbortController();
     this.controller = controller;
-    // One worker computes both parts: its DONE completes the run.
+    // The helper's events read as one worker's (it joins its workers' parts): one DONE completes the run.
     const r = new RunResults(1);
     this.results = r;
     let lastDraw = 0;

@@ -1,14 +1,18 @@
-// Node streaming helper: the analysis of a file (path), a Blob or a readable stream in this process, as an async iterator of events,
-// with the same analysis code as the davar page. Reads 4 MiB at a time, so a file of any size streams.
+// Node streaming helper: the analysis of a file (path), a Blob or a readable stream, as an async iterator of events,
+// with the same analysis code as the davar page. Reads 4 MiB at a time, so a file of any size streams. A file
+// given by its path is analysed in two worker threads, as the page does (the DAVAR windows with their fits, and
+// the whole-record curve with the lost data); anything else, or `workers: 1`, in this thread.
 import { createRequire } from 'node:module';
 import { open } from 'node:fs/promises';
+import { availableParallelism } from 'node:os';
 import { basename } from 'node:path';
+import { Worker } from 'node:worker_threads';
 import { analyseRecording, blobSource } from './analysis.js';
-import { abortError, eventQueue, normalise } from './queue.js';
+import { PARTS, abortError, eventQueue, joinParts, normalise } from './queue.js';
 
 const api = createRequire(import.meta.url)('./node/davar.js');
 
-async function pathSource(path) {
+export async function pathSource(path) {
   const handle = await open(path, 'r');
   const { size } = await handle.stat();
   return {
@@ -65,11 +69,13 @@ function sourceOf(source) {
   return streamSource(source, source.path ? basename(String(source.path)) : 'the stream');
 }
 
-export function analyse(source, options, { signal } = {}) {
+export function analyse(source, options, { signal, workers = availableParallelism() } = {}) {
   if (typeof source !== 'string' && !(source instanceof Blob) && !isStream(source)) {
     throw new TypeError('analyse: in Node the source must be a file path, a Blob or a readable stream');
   }
+  if (!Number.isInteger(workers) || workers < 1) throw new TypeError(`analyse: workers must be a whole number of at least 1 (got ${workers})`);
   const settings = normalise(options);
+  if (typeof source === 'string' && workers > 1) return analyseInWorkers(source, settings, signal);
   let stopped = false;
   const queue = eventQueue(() => {
     stopped = true;
@@ -85,5 +91,42 @@ export function analyse(source, options, { signal } = {}) {
       await src.close?.();
     }
   })().then(() => queue.end(), (e) => queue.fail(e));
+  return queue.iterator;
+}
+
+/** The analysis of the file at `path` split between two worker threads, one part each (PARTS). */
+function analyseInWorkers(path, settings, signal) {
+  // The process's Node options, but --input-type: it is for `node -e` and a worker refuses it.
+  const execArgv = process.execArgv.filter((a) => !a.startsWith('--input-type'));
+  const threads = PARTS.map((parts) => new Worker(new URL('./stream-node-worker.js', import.meta.url), { execArgv, workerData: { path, options: { ...settings, parts } } }));
+  const stop = () => {
+    threads.forEach((t) => t.terminate());
+    signal?.removeEventListener('abort', abort);
+  };
+  const queue = eventQueue(stop);
+  const abort = () => {
+    stop();
+    queue.fail(abortError());
+  };
+  const join = joinParts((event) => {
+    queue.push(event);
+    if (event.type === 'done') {
+      stop();
+      queue.end();
+    }
+  });
+  threads.forEach((thread, part) => {
+    thread.on('message', (event) => {
+      if (event.type !== 'error') return join(part, event);
+      stop();
+      queue.fail(new Error(event.message));
+    });
+    thread.on('error', (e) => {
+      stop();
+      queue.fail(e);
+    });
+  });
+  if (signal?.aborted) abort();
+  else signal?.addEventListener('abort', abort, { once: true });
   return queue.iterator;
 }

@@ -81,9 +81,13 @@ export type AnalysisEvent = MetaEvent | WindowsEvent | OverallEvent | ProgressEv
  * progress events carry total = Infinity) through the engine and yields its results as
  * they complete. An abort (or leaving the loop early) stops the analysis; an abort rejects with an AbortError,
  * a bad file or option with an Error saying what and where.
+ *
+ * With `workers` of 2 or more (the default where the machine has two cores), a File, a Blob or a file path is
+ * analysed in two workers, one for the DAVAR windows with their fits and one for the whole-record curve with the
+ * lost data: the same events as one worker gives, in about the time of the slower part.
  */
 export function analyse(
   source: Blob | string | AsyncIterable<Uint8Array | string>,
   options: AnalysisOptions,
-  init?: { signal?: AbortSignal },
+  init?: { signal?: AbortSignal; workers?: number },
 ): AsyncIterableIterator<AnalysisEvent>;

@@ -1,13 +1,16 @@
-// Browser streaming helper: the analysis of a File or Blob in a module worker (stream-worker.js), as an async
-// iterator of events. The worker runs the same analysis code as the davar page.
-import { abortError, eventQueue, normalise } from './queue.js';
+// Browser streaming helper: the analysis of a File or Blob in module workers (stream-worker.js), as an async
+// iterator of events: with two cores or more, split between two workers as the davar page does (PARTS), else in
+// one. The workers run the same analysis code as the page.
+import { PARTS, abortError, eventQueue, joinParts, normalise } from './queue.js';
 
-export function analyse(source, options, { signal } = {}) {
+export function analyse(source, options, { signal, workers = navigator.hardwareConcurrency || 1 } = {}) {
   if (!(source instanceof Blob)) throw new TypeError('analyse: in a browser the source must be a File or Blob');
+  if (!Number.isInteger(workers) || workers < 1) throw new TypeError(`analyse: workers must be a whole number of at least 1 (got ${workers})`);
   const settings = normalise(options);
-  const worker = new Worker(new URL('./stream-worker.js', import.meta.url), { type: 'module' });
+  const split = workers > 1 ? PARTS : [undefined];
+  const threads = split.map(() => new Worker(new URL('./stream-worker.js', import.meta.url), { type: 'module' }));
   const stop = () => {
-    worker.terminate();
+    threads.forEach((w) => w.terminate());
     signal?.removeEventListener('abort', abort);
   };
   const queue = eventQueue(stop);
@@ -15,27 +18,30 @@ export function analyse(source, options, { signal } = {}) {
     stop();
     queue.fail(abortError());
   };
-  worker.onmessage = ({ data }) => {
-    if (data.type === 'error') {
-      stop();
-      queue.fail(new Error(data.message));
-      return;
-    }
-    queue.push(data);
-    if (data.type === 'done') {
+  const deliver = (event) => {
+    queue.push(event);
+    if (event.type === 'done') {
       stop();
       queue.end();
     }
   };
-  worker.onerror = (event) => {
-    event.preventDefault();
-    stop();
-    queue.fail(new Error(`the analysis worker failed: ${event.message || 'unknown error'}`));
-  };
+  const join = split.length > 1 ? joinParts(deliver) : (_, event) => deliver(event);
+  threads.forEach((worker, part) => {
+    worker.onmessage = ({ data }) => {
+      if (data.type !== 'error') return join(part, data);
+      stop();
+      queue.fail(new Error(data.message));
+    };
+    worker.onerror = (event) => {
+      event.preventDefault();
+      stop();
+      queue.fail(new Error(`the analysis worker failed: ${event.message || 'unknown error'}`));
+    };
+  });
   if (signal?.aborted) abort();
   else {
     signal?.addEventListener('abort', abort, { once: true });
-    worker.postMessage({ source, options: settings });
+    threads.forEach((worker, part) => worker.postMessage({ source, options: split[part] ? { ...settings, parts: split[part] } : settings }));
   }
   return queue.iterator;
 }

@@ -91,7 +91,7 @@ const pkg = {
     './package.json': './package.json',
   },
   files: [
-    'web/', 'inline/', 'bundler/', 'node/', 'analysis.js', 'client.js', 'queue.js', 'stream.js', 'stream-node.js', 'stream-worker.js',
+    'web/', 'inline/', 'bundler/', 'node/', 'analysis.js', 'client.js', 'queue.js', 'stream.js', 'stream-node.js', 'stream-node-worker.js', 'stream-worker.js',
     'stream.d.ts', 'element.js', 'element.d.ts', 'LICENSE-MIT', 'LICENSE-APACHE',
   ],
   sideEffects: ['./inline/davar.js', './bundler/davar.js', './element.js'],

@@ -13,7 +13,7 @@ import { installPackage } from './installed.mjs';
 const PACKAGE_FILES = [
   'LICENSE-APACHE', 'LICENSE-MIT', 'README.md', 'analysis.js', 'bundler/davar.d.ts', 'bundler/davar.js',
   'bundler/davar_bg.js', 'bundler/davar_bg.wasm', 'client.js', 'element.d.ts', 'element.js', 'inline/davar.d.ts', 'inline/davar.js', 'node/davar.d.ts', 'node/davar.js',
-  'node/davar_bg.wasm', 'node/package.json', 'package.json', 'queue.js', 'stream-node.js', 'stream-worker.js',
+  'node/davar_bg.wasm', 'node/package.json', 'package.json', 'queue.js', 'stream-node-worker.js', 'stream-node.js', 'stream-worker.js',
   'stream.d.ts', 'stream.js', 'web/davar.d.ts', 'web/davar.js', 'web/davar_bg.wasm',
 ];
 
@@ -58,6 +58,33 @@ test('a readable stream gives the same analysis as the path it reads', () => {
     console.log(JSON.stringify({ same: JSON.stringify(a) === JSON.stringify(b), samples: b.samples, windows: b.windows.length }));`;
   const out = JSON.parse(execFileSync('node', ['--input-type=module', '-e', script], { cwd: project, encoding: 'utf8' }));
   assert.deepEqual(out, { same: true, samples: 2_000_000, windows: 397 * 14 });
+});
+
+test('two worker threads give the same events as one thread, episodes and lost data included', () => {
+  // A quiet gyro that shakes for a while and loses 30 s of telemetry (NaN), as f32.
+  const rate = davar.simulateGyro({ samples: 600_000, tau0: 0.01, N: 0.3, B: 0.05, seed: 5 });
+  for (let j = 200_000; j < 260_000; j++) rate[j] *= 6;
+  for (let j = 400_000; j < 403_000; j++) rate[j] = NaN;
+  writeFileSync(join(project, 'episodes.f32'), new Uint8Array(Float32Array.from(rate).buffer));
+  const script = `
+    import { analyse } from 'davar/stream';
+    const options = { tau0: 0.01, window: 20000, step: 5000, format: 'f32le' };
+    const collect = async (workers) => {
+      const out = { meta: null, windows: [], overall: null, done: null, first: null };
+      for await (const e of analyse('episodes.f32', options, { workers })) {
+        out.first ??= e.type;
+        if (e.type === 'meta') out.meta = { channels: e.channels, m: Array.from(e.m), tau0: e.tau0 };
+        if (e.type === 'windows') out.windows.push(...e.avar, ...e.coefficients);
+        if (e.type === 'overall') out.overall = Array.from(e.result.adev);
+        if (e.type === 'done') out.done = { report: e.report, samples: e.samples, parts: e.parts, lost: e.lost, events: e.events.map((c) => ({ start: Array.from(c.start), end: Array.from(c.end), kind: c.kind, strength: Array.from(c.strength) })) };
+      }
+      return out;
+    };
+    const [one, two] = [await collect(1), await collect(2)];
+    const kinds = [...new Set(two.done.events[0].kind)].sort();
+    console.log(JSON.stringify({ same: JSON.stringify(one) === JSON.stringify(two), first: two.first, kinds, samples: two.done.samples }));`;
+  const out = JSON.parse(execFileSync('node', ['--input-type=module', '-e', script], { cwd: project, encoding: 'utf8' }));
+  assert.deepEqual(out, { same: true, first: 'meta', kinds: ['lost data', 'variance'], samples: 600_000 });
 });
 
 test('the streaming helper takes angle and increment records: the same analysis as their rates', () => {
