@@ -162,7 +162,9 @@ fn davar_fast_and_classical_agree_for_both_policies_and_any_chunking() {
         let mut chunked = DavarJs::new(opts(&format!("{{{base}}}"))).unwrap();
         let c = windows_of(&mut chunked, &w, 4093);
         assert!(
-            a.1.iter().zip(&c.1).all(|(x, y)| x.to_bits() == y.to_bits()),
+            a.1.iter()
+                .zip(&c.1)
+                .all(|(x, y)| x.to_bits() == y.to_bits()),
             "{gaps}: the same bits whatever the chunking"
         );
         assert_eq!(a.0.len(), (9000 - 400) / 25 + 1);

@@ -180,7 +180,10 @@ mod tests {
             assert_eq!(sum_in_runs(cut).to_bits(), whole.to_bits(), "runs of {cut}");
         }
         let mut exact = LaneSum::default();
-        terms.iter().enumerate().for_each(|(i, &x)| exact.add(i as u64, x));
+        terms
+            .iter()
+            .enumerate()
+            .for_each(|(i, &x)| exact.add(i as u64, x));
         assert!((whole / exact.value() - 1.0).abs() < 1.2e-13);
     }
 
