@@ -21,6 +21,11 @@
 //! assert!((n / 0.1 - 1.0).abs() < 0.1); // white rate of σ = 1 at 100 Hz: N = σ·√τ0
 //! ```
 
+mod bands;
+
+pub use bands::Band;
+use bands::Join;
+
 use crate::ingest::{ReadError, ReadReport, Reader, ReaderOptions};
 use crate::stats::coefficients::WindowFitter;
 use crate::stats::events::{column_events, drift_column, Column, Event, GapFinder};
@@ -49,6 +54,8 @@ pub struct AnalysisConfig {
     pub overall: bool,
     /// The recording's size in bytes, when known: it bounds the longest τ worth keeping state for.
     pub size_bytes: Option<u64>,
+    /// The DAVAR's τ band this analysis computes when the work is split across workers (see [`bands`]).
+    pub band: Band,
 }
 
 impl AnalysisConfig {
@@ -61,6 +68,7 @@ impl AnalysisConfig {
             windows: true,
             overall: true,
             size_bytes: None,
+            band: Band::ALONE,
         }
     }
 }
@@ -119,7 +127,10 @@ pub struct OverallFit {
 
 struct Channel {
     to_rate: ToRate,
+    /// The DAVAR of this analysis's τ band (the whole grid when alone).
     davar: Option<Davar>,
+    /// Band 0 of several: the bands' windows waiting to be joined into whole rows.
+    join: Option<Join>,
     fitter: Option<WindowFitter>,
     /// Windows not yet taken.
     pending: WindowBatch,
@@ -136,6 +147,30 @@ struct Channel {
 }
 
 impl Channel {
+    /// Whole rows of windows: their fits and episode columns, then queued to be taken.
+    fn absorb(&mut self, batch: DavarWindows) {
+        if batch.count() == 0 {
+            return;
+        }
+        let pending = &mut self.pending;
+        if let Some(fitter) = &self.fitter {
+            let fits = fitter.fit_rows(&batch.avar, &batch.terms_valid);
+            pending.coefficients.extend(fits.coefficients);
+            pending.errors.extend(fits.errors);
+        } else {
+            let nan = std::iter::repeat_n(f64::NAN, 5 * batch.count());
+            pending.coefficients.extend(nan.clone());
+            pending.errors.extend(nan);
+        }
+        let taus = batch.avar.len() / batch.count();
+        self.centres.extend(&batch.t_centre);
+        append_column(&mut self.short, &batch, taus, 0);
+        if let Some((j, long)) = &mut self.long {
+            append_column(long, &batch, taus, *j);
+        }
+        append(&mut pending.windows, batch);
+    }
+
     fn curve(&self, records: u64) -> Option<Rc<AllanResult>> {
         let stream = self.overall.as_ref()?;
         let mut cached = self.curve.borrow_mut();
@@ -175,6 +210,7 @@ impl Analysis {
                 OptionError::new("parts", "choose the windows, the overall curve or both").into(),
             );
         }
+        config.band.check(config.windows)?;
         let reader = Reader::new(config.reader.clone())?;
         let width = config.reader.columns.len();
         let analysis = Self {
@@ -213,15 +249,27 @@ impl Analysis {
                 max_m,
             )
         };
-        let davar = c.windows.then(|| Davar::new(&davar_cfg)).transpose()?;
-        let fitter =
-            match &davar {
-                Some(d) if c.davar.estimator == DavarEstimator::Avar => Some(
-                    WindowFitter::for_window(&d.tau(), d.m(), c.davar.window as u64, [true; 5]),
-                ),
-                _ => None,
-            };
-        let m = davar.as_ref().map_or(Vec::new(), |d| d.m().to_vec());
+        let grid = c.windows.then(|| Davar::new(&davar_cfg)).transpose()?;
+        let m = grid.as_ref().map_or(Vec::new(), |d| d.m().to_vec());
+        let ranges = Band::ranges(c.band.count, m.len(), self.curve_taus(max_m));
+        let own = ranges.get(c.band.index).cloned().unwrap_or_default();
+        // Band 0 fits and finds the episodes in the whole rows; the other bands only compute their columns.
+        let whole_rows = grid.is_some() && c.band.is_lead();
+        let fitter = match &grid {
+            Some(d) if whole_rows && c.davar.estimator == DavarEstimator::Avar => Some(
+                WindowFitter::for_window(&d.tau(), d.m(), c.davar.window as u64, [true; 5]),
+            ),
+            _ => None,
+        };
+        let davar = match grid {
+            Some(whole) if c.band.count == 1 => Some(whole),
+            Some(_) if !own.is_empty() => Some(Davar::new(&DavarConfig {
+                taus: TauGrid::Explicit(m[own.clone()].to_vec()),
+                ..davar_cfg
+            })?),
+            _ => None,
+        };
+        let join = (whole_rows && c.band.count > 1).then(|| Join::new(ranges));
         let long_j = drift_column(&m, c.davar.window);
         let column = |m| Column {
             avar: Vec::new(),
@@ -231,6 +279,7 @@ impl Analysis {
         Ok(Channel {
             to_rate: ToRate::new(c.davar.input, tau0),
             davar,
+            join,
             fitter,
             pending: WindowBatch::default(),
             centres: Vec::new(),
@@ -300,23 +349,18 @@ impl Analysis {
                     .push(&rate)
                     .map_err(|e| AnalysisError(e.to_string()))?;
                 let batch = davar.take();
-                let pending = &mut channel.pending;
-                if let Some(fitter) = &channel.fitter {
-                    let fits = fitter.fit_rows(&batch.avar, &batch.terms_valid);
-                    pending.coefficients.extend(fits.coefficients);
-                    pending.errors.extend(fits.errors);
-                } else {
-                    let nan = std::iter::repeat_n(f64::NAN, 5 * batch.count());
-                    pending.coefficients.extend(nan.clone());
-                    pending.errors.extend(nan);
+                match &mut channel.join {
+                    Some(join) => {
+                        join.add(0, batch).map_err(AnalysisError)?;
+                        let rows = join.whole_rows();
+                        channel.absorb(rows);
+                    }
+                    // Another band's columns, for band 0 to join.
+                    None if !self.config.band.is_lead() => {
+                        append(&mut channel.pending.windows, batch)
+                    }
+                    None => channel.absorb(batch),
                 }
-                let taus = davar.m().len();
-                channel.centres.extend(&batch.t_centre);
-                append_column(&mut channel.short, &batch, taus, 0);
-                if let Some((j, long)) = &mut channel.long {
-                    append_column(long, &batch, taus, *j);
-                }
-                append(&mut pending.windows, batch);
             }
             if let Some(overall) = &mut channel.overall {
                 overall.push(&rate)?;
@@ -329,6 +373,40 @@ impl Analysis {
         self.queued_from = slice.end;
         self.records += count as u64;
         Ok(self.queued_from < self.queue.len())
+    }
+
+    /// τ of the whole-record curves (octaves up to `max_m`, for each curve): with the grid, what the bands are
+    /// sized by.
+    fn curve_taus(&self, max_m: u32) -> usize {
+        (max_m.ilog2() as usize + 1) * (1 + self.config.curves.len())
+    }
+
+    /// Band 0 of several: joins `batch`, band `band`'s next windows (what its `take_windows` gave), to its own;
+    /// the whole rows then come out of `take_windows` with their fits.
+    pub fn join_band(
+        &mut self,
+        channel: usize,
+        band: usize,
+        batch: DavarWindows,
+    ) -> Result<(), AnalysisError> {
+        let count = self.channels.len();
+        let c = self.channels.get_mut(channel).ok_or_else(|| {
+            AnalysisError(format!(
+                "channel {channel} does not exist: there are {count}"
+            ))
+        })?;
+        let join = c.join.as_mut().ok_or_else(|| {
+            AnalysisError("only band 0 of an analysis split in bands joins windows".into())
+        })?;
+        if band == 0 {
+            return Err(AnalysisError(
+                "band 0's windows are this analysis's own".into(),
+            ));
+        }
+        join.add(band, batch).map_err(AnalysisError)?;
+        let rows = join.whole_rows();
+        c.absorb(rows);
+        Ok(())
     }
 
     /// The engines start with the first samples: with a time column, τ0 is only known once the reader has seen it.

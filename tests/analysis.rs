@@ -1,7 +1,7 @@
 //! The one-object analysis against the engines it drives, run separately on the same samples: equal results for
 //! any chunking of the bytes and any work budget, names and τ0 from the file, and bad input said with its place.
 
-use davar::analysis::{Analysis, AnalysisConfig, WindowBatch};
+use davar::analysis::{Analysis, AnalysisConfig, Band, WindowBatch};
 use davar::ingest::ColumnSelector;
 use davar::simulate;
 use davar::stats::coefficients::fit_windows;
@@ -253,4 +253,128 @@ fn bad_input_is_said_with_its_place() {
     );
     assert!(short.report().warnings[0].contains("fewer than one window"));
     assert!(short.meta().is_some());
+}
+
+/// The analysis split in `count` bands as the page's workers run it: band 0 with the windows, the last with the
+/// whole-record curves too; every band fed `chunk` bytes at a time, the others' windows joined to band 0's as
+/// they come (band `lag` behind band 0 by that many chunks).
+fn in_bands(
+    count: usize,
+    bytes: &[u8],
+    chunk: usize,
+    lag: usize,
+) -> (Vec<WindowBatch>, Vec<Analysis>) {
+    let mut bands: Vec<Analysis> = (0..count)
+        .map(|index| {
+            let mut config = every_m();
+            config.band = Band { index, count };
+            config.overall = index == count - 1;
+            Analysis::new(config).unwrap()
+        })
+        .collect();
+    let mut taken = vec![WindowBatch::default(), WindowBatch::default()];
+    let pieces: Vec<&[u8]> = bytes.chunks(chunk).collect();
+    for step in 0..pieces.len() + lag + 1 {
+        for (index, band) in bands.iter_mut().enumerate() {
+            let at = step.checked_sub(if index == 0 { 0 } else { lag });
+            match at {
+                Some(at) if at < pieces.len() => band.push(pieces[at]).unwrap(),
+                Some(at) if at == pieces.len() => band.finish().unwrap(),
+                _ => continue,
+            }
+            while band.work(97).unwrap() {}
+        }
+        let (lead, others) = bands.split_at_mut(1);
+        for (index, band) in others.iter_mut().enumerate() {
+            for channel in 0..band.channels() {
+                let batch = band.take_windows(channel);
+                assert!(batch.coefficients.is_empty(), "only band 0 fits");
+                if batch.windows.count() > 0 {
+                    lead[0]
+                        .join_band(channel, index + 1, batch.windows)
+                        .unwrap();
+                }
+            }
+        }
+        for (c, all) in taken.iter_mut().enumerate() {
+            let batch = lead[0].take_windows(c);
+            all.windows.k.extend(batch.windows.k);
+            all.windows.t_centre.extend(batch.windows.t_centre);
+            all.windows.avar.extend(batch.windows.avar);
+            all.windows.terms_valid.extend(batch.windows.terms_valid);
+            all.coefficients.extend(batch.coefficients);
+            all.errors.extend(batch.errors);
+        }
+    }
+    (taken, bands)
+}
+
+/// Two channels, every m of the window: enough τ for every band to get some.
+fn every_m() -> AnalysisConfig {
+    let mut config = two_channels();
+    config.davar.taus = TauGrid::All;
+    config
+}
+
+#[test]
+fn bands_joined_equal_one_analysis_to_the_bit() {
+    let (bytes, _, _) = two_channel_text();
+    let mut alone = analyse(every_m(), &bytes, 4096, 1000);
+    for (count, chunk, lag) in [(2, 4096, 0), (2, 1000, 3), (3, 333, 7)] {
+        assert!(Band::ranges(count, 399, 42).iter().all(|r| !r.is_empty()));
+        let (taken, bands) = in_bands(count, &bytes, chunk, lag);
+        let last = bands.last().unwrap();
+        for channel in 0..2 {
+            let expected = alone.take_windows(channel);
+            let got = &taken[channel];
+            assert!(expected.windows.count() > 0);
+            assert!(
+                same_windows(&got.windows, &expected.windows)
+                    && same(&got.coefficients, &expected.coefficients)
+                    && same(&got.errors, &expected.errors),
+                "{count} bands, chunk {chunk}, lag {lag}"
+            );
+            // Episodes from band 0's whole rows, lost data from the curves' band: together the analysis's.
+            let mut events = bands[0].events(channel);
+            events.extend(last.events(channel));
+            events.sort_by(|a, b| a.start.total_cmp(&b.start));
+            assert_eq!(events, alone.events(channel));
+            assert!(same_curve(
+                &last.overall(channel).unwrap().0,
+                &alone.overall(channel).unwrap().0
+            ));
+            alone = analyse(every_m(), &bytes, 4096, 1000);
+        }
+    }
+}
+
+#[test]
+fn bands_refuse_what_does_not_fit_them() {
+    let mut config = two_channels();
+    config.band = Band { index: 2, count: 2 };
+    assert!(Analysis::new(config.clone())
+        .err()
+        .unwrap()
+        .to_string()
+        .contains("band"));
+    config.band = Band { index: 0, count: 2 };
+    config.windows = false;
+    assert!(Analysis::new(config.clone())
+        .err()
+        .unwrap()
+        .to_string()
+        .contains("windows part"));
+    config.windows = true;
+    let (bytes, _, _) = two_channel_text();
+    let mut lead = analyse(config, &bytes, 4096, 1000);
+    let bad = DavarWindows {
+        k: vec![0],
+        t_centre: vec![4.0],
+        avar: vec![1.0; 3],
+        terms_valid: vec![1; 3],
+    };
+    let message = lead.join_band(0, 1, bad).err().unwrap().to_string();
+    assert!(message.contains("band 1"), "{message}");
+    let mut alone = analyse(two_channels(), &bytes, 4096, 1000);
+    assert!(alone.join_band(0, 1, DavarWindows::default()).is_err());
 }

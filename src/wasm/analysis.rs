@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::analysis::{Analysis, OverallFit};
+use crate::stats::DavarWindows;
 
 #[wasm_bindgen(js_name = Analysis)]
 pub struct AnalysisJs {
@@ -91,6 +92,27 @@ impl AnalysisJs {
             ("coefficients", f64s(&batch.coefficients)),
             ("errors", f64s(&batch.errors)),
         ])
+    }
+
+    /// Band 0 of an analysis split in bands: joins band `band`'s next windows (what its `takeWindows` gave) to
+    /// its own; the whole rows then come out of `takeWindows` with their fits.
+    #[wasm_bindgen(js_name = joinBand)]
+    pub fn join_band(
+        &mut self,
+        channel: usize,
+        band: usize,
+        #[wasm_bindgen(unchecked_param_type = "AnalysisWindows")] windows: JsValue,
+    ) -> Result<(), JsError> {
+        let field = |key: &str| {
+            js_sys::Reflect::get(&windows, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
+        };
+        let batch = DavarWindows {
+            k: js_sys::Uint32Array::new(&field("k")).to_vec(),
+            t_centre: js_sys::Float64Array::new(&field("tCentre")).to_vec(),
+            avar: js_sys::Float64Array::new(&field("avar")).to_vec(),
+            terms_valid: js_sys::Uint32Array::new(&field("termsValid")).to_vec(),
+        };
+        self.inner.join_band(channel, band, batch).map_err(error)
     }
 
     /// `{ result, extras }`: the whole-record Allan curve so far and the further curves by estimator; null

@@ -4,7 +4,7 @@ use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::Deserialize;
 use wasm_bindgen::{JsCast, JsValue};
 
-use crate::analysis::AnalysisConfig;
+use crate::analysis::{AnalysisConfig, Band};
 use crate::ingest::{ColumnSelector, Format, ReaderOptions};
 use crate::stats::avar::Coverage;
 use crate::stats::{
@@ -411,11 +411,12 @@ struct AnalysisJs {
     curves: Option<Vec<String>>,
     parts: Option<Vec<String>>,
     size_bytes: Option<f64>,
+    band: Option<(u32, u32)>,
 }
 
 /// `new Analysis(options)`: the Davar's and the Reader's options, and what to compute besides.
 pub fn analysis_config(value: JsValue) -> Result<AnalysisConfig, String> {
-    const OWN: [&str; 3] = ["curves", "parts", "sizeBytes"];
+    const OWN: [&str; 4] = ["curves", "parts", "sizeBytes", "band"];
     let known: Vec<&str> = DAVAR_KEYS
         .iter()
         .chain(&READER_KEYS)
@@ -450,6 +451,10 @@ pub fn analysis_config(value: JsValue) -> Result<AnalysisConfig, String> {
         Some(size) if size.is_finite() => Some(size as u64),
         _ => None,
     };
+    let band = o.band.map_or(Band::ALONE, |(index, count)| Band {
+        index: index as usize,
+        count: count as usize,
+    });
     Ok(AnalysisConfig {
         reader,
         davar,
@@ -457,6 +462,7 @@ pub fn analysis_config(value: JsValue) -> Result<AnalysisConfig, String> {
         windows: parts.iter().any(|p| p == "windows"),
         overall: parts.iter().any(|p| p == "overall"),
         size_bytes,
+        band,
     })
 }
 
