@@ -1,4 +1,6 @@
-// The streaming helpers' shared parts: option normalisation and the async iterator of analysis events.
+// The streaming helpers' shared parts: option normalisation, the async iterator of analysis events, and the split
+// of an analysis across workers.
+import { workerLayout } from './analysis.js';
 
 /**
  * The analysis core's options from the helper's (a single `column` or a list). Only what the caller set is
@@ -68,23 +70,35 @@ export function eventQueue(onReturn) {
   };
 }
 
-/** The analysis parts one worker each runs when the helper splits a recording's analysis between two. */
-export const PARTS = [['windows'], ['overall']];
+/**
+ * The START options of each worker of a split analysis (workerLayout) with the ports between its bands: band 0
+ * gets one per other band (`bandPorts`), each other band its end (`bandPort`); `transfer` lists each worker's.
+ */
+export function splitOptions(settings, workers) {
+  const layout = workerLayout(workers);
+  const links = layout.slice(1).map(() => new MessageChannel());
+  return layout.map(({ parts, band }, index) => {
+    if (!band) return { options: { ...settings, parts }, transfer: [] };
+    const ports = index === 0 ? links.map((c) => c.port1) : [links[index - 1].port2];
+    const own = index === 0 ? { bandPorts: ports } : { bandPort: ports[0] };
+    return { options: { ...settings, parts, band, ...own }, transfer: ports };
+  });
+}
 
 /**
- * Joins the events of the two part workers (PARTS) into the one stream a single worker gives: the META first
- * (the windows part's), curves that arrive before it held back, progress as the windows part reports it, and one
- * DONE once both are done, with both parts' episodes in the single worker's order (stable by start) and the
- * engine memory of both. `push` gets each joined event; returns `(part, event)` to feed.
+ * Joins the events of a split analysis's workers (splitOptions, worker 0 first) into the one stream a single
+ * worker gives: the META first (band 0's), curves that arrive before it held back, progress as band 0 reports
+ * it, and one DONE once all are done, with every worker's episodes in the single worker's order (stable by
+ * start) and the engine memory of all. `push` gets each joined event; returns `(worker, event)` to feed.
  */
-export function joinParts(push) {
+export function joinParts(workers, push) {
   let meta = false;
   const early = [];
   const done = [];
-  const memory = [0, 0];
+  const memory = new Array(workers).fill(0);
   return (part, event) => {
     if (event.wasmBytes !== undefined) memory[part] = event.wasmBytes;
-    const wasmBytes = memory[0] + memory[1];
+    const wasmBytes = memory.reduce((a, b) => a + b, 0);
     switch (event.type) {
       case 'meta':
         meta = true;
@@ -100,10 +114,10 @@ export function joinParts(push) {
         break;
       case 'done': {
         done[part] = event;
-        if (!done[0] || !done[1]) break;
-        const [windows, overall] = done;
-        const events = windows.events.map((e, channel) => mergeEvents(e, overall.events[channel]));
-        push({ ...windows, parts: ['windows', 'overall'], events, lost: overall.lost, wasmBytes });
+        if (done.filter(Boolean).length < workers) break;
+        const curves = done.find((d) => d.parts.includes('overall'));
+        const events = done[0].events.map((_, channel) => mergeEvents(done.map((d) => d.events[channel])));
+        push({ ...done[0], parts: ['windows', 'overall'], events, lost: curves.lost, wasmBytes });
         break;
       }
       default:
@@ -112,9 +126,10 @@ export function joinParts(push) {
   };
 }
 
-/** Two channels' episode columns as one, ordered by start (ties: `a`'s first, as the engine orders them). */
-function mergeEvents(a, b) {
-  const rows = [a, b].flatMap((e) => Array.from(e.start, (start, i) => ({ e, i, start })));
+/** A channel's episode columns from several workers as one, ordered by start (ties: in the workers' order, as the
+ * engine orders them). */
+function mergeEvents(all) {
+  const rows = all.flatMap((e) => Array.from(e.start, (start, i) => ({ e, i, start })));
   rows.sort((x, y) => x.start - y.start);
   return {
     start: Float64Array.from(rows, (r) => r.e.start[r.i]),

@@ -1,14 +1,15 @@
 // Node streaming helper: the analysis of a file (path), a Blob or a readable stream, as an async iterator of events,
 // with the same analysis code as the davar page. Reads 4 MiB at a time, so a file of any size streams. A file
-// given by its path is analysed in two worker threads, as the page does (the DAVAR windows with their fits, and
-// the whole-record curve with the lost data); anything else, or `workers: 1`, in this thread.
+// given by its path is analysed in a worker thread per core as the page does (the DAVAR in τ bands, the first
+// also fitting the windows, the last also streaming the whole-record curve); anything else, or `workers: 1`, in
+// this thread.
 import { createRequire } from 'node:module';
 import { open } from 'node:fs/promises';
 import { availableParallelism } from 'node:os';
 import { basename } from 'node:path';
 import { Worker } from 'node:worker_threads';
 import { analyseRecording, blobSource } from './analysis.js';
-import { PARTS, abortError, eventQueue, joinParts, normalise } from './queue.js';
+import { abortError, eventQueue, joinParts, normalise, splitOptions } from './queue.js';
 
 const api = createRequire(import.meta.url)('./node/davar.js');
 
@@ -75,7 +76,7 @@ export function analyse(source, options, { signal, workers = availableParallelis
   }
   if (!Number.isInteger(workers) || workers < 1) throw new TypeError(`analyse: workers must be a whole number of at least 1 (got ${workers})`);
   const settings = normalise(options);
-  if (typeof source === 'string' && workers > 1) return analyseInWorkers(source, settings, signal);
+  if (typeof source === 'string' && workers > 1) return analyseInWorkers(source, settings, workers, signal);
   let stopped = false;
   const queue = eventQueue(() => {
     stopped = true;
@@ -94,11 +95,12 @@ export function analyse(source, options, { signal, workers = availableParallelis
   return queue.iterator;
 }
 
-/** The analysis of the file at `path` split between two worker threads, one part each (PARTS). */
-function analyseInWorkers(path, settings, signal) {
+/** The analysis of the file at `path` split across `workers` worker threads (splitOptions). */
+function analyseInWorkers(path, settings, workers, signal) {
   // The process's Node options, but --input-type: it is for `node -e` and a worker refuses it.
   const execArgv = process.execArgv.filter((a) => !a.startsWith('--input-type'));
-  const threads = PARTS.map((parts) => new Worker(new URL('./stream-node-worker.js', import.meta.url), { execArgv, workerData: { path, options: { ...settings, parts } } }));
+  const split = splitOptions(settings, workers);
+  const threads = split.map(({ options, transfer }) => new Worker(new URL('./stream-node-worker.js', import.meta.url), { execArgv, workerData: { path, options }, transferList: transfer }));
   const stop = () => {
     threads.forEach((t) => t.terminate());
     signal?.removeEventListener('abort', abort);
@@ -108,7 +110,7 @@ function analyseInWorkers(path, settings, signal) {
     stop();
     queue.fail(abortError());
   };
-  const join = joinParts((event) => {
+  const join = joinParts(threads.length, (event) => {
     queue.push(event);
     if (event.type === 'done') {
       stop();

@@ -82,9 +82,10 @@ export type AnalysisEvent = MetaEvent | WindowsEvent | OverallEvent | ProgressEv
  * they complete. An abort (or leaving the loop early) stops the analysis; an abort rejects with an AbortError,
  * a bad file or option with an Error saying what and where.
  *
- * With `workers` of 2 or more (the default where the machine has two cores), a File, a Blob or a file path is
- * analysed in two workers, one for the DAVAR windows with their fits and one for the whole-record curve with the
- * lost data: the same events as one worker gives, in about the time of the slower part.
+ * With `workers` of 2 or more (default: the machine's cores), a File, a Blob or a file path is analysed in up to 4
+ * workers, as the davar page does: the DAVAR split in τ bands, the first worker also fitting the windows and the
+ * last also streaming the whole-record curve with the lost data. The events are the same, to the bit, as one
+ * worker gives.
  */
 export function analyse(
   source: Blob | string | AsyncIterable<Uint8Array | string>,

@@ -1,13 +1,13 @@
 // Browser streaming helper: the analysis of a File or Blob in module workers (stream-worker.js), as an async
-// iterator of events: with two cores or more, split between two workers as the davar page does (PARTS), else in
-// one. The workers run the same analysis code as the page.
-import { PARTS, abortError, eventQueue, joinParts, normalise } from './queue.js';
+// iterator of events: a worker per core, split as the davar page splits it (splitOptions). The workers run the
+// same analysis code as the page.
+import { abortError, eventQueue, joinParts, normalise, splitOptions } from './queue.js';
 
 export function analyse(source, options, { signal, workers = navigator.hardwareConcurrency || 1 } = {}) {
   if (!(source instanceof Blob)) throw new TypeError('analyse: in a browser the source must be a File or Blob');
   if (!Number.isInteger(workers) || workers < 1) throw new TypeError(`analyse: workers must be a whole number of at least 1 (got ${workers})`);
   const settings = normalise(options);
-  const split = workers > 1 ? PARTS : [undefined];
+  const split = splitOptions(settings, workers);
   const threads = split.map(() => new Worker(new URL('./stream-worker.js', import.meta.url), { type: 'module' }));
   const stop = () => {
     threads.forEach((w) => w.terminate());
@@ -25,7 +25,7 @@ export function analyse(source, options, { signal, workers = navigator.hardwareC
       queue.end();
     }
   };
-  const join = split.length > 1 ? joinParts(deliver) : (_, event) => deliver(event);
+  const join = split.length > 1 ? joinParts(split.length, deliver) : (_, event) => deliver(event);
   threads.forEach((worker, part) => {
     worker.onmessage = ({ data }) => {
       if (data.type !== 'error') return join(part, data);
@@ -41,7 +41,7 @@ export function analyse(source, options, { signal, workers = navigator.hardwareC
   if (signal?.aborted) abort();
   else {
     signal?.addEventListener('abort', abort, { once: true });
-    threads.forEach((worker, part) => worker.postMessage({ source, options: split[part] ? { ...settings, parts: split[part] } : settings }));
+    threads.forEach((worker, part) => worker.postMessage({ source, options: split[part].options }, split[part].transfer));
   }
   return queue.iterator;
 }

@@ -302,6 +302,9 @@ export interface AnalysisOptions extends DavarOptions, ReaderOptions {
   parts?: ("windows" | "overall")[];
   /** The recording's size, when known: it bounds the longest τ the whole-record curves keep state for. */
   sizeBytes?: number;
+  /** `[index, count]`: this analysis computes τ band `index` of the DAVAR split in `count` (the same options
+   *  otherwise in every band); band 0 joins the others' `takeWindows` (`joinBand`) and fits the whole rows. */
+  band?: [number, number];
 }
 
 export interface AnalysisMeta {

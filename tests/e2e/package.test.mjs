@@ -60,7 +60,7 @@ test('a readable stream gives the same analysis as the path it reads', () => {
   assert.deepEqual(out, { same: true, samples: 2_000_000, windows: 397 * 14 });
 });
 
-test('two worker threads give the same events as one thread, episodes and lost data included', () => {
+test('two and three worker threads give the same events as one thread, episodes and lost data included', () => {
   // A quiet gyro that shakes for a while and loses 30 s of telemetry (NaN), as f32.
   const rate = davar.simulateGyro({ samples: 600_000, tau0: 0.01, N: 0.3, B: 0.05, seed: 5 });
   for (let j = 200_000; j < 260_000; j++) rate[j] *= 6;
@@ -68,7 +68,9 @@ test('two worker threads give the same events as one thread, episodes and lost d
   writeFileSync(join(project, 'episodes.f32'), new Uint8Array(Float32Array.from(rate).buffer));
   const script = `
     import { analyse } from 'davar/stream';
-    const options = { tau0: 0.01, window: 20000, step: 5000, format: 'f32le' };
+    // 48 τ: enough for every worker's band to hold some.
+    const taus = Array.from({ length: 48 }, (_, i) => Math.round(1.2 ** i + i));
+    const options = { tau0: 0.01, window: 20000, step: 5000, format: 'f32le', taus };
     const collect = async (workers) => {
       const out = { meta: null, windows: [], overall: null, done: null, first: null };
       for await (const e of analyse('episodes.f32', options, { workers })) {
@@ -80,11 +82,12 @@ test('two worker threads give the same events as one thread, episodes and lost d
       }
       return out;
     };
-    const [one, two] = [await collect(1), await collect(2)];
-    const kinds = [...new Set(two.done.events[0].kind)].sort();
-    console.log(JSON.stringify({ same: JSON.stringify(one) === JSON.stringify(two), first: two.first, kinds, samples: two.done.samples }));`;
+    const [one, two, three] = [await collect(1), await collect(2), await collect(3)];
+    const kinds = [...new Set(three.done.events[0].kind)].sort();
+    const same = (a, b) => JSON.stringify(a) === JSON.stringify(b);
+    console.log(JSON.stringify({ same: [same(one, two), same(one, three)], first: three.first, kinds, samples: three.done.samples, taus: three.meta.m.length }));`;
   const out = JSON.parse(execFileSync('node', ['--input-type=module', '-e', script], { cwd: project, encoding: 'utf8' }));
-  assert.deepEqual(out, { same: true, first: 'meta', kinds: ['lost data', 'variance'], samples: 600_000 });
+  assert.deepEqual(out, { same: [true, true], first: 'meta', kinds: ['lost data', 'variance'], samples: 600_000, taus: 48 });
 });
 
 test('the streaming helper takes angle and increment records: the same analysis as their rates', () => {

@@ -41,10 +41,11 @@ class EngineWorker {
    * @param {File} file
    * @param {object} options
    * @param {AbortSignal} [signal]
+   * @param {Transferable[]} [transfer] what moves with the options (a band's ports)
    */
-  start(file, options, signal) {
+  start(file, options, signal, transfer = []) {
     signal?.addEventListener('abort', () => this.stop(), { once: true });
-    this.worker.postMessage({ type: MSG.START, file, options });
+    this.worker.postMessage({ type: MSG.START, file, options }, transfer);
   }
 
   /**

@@ -35,7 +35,7 @@ function startTools() {
 function newRun(file, options) {
   return {
     file, options, started: performance.now(), lastDraw: 0, controller: new AbortController(), worker: null, byPart: {},
-    results: new RunResults(WORKER_PARTS.length), wasmBytes: new Map(), drawPending: false,
+    layout: WORKER_LAYOUT, results: new RunResults(WORKER_LAYOUT.length), wasmBytes: new Map(), drawPending: false,
     get channels() { return this.results.channels; },
     get m() { return this.results.m; },
     get tau() { return this.results.tau; },
@@ -73,7 +73,9 @@ function start(file) {
   setState('running', `Reading ${file.name}…`);
   ui.progress.value = 0;
   drawAll(current);
-  for (const parts of WORKER_PARTS) {
+  // Band 0 hears from each other band over a port of its own.
+  const links = current.layout.slice(1).map(() => new MessageChannel());
+  current.layout.forEach(({ parts, band }, index) => {
     const worker = new EngineWorker(engine.workerUrl, engine.wasmBytes, (msg, w) => {
       if (run === current) onWorkerMessage(current, msg, w);
     }, (message) => {
@@ -81,10 +83,12 @@ function start(file) {
       finishWorker(current);
       fail(message);
     });
-    worker.start(file, { ...options, parts }, current.controller.signal);
-    current.byPart[parts[0]] = worker;
-  }
-  // The windows worker leads: progress, cancel and the debug panic go by it.
+    const ports = index === 0 ? { bandPorts: links.map((c) => c.port1) } : { bandPort: links[index - 1].port2 };
+    worker.start(file, { ...options, parts, band, ...(band ? ports : {}) }, current.controller.signal, band ? Object.values(ports).flat() : []);
+    if (index === 0) current.byPart.windows = worker;
+    if (parts.includes('overall')) current.byPart.overall = worker;
+  });
+  // Band 0's worker leads: progress, cancel and the debug panic go by it.
   current.worker = current.byPart.windows;
 }
 
@@ -94,9 +98,9 @@ function finishWorker(current) {
   current.worker = null;
 }
 
-// An analysis runs in two workers, one core each: the DAVAR windows with their fits, and the whole-record curve
-// with the lost-data runs.
-const WORKER_PARTS = [['windows'], ['overall']];
+// An analysis runs in a worker per core (up to MOST_WORKERS), each with a τ band of the DAVAR; the first also fits
+// the windows, the last also streams the whole-record curve with the lost-data runs (workerLayout, messages.js).
+const WORKER_LAYOUT = workerLayout(navigator.hardwareConcurrency || 2);
 
 /** Engine memory of all the run's workers. */
 function memoryOf(current) {

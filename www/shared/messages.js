@@ -5,7 +5,7 @@
 const MSG = Object.freeze({
   // page → worker
   INIT: 'init', // { wasm: ArrayBuffer }: first, before anything else
-  START: 'start', // { file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn, input, entry?, estimator?, curves?: ('hvar' | 'mvar')[], parts?: ('windows' | 'overall')[] } }
+  START: 'start', // { file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn, input, entry?, estimator?, curves?: ('hvar' | 'mvar')[], parts?: ('windows' | 'overall')[], band?: [index, count], bandPorts?: MessagePort[] (band 0: one per other band), bandPort?: MessagePort (another band: to band 0) } }
   CALL: 'call', // { id, method, args }: one of the worker's CALLS (worker.js), answered by ANSWER
   DEBUG_PANIC: 'debug-panic', // {}: makes the engine panic, to exercise the panic path
   BYTES: 'bytes', // { id, bytes: ArrayBuffer } or { id, error: the DOMException's name }: the answer to a READ
@@ -18,4 +18,25 @@ const MSG = Object.freeze({
   ANSWER: 'answer', // { id, value } or { id, error }: the answer to a CALL
   ERROR: 'error', // { message }
   READ: 'read', // { id, start, end }: bytes start…end of the File, which this worker may not read itself
+  // band → band 0, over its bandPort
+  BAND: 'band', // { band, channel, windows: { k, tCentre, avar, termsValid } } (its columns), then { band, done: true }
 });
+
+// Workers an analysis is split across at most: each reads and decodes the whole file.
+const MOST_WORKERS = 4;
+
+/**
+ * Which part of an analysis each of `workers` workers computes (MSG.START's `parts` and `band`): alone, all of
+ * it; else the DAVAR split in τ bands, band 0 joining the others' windows and fitting them, the last band also
+ * streaming the whole-record curves with the lost data (src/analysis/bands.rs sizes the bands for that).
+ * @param {number} workers
+ * @returns {{ parts: ('windows' | 'overall')[], band?: [number, number] }[]}
+ */
+function workerLayout(workers) {
+  const count = Math.max(1, Math.min(MOST_WORKERS, Math.floor(workers) || 1));
+  if (count === 1) return [{ parts: ['windows', 'overall'] }];
+  return Array.from({ length: count }, (_, index) => ({
+    parts: index === count - 1 ? ['windows', 'overall'] : ['windows'],
+    band: /** @type {[number, number]} */ ([index, count]),
+  }));
+}

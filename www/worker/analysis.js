@@ -21,7 +21,7 @@ const YIELD_EVERY_MS = 50;
  * defaults are the engine's own.
  */
 function engineOptions(options, size) {
-  const { columns, parts, ...rest } = options;
+  const { columns, parts, bandPorts, bandPort, ...rest } = options;
   const out = { column: columns, sizeBytes: Number.isFinite(size) ? size : undefined };
   if (parts) out.parts = parts;
   for (const [key, value] of Object.entries(rest)) if (value !== null && value !== undefined) out[key] = value;
@@ -39,14 +39,57 @@ async function analyseRecording(api, source, options, emit, pause) {
   const parts = options.parts || ['windows', 'overall'];
   const analysis = new api.Analysis(engineOptions(options, source.size));
   try {
-    return await stream(api, analysis, source, parts, emit, pause);
+    return await stream(api, analysis, source, parts, bandsOf(options, emit), emit, pause);
   } catch (e) {
     analysis.free();
     throw e;
   }
 }
 
-async function stream(api, analysis, source, parts, emit, pause) {
+/**
+ * How this worker's DAVAR band meets the others (workerLayout): band 0 collects theirs (`join` them into its
+ * analysis as they come, `finished` once each has said done), another band sends its columns (`send`) and then
+ * `done` over its port. Alone: neither.
+ */
+function bandsOf(options, emit) {
+  const [index, count] = options.band || [0, 1];
+  if (count === 1) return { lead: true, member: false, join() {}, finished: Promise.resolve(), send: null, done() {} };
+  if (index > 0) {
+    const port = options.bandPort;
+    return {
+      lead: false,
+      member: true,
+      join() {},
+      finished: Promise.resolve(),
+      send: (channel, { k, tCentre, avar, termsValid }) => port.postMessage({ type: MSG.BAND, band: index, channel, windows: { k, tCentre, avar, termsValid } }, [k.buffer, tCentre.buffer, avar.buffer, termsValid.buffer]),
+      done: () => port.postMessage({ type: MSG.BAND, band: index, done: true }),
+    };
+  }
+  const inbox = [];
+  let open = options.bandPorts.length;
+  let allDone;
+  const finished = new Promise((resolve) => { allDone = resolve; });
+  for (const port of options.bandPorts) {
+    port.onmessage = ({ data }) => {
+      if (!data.done) inbox.push(data);
+      else if (--open === 0) allDone();
+    };
+  }
+  return {
+    lead: true,
+    member: false,
+    // The other bands' windows, into the analysis once it has started (they may be ahead of it).
+    join(analysis) {
+      if (!analysis.meta()) return;
+      for (const { band, channel, windows } of inbox.splice(0)) analysis.joinBand(channel, band, windows);
+    },
+    finished,
+    send: null,
+    done() {},
+  };
+}
+
+async function stream(api, analysis, source, parts, bands, emit, pause) {
   let lastYield = performance.now();
   const breathe = () => {
     if (performance.now() - lastYield < YIELD_EVERY_MS) return null;
@@ -55,13 +98,18 @@ async function stream(api, analysis, source, parts, emit, pause) {
   };
   const windowsPart = parts.includes('windows');
   const overallPart = parts.includes('overall');
+  // Another band's windows go to band 0, which reports the whole rows.
+  const reportsWindows = windowsPart && bands.lead;
   let channels = 0;
   let lastOverall = 0;
 
   const sendWindows = () => {
+    bands.join(analysis);
     for (let channel = 0; channel < channels; channel++) {
       const windows = analysis.takeWindows(channel);
-      if (windows.count > 0) emit(MSG.WINDOWS, { channel, ...windows });
+      if (windows.count === 0) continue;
+      if (bands.send) bands.send(channel, windows);
+      else emit(MSG.WINDOWS, { channel, ...windows });
     }
   };
   const sendOverall = () => {
@@ -80,7 +128,7 @@ async function stream(api, analysis, source, parts, emit, pause) {
       if (!channels && analysis.meta()) {
         const meta = analysis.meta();
         channels = meta.channels.length;
-        if (windowsPart) emit(MSG.META, meta);
+        if (reportsWindows) emit(MSG.META, meta);
       }
       if (!channels) break;
       if (windowsPart) sendWindows();
@@ -112,10 +160,17 @@ async function stream(api, analysis, source, parts, emit, pause) {
   analysis.finish();
   await work(offset, offset);
   if (!channels) throw new Error(`${source.name} holds no samples`);
+  if (windowsPart) {
+    // Band 0's last whole rows once every band has sent its last columns.
+    await bands.finished;
+    sendWindows();
+    bands.done();
+  }
   if (overallPart) sendOverall();
   const events = Array.from({ length: channels }, (_, channel) => analysis.events(channel));
   const lost = overallPart ? events.map((e) => onlyLost(e)) : [];
-  emit(MSG.DONE, { parts, report: analysis.report(), samples: analysis.samples, events, lost, wasmBytes: api.wasmMemoryBytes() });
+  const reported = bands.member ? parts.filter((p) => p !== 'windows') : parts;
+  emit(MSG.DONE, { parts: reported, report: analysis.report(), samples: analysis.samples, events, lost, wasmBytes: api.wasmMemoryBytes() });
   return analysis;
 }
 
