@@ -1,8 +1,9 @@
 // `make bench`: every benchmark in one run on this machine, each line a ratio against its baseline, printed and
 // written into BENCHMARKS.md (between its "measured" markers) with the machine's description.
-// Steps: native Rust (benches/speed.rs) → the same cases in wasm under Node → AllanTools' per-window loop →
-// the wasm reader → 288 M samples streamed from disk in Node → the same through the page in Chromium → a profile of
-// the page's worker.
+// Steps: native Rust (benches/speed.rs) → the same cases in wasm under Node → AllanTools' per-window loop → a
+// NumPy-vectorised DAVAR → the DAVAR split by τ band across worker threads → the wasm reader → 288 M samples
+// streamed from disk in Node (the DAVAR alone, then the whole analysis in one and in every worker thread) → the same
+// through the page in Chromium → a profile of the page's worker.
 import { execFileSync, spawnSync } from 'node:child_process';
 import { existsSync, readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import { cpus, totalmem } from 'node:os';
@@ -71,6 +72,11 @@ const wasm = json('node', ['benches/speed-wasm.mjs', DIR]);
 step('AllanTools: oadev on each window in a Python loop');
 const python = allantoolsPython();
 const allantools = json(python, ['benches/allantools_loop.py', DIR]);
+step('NumPy: every term of the record at once, windows from running sums');
+const numpy = json(python, ['benches/numpy_davar.py', DIR]);
+const WORKERS = Math.max(2, cpus().length);
+step(`the DAVAR in τ bands across ${WORKERS} worker threads`);
+const bands = json('node', ['benches/davar-workers.mjs', DIR, String(WORKERS)]);
 step('the estimator family in wasm, and AllanTools on the same records');
 const familyWasm = json('node', ['benches/family-wasm.mjs', DIR]);
 const familyAllantools = json(allantoolsPython(), ['benches/allantools_family.py', DIR]);
@@ -83,6 +89,8 @@ step('288 M samples streamed from disk in Node');
 const streamNode = json('node', ['benches/stream-node.mjs', RECORD_FILE]);
 step('288 M samples through the page in headless Chromium');
 const streamChromium = json('node', ['benches/stream-chromium.mjs', RECORD_FILE]);
+step('288 M samples: the whole analysis through the Node helper, one worker thread and then every core');
+const analyseNode = json('node', ['benches/analyse-node.mjs', RECORD_FILE, String(WORKERS)]);
 step("profile of the page's worker (first 20 M samples, scaled)");
 const profile = json('node', ['benches/worker-profile.mjs', RECORD_FILE]);
 
@@ -96,7 +104,7 @@ const table = (header) => {
   rows.push('', `| ${header.join(' | ')} |`, `|${header.map(() => '---').join('|')}|`);
 };
 
-table(['case', 'samples', 'W', 'step', '|τ|', 'classical s', 'fast s', 'speed-up', 'eval ratio', 'speed-up / eval ratio', 'target ≥ 0.8']);
+table(['case', 'samples', 'W', 'step', '|τ|', 'classical s', 'fast s', 'speed-up', 'eval ratio', 'speed-up / eval ratio', 'target ≥ 0.8 (dense: speed-up ≥ 200×)']);
 const wasmByName = Object.fromEntries(wasm.cases.map((c) => [c.name, c]));
 const atByName = Object.fromEntries(allantools.cases.map((c) => [c.name, c]));
 const rates = [];
@@ -107,7 +115,7 @@ for (const c of native.cases) {
     const ratio = e.classical / e.fast;
     const dense = c.step === 1;
     row(`${c.name} (${where})`, c.samples, c.window, c.step, c.m.length, fmt(t.classicalSeconds, 3), fmt(t.fastSeconds, 3),
-      `${fmt(speedup, 3)}×`, `${fmt(ratio, 3)}×`, fmt(speedup / ratio, 2), dense ? 'shows the gain' : mark(speedup >= 0.8 * ratio));
+      `${fmt(speedup, 3)}×`, `${fmt(ratio, 3)}×`, fmt(speedup / ratio, 2), dense ? mark(speedup >= 200) : mark(speedup >= 0.8 * ratio));
     if (where === 'wasm') rates.push([c.name, e.fast / t.fastSeconds]);
   }
 }
@@ -121,30 +129,37 @@ for (const [name, r] of rates) {
   row(name, r.toExponential(2), perWindowBound ? `${mark(r >= 1e9)} (per-window cost dominates)` : mark(r >= 1e9));
 }
 
-table(['case', 'AllanTools loop s', 'windows timed', 'wasm fast s', 'wasm / AllanTools', 'target ≥ 50×', 'window 0 ADEV vs ours']);
+table(['case', 'AllanTools loop s', 'NumPy-vectorised s', 'davar, 1 worker s', `davar, ${WORKERS} workers s`, '1 worker / AllanTools (≥ 50×)',
+  '1 worker / NumPy (≥ 6×)', `${WORKERS} workers / NumPy (≥ 10×)`, `${WORKERS} workers / 1`, 'window 0 ADEV vs ours: AllanTools, NumPy']);
+const npByName = Object.fromEntries(numpy.cases.map((c) => [c.name, c]));
+const bandsByName = Object.fromEntries(bands.cases.map((c) => [c.name, c]));
 for (const c of native.cases) {
-  const a = atByName[c.name];
-  const w = wasmByName[c.name];
-  const gain = a.seconds / w.fastSeconds;
+  const [a, n, b] = [atByName[c.name], npByName[c.name], bandsByName[c.name]];
   const judged = ['x1 all m', 'x2 octave', 'x2 all m'].includes(c.name);
-  row(c.name, fmt(a.seconds, 3), `${a.windowsTimed} of ${a.windows}`, fmt(w.fastSeconds, 3), `${fmt(gain, 3)}×`,
-    judged ? mark(gain >= 50) : '—', a.firstWindowMaxRelativeDifference.toExponential(1));
+  const ratio = (x, target) => `${fmt(x, 3)}×${judged ? `: ${mark(x >= target)}` : ''}`;
+  if (!b.same) throw new Error(`${c.name}: the bands joined differ from one worker`);
+  row(c.name, `${fmt(a.seconds, 3)} (${a.windowsTimed} of ${a.windows} windows timed)`, fmt(n.seconds, 3), fmt(b.oneWorkerSeconds, 3), fmt(b.workersSeconds, 3),
+    ratio(a.seconds / b.oneWorkerSeconds, 50), ratio(n.seconds / b.oneWorkerSeconds, 6), ratio(n.seconds / b.workersSeconds, 10),
+    `${fmt(b.oneWorkerSeconds / b.workersSeconds, 2)}×`, `${a.firstWindowMaxRelativeDifference.toExponential(1)}, ${n.firstWindowMaxRelativeDifference.toExponential(1)}`);
 }
 
-table(['case', 'native fast s', 'wasm fast s', 'wasm / native', 'target ≤ 1.5']);
+table(['case', 'native fast s', 'wasm fast s', 'wasm / native', 'target ≤ 1.2']);
 for (const c of native.cases) {
   const r = wasmByName[c.name].fastSeconds / c.fastSeconds;
-  row(c.name, fmt(c.fastSeconds, 3), fmt(wasmByName[c.name].fastSeconds, 3), fmt(r, 3), mark(r <= 1.5));
+  row(c.name, fmt(c.fastSeconds, 3), fmt(wasmByName[c.name].fastSeconds, 3), fmt(r, 3), mark(r <= 1.2));
 }
 
 table(['288 M samples, f32 from disk, W = 400,000, step 4,000, 32 τ', 'wall s', 'samples / s', 'peak wasm memory', 'peak RSS', 'target']);
 row('Node (Reader + Davar)', fmt(streamNode.seconds, 3), streamNode.samples / streamNode.seconds > 0 ? (streamNode.samples / streamNode.seconds).toExponential(2) : '—',
   `${(streamNode.peakWasmBytes / MiB).toFixed(0)} MiB`, `${(streamNode.peakRssBytes / MiB).toFixed(0)} MiB`,
-  `< 30 s: ${mark(streamNode.seconds < 30)}; < 256 MB: ${mark(streamNode.peakWasmBytes < 256 * MB)}`);
-row('Chromium, the page\'s worker (file input → done)', fmt(streamChromium.seconds, 3), (streamChromium.samples / streamChromium.seconds).toExponential(2),
-  `${(streamChromium.peakWasmBytes / MiB).toFixed(0)} MiB`, '—',
-  `< 40 s: ${mark(streamChromium.seconds < 40)}; < 256 MB: ${mark(streamChromium.peakWasmBytes < 256 * MB)}; network requests: ${streamChromium.networkRequests}`);
+  `≤ 10 s: ${mark(streamNode.seconds <= 10)}; ≤ 128 MB: ${mark(streamNode.peakWasmBytes <= 128 * MB)}`);
 row('Node: of which the engine (Davar.push + take)', fmt(streamNode.engineSeconds, 3), '', '', '', '');
+const helper = (label, r) => row(label, fmt(r.seconds, 3), (streamNode.samples / r.seconds).toExponential(2), `${(r.peakWasmBytes / MiB).toFixed(0)} MiB (all workers)`, '—', '');
+helper('Node helper `analyse()`, everything the page shows, 1 worker thread', analyseNode.oneWorker);
+helper(`Node helper \`analyse()\`, everything the page shows, ${WORKERS} worker threads (${fmt(analyseNode.oneWorker.seconds / analyseNode.workers.seconds, 2)}× one; same results: ${analyseNode.same})`, analyseNode.workers);
+row('Chromium, the page (file input → done, everything it shows)', fmt(streamChromium.seconds, 3), (streamChromium.samples / streamChromium.seconds).toExponential(2),
+  `${(streamChromium.peakWasmBytes / MiB).toFixed(0)} MiB (all workers)`, '—',
+  `≤ 15 s: ${mark(streamChromium.seconds <= 15)}; ≤ 128 MB: ${mark(streamChromium.peakWasmBytes <= 128 * MB)}; network requests: ${streamChromium.networkRequests}`);
 
 table(["the page's worker, per part (wasm under Node, 20 M samples scaled to 288 M)", 's', 'share']);
 const profileTotal = Object.values(profile).reduce((a, b) => a + b, 0);
@@ -154,8 +169,7 @@ const parts = {
 };
 for (const [key, name] of Object.entries(parts)) row(name, fmt(profile[key], 3), `${((100 * profile[key]) / profileTotal).toFixed(0)} %`);
 row('total', fmt(profileTotal, 3), '100 %');
-row('the windows worker (Reader + Davar + fits)', fmt(profile.read + profile.davar + profile.fits, 3), '');
-row('the overall worker (Reader + AllanStream + GapFinder)', fmt(profile.read + profile.overall + profile.gaps, 3), '');
+row('all in one worker', fmt(profileTotal, 3), '');
 
 table(['reader, fed 1 MiB at a time (gzip 64 KiB), MB/s of plain bytes', 'native MB/s', 'wasm MB/s', 'target (wasm)']);
 for (const r of readerWasm.reader) {

@@ -19,6 +19,7 @@ function showEvents(channel) {
 const REDRAW_EVERY_MS = 150;
 const REDRAW_AT_MOST_MS = 220;
 const REDRAW_SHARE = 0.35;
+const SURFACE_3D_EVERY_MS = 1000;
 
 function scheduleDraw(current) {
   if (current.drawPending) return;
@@ -262,10 +263,15 @@ async function drawAll(current) {
     await awaitFree(nextTask());
     if (superseded()) return busy;
     const limits = wasm_bindgen.plotLimits();
-    const [shownT, shownValues] = thinned(w.tCentre.length, limits.surface3d, [[w.tCentre, 1], [surface, w.taus]]);
-    drawSurface3d(shownT, current.tau || none, shownValues, quantity);
-    await awaitFree(nextTask());
-    if (superseded()) return busy;
+    // While the file streams, the 3-D view (a few thousand polygons) follows once a second; the heatmap shows every
+    // window as it comes.
+    if (!current.worker || !(performance.now() - current.drawn3d < SURFACE_3D_EVERY_MS)) {
+      const [shownT, shownValues] = thinned(w.tCentre.length, limits.surface3d, [[w.tCentre, 1], [surface, w.taus]]);
+      drawSurface3d(shownT, current.tau || none, shownValues, quantity);
+      current.drawn3d = performance.now();
+      await awaitFree(nextTask());
+      if (superseded()) return busy;
+    }
     const latest = inView(current, windowsOf(c));
     const traces = thinned(latest.tCentre.length, limits.coefficients, [[latest.tCentre, 1], [latest.coefficients, 5], [latest.errors, 5]]);
     wasm_bindgen.drawCoefficients(ui.coeffs, ...traces, ...bands(current, c), ui.unit.value);
