@@ -105,6 +105,10 @@ test('analyse a recording from file://, draw, export the CSV, run again, with no
   const second = { tau0: 0.5, window: 300, step: 100, taus: 'decade', gaps: 'zero', column: '1' };
   assert.equal(await analyse(page, file, second), 'done');
   assert.equal(compareCsv(await exportCsv(page), davarRows(w, { ...second, grid: decade })), 0, '"zero" never gives NaN');
+  // Every m of the window: enough τ for the page's DAVAR to be split in bands across its workers, joined again.
+  const third = { tau0: 0.01, window: 400, step: 50, taus: 'all', gaps: 'omit', column: '1' };
+  assert.equal(await analyse(page, file, third), 'done');
+  compareCsv(await exportCsv(page), davarRows(w, { ...third, grid: (maxM) => Array.from({ length: maxM }, (_, i) => i + 1) }));
 
   const external = requests.filter((u) => !/^(file|blob|data):/.test(u));
   assert.deepEqual(external, [], 'the page asks for nothing outside the disk');
