@@ -86,6 +86,46 @@ export function splitOptions(settings, workers) {
 }
 
 /**
+ * The events of one analysis run by `workers` workers (splitOptions), as one async iterator: `receive(worker,
+ * event)` takes each worker's events (an `error` event fails the run), `fail(error)` fails it, `start(post)` posts
+ * the work unless `signal` has already aborted. `terminate` stops the workers: at the end, on an abort, on a
+ * failure or when the reader leaves the loop.
+ */
+export function workerRun(workers, signal, terminate) {
+  const stop = () => {
+    terminate();
+    signal?.removeEventListener('abort', abort);
+  };
+  const queue = eventQueue(stop);
+  const abort = () => {
+    stop();
+    queue.fail(abortError());
+  };
+  const fail = (error) => {
+    stop();
+    queue.fail(error);
+  };
+  const deliver = (event) => {
+    queue.push(event);
+    if (event.type === 'done') {
+      stop();
+      queue.end();
+    }
+  };
+  const join = workers > 1 ? joinParts(workers, deliver) : (_, event) => deliver(event);
+  return {
+    iterator: queue.iterator,
+    receive: (worker, event) => (event.type === 'error' ? fail(new Error(event.message)) : join(worker, event)),
+    fail,
+    start(post) {
+      if (signal?.aborted) return abort();
+      signal?.addEventListener('abort', abort, { once: true });
+      post();
+    },
+  };
+}
+
+/**
  * Joins the events of a split analysis's workers (splitOptions, worker 0 first) into the one stream a single
  * worker gives: the META first (band 0's), curves that arrive before it held back, progress as band 0 reports
  * it, and one DONE once all are done, with every worker's episodes in the single worker's order (stable by

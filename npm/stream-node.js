@@ -9,7 +9,7 @@ import { availableParallelism } from 'node:os';
 import { basename } from 'node:path';
 import { Worker } from 'node:worker_threads';
 import { analyseRecording, blobSource } from './analysis.js';
-import { abortError, eventQueue, joinParts, normalise, splitOptions } from './queue.js';
+import { abortError, eventQueue, normalise, splitOptions, workerRun } from './queue.js';
 
 const api = createRequire(import.meta.url)('./node/davar.js');
 
@@ -100,35 +100,15 @@ function analyseInWorkers(path, settings, workers, signal) {
   // The process's Node options, but --input-type: it is for `node -e` and a worker refuses it.
   const execArgv = process.execArgv.filter((a) => !a.startsWith('--input-type'));
   const split = splitOptions(settings, workers);
-  const threads = split.map(({ options, transfer }) => new Worker(new URL('./stream-node-worker.js', import.meta.url), { execArgv, workerData: { path, options }, transferList: transfer }));
-  const stop = () => {
-    threads.forEach((t) => t.terminate());
-    signal?.removeEventListener('abort', abort);
-  };
-  const queue = eventQueue(stop);
-  const abort = () => {
-    stop();
-    queue.fail(abortError());
-  };
-  const join = joinParts(threads.length, (event) => {
-    queue.push(event);
-    if (event.type === 'done') {
-      stop();
-      queue.end();
-    }
-  });
-  threads.forEach((thread, part) => {
-    thread.on('message', (event) => {
-      if (event.type !== 'error') return join(part, event);
-      stop();
-      queue.fail(new Error(event.message));
-    });
-    thread.on('error', (e) => {
-      stop();
-      queue.fail(e);
+  let threads = [];
+  const run = workerRun(split.length, signal, () => threads.forEach((t) => t.terminate()));
+  run.start(() => {
+    threads = split.map(({ options, transfer }, part) => {
+      const thread = new Worker(new URL('./stream-node-worker.js', import.meta.url), { execArgv, workerData: { path, options }, transferList: transfer });
+      thread.on('message', (event) => run.receive(part, event));
+      thread.on('error', run.fail);
+      return thread;
     });
   });
-  if (signal?.aborted) abort();
-  else signal?.addEventListener('abort', abort, { once: true });
-  return queue.iterator;
+  return run.iterator;
 }
