@@ -2,7 +2,7 @@
 
 use davar::simulate::{self, Gaussian};
 use davar::stats::{
-    allan, Algorithm, AllanOptions, Davar, DavarConfig, DavarWindows, GapPolicy, TauGrid,
+    allan, Algorithm, AllanOptions, Davar, DavarConfig, DavarWindows, GapPolicy, InputKind, TauGrid,
 };
 
 fn both(rate: &[f64], window: usize, step: usize, gaps: GapPolicy) -> [DavarWindows; 2] {
@@ -97,6 +97,19 @@ fn values_near_f64_max_are_refused_with_their_place() {
         .unwrap_err()
         .reason
         .starts_with("sample 42 is -inf"));
+    // Found wherever it is, among missing samples too.
+    let mut long = vec![1.0; 1000];
+    long[3] = f64::NAN;
+    long[777] = -2e100;
+    let e = Davar::run(&DavarConfig::new(1.0, 10, 1), &long).unwrap_err();
+    assert!(e.reason.starts_with("sample 777 is -2"), "{}", e.reason);
+    // A conversion to rate can take a sample beyond the range: increments of 1e-50 every 1e-300 s.
+    let increments = DavarConfig {
+        input: InputKind::Increment,
+        ..DavarConfig::new(1e-300, 10, 1)
+    };
+    let e = Davar::run(&increments, &[1e-50; 20]).unwrap_err();
+    assert!(e.reason.starts_with("sample 0 is 1"), "{}", e.reason);
     // Large but physical-range values are fine.
     w[42] = 1e90;
     assert!(allan(&w, &AllanOptions::new(1.0))

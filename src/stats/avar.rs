@@ -166,10 +166,17 @@ pub const MAX_SAMPLE_MAGNITUDE: f64 = 1e100;
 
 /// The first sample that is infinite or beyond ±`MAX_SAMPLE_MAGNITUDE` (NaN, a missing sample, is fine).
 pub fn check_samples(rate: &[f64]) -> Result<(), (usize, f64)> {
-    match rate.iter().position(|w| w.abs() > MAX_SAMPLE_MAGNITUDE) {
-        Some(i) => Err((i, rate[i])),
-        None => Ok(()),
+    let beyond = |w: &f64| w.abs() > MAX_SAMPLE_MAGNITUDE;
+    // Blocks checked without an early exit (a loop compilers vectorise); the place only once one is found.
+    let any_beyond = |block: &[f64]| block.iter().fold(false, |any, w| any | beyond(w));
+    if !rate.chunks(256).any(any_beyond) {
+        return Ok(());
     }
+    let i = rate
+        .iter()
+        .position(beyond)
+        .expect("a sample beyond the range");
+    Err((i, rate[i]))
 }
 
 pub(crate) fn sample_message(index: u64, value: f64) -> String {

@@ -47,16 +47,29 @@ impl PrefixBuffer {
 
     pub fn push(&mut self, rate: &[f64]) {
         let (mut sum, mut missing) = (*self.sums.last().unwrap(), *self.missing.last().unwrap());
-        self.sums.reserve(rate.len());
-        self.missing.reserve(rate.len());
-        for &w in rate {
-            if w.is_nan() {
-                missing = missing.wrapping_add(1);
-            } else {
-                sum += w - *self.offset.get_or_insert(w);
-            }
-            self.sums.push(sum);
-            self.missing.push(missing);
+        if self.offset.is_none() {
+            self.offset = rate.iter().copied().find(|w| !w.is_nan());
+        }
+        let offset = self.offset.unwrap_or(0.0);
+        // Without a missing sample (the usual chunk) the count stays as it is, and the sums are one tight loop.
+        if !rate.iter().fold(false, |any, w| any | w.is_nan()) {
+            self.missing
+                .resize(self.missing.len() + rate.len(), missing);
+            self.sums.extend(rate.iter().map(|&w| {
+                sum += w - offset;
+                sum
+            }));
+        } else {
+            self.sums.extend(rate.iter().map(|&w| {
+                if !w.is_nan() {
+                    sum += w - offset;
+                }
+                sum
+            }));
+            self.missing.extend(rate.iter().map(|w| {
+                missing = missing.wrapping_add(w.is_nan() as u32);
+                missing
+            }));
         }
         if let Some(double) = &mut self.double {
             // T[c + 1] = T[c] + S[c] for each new S[c].
@@ -143,15 +156,8 @@ impl PrefixBuffer {
         if from >= to {
             return 0;
         }
-        let v: &[f64] = if of_double {
-            self.double
-                .as_deref()
-                .expect("a buffer made with_double_integral")
-        } else {
-            &self.sums
-        };
         let (lo, m) = ((from - self.base) as usize, m as usize);
-        let reach = if of_double { 3 * m - 1 } else { 3 * m };
+        let (v, reach) = self.third_of(of_double, m);
         let before = if PLAIN { 0.0 } else { acc.value() };
         let mut valid = 0;
         for k in lo..lo + (to - from) as usize {
@@ -170,6 +176,45 @@ impl PrefixBuffer {
             acc.note((acc.value() - before).abs(), valid);
         }
         valid
+    }
+
+    /// `(D_m[i]/τ0)²` of term `i`, or None when one of the 2m samples it spans is missing.
+    #[inline(always)]
+    pub fn second_term(&self, m: u64, i: u64) -> Option<f64> {
+        let (k, m) = ((i - self.base) as usize, m as usize);
+        if self.missing[k] != self.missing[k + 2 * m] {
+            return None;
+        }
+        let d = self.sums[k + 2 * m] - 2.0 * self.sums[k + m] + self.sums[k];
+        Some(d * d)
+    }
+
+    /// `H²` of term `i` (see [`accumulate_third`](Self::accumulate_third)), or None when one of its samples is
+    /// missing.
+    #[inline(always)]
+    pub fn third_term(&self, m: u64, i: u64, of_double: bool) -> Option<f64> {
+        let (k, m) = ((i - self.base) as usize, m as usize);
+        let (v, reach) = self.third_of(of_double, m);
+        if self.missing[k] != self.missing[k + reach] {
+            return None;
+        }
+        let h = v[k + 3 * m] - 3.0 * v[k + 2 * m] + 3.0 * v[k + m] - v[k];
+        Some(h * h)
+    }
+
+    /// What third differences are taken of (S, or T for the modified Allan variance) and how far past a term's
+    /// first sample its samples reach.
+    #[inline(always)]
+    fn third_of(&self, of_double: bool, m: usize) -> (&[f64], usize) {
+        if of_double {
+            let double = self.double.as_deref();
+            (
+                double.expect("a buffer made with_double_integral"),
+                3 * m - 1,
+            )
+        } else {
+            (&self.sums, 3 * m)
+        }
     }
 
     /// Adds `sign·(D_m[i]/τ0)²` for the valid terms `i` in `from..to` to `acc`; returns how many were valid.

@@ -3,7 +3,8 @@
 //!
 //! For window k (start s_k = k·step), `Σ_k(m) = Σ_{i=s_k}^{s_k+W−2m} D_m[i]²`, and the paper's recursion is
 //! `Σ_{k+1}(m) = Σ_k(m) − Σ_{i=s_k}^{s_{k+1}−1} D_m[i]² + Σ_{i=s_k+W−2m+1}^{s_{k+1}+W−2m} D_m[i]²`.
-//! Here the entering terms are added, a contiguous run of `i` per τ, as the samples that complete them arrive.
+//! Here the entering terms are added, a contiguous run of `i` per τ, as the samples that complete them arrive;
+//! the windows a batch of samples completes are computed a τ at a time, so that each τ's sums stay in cache.
 //! Each term is evaluated once: its square goes to the sum of its segment (the `step` terms from a multiple of
 //! `step`, which is where windows start), a complete segment's sum joins the window's, and a window leaving takes
 //! its first segment's sum back out, bit for bit the value it put in. With a step of a few samples, or more steps
@@ -20,7 +21,7 @@
 
 use std::collections::VecDeque;
 
-use super::{DavarWindows, Plan, WindowEngine};
+use super::{DavarEstimator, DavarWindows, Plan, WindowEngine};
 use crate::stats::prefix::PrefixBuffer;
 use crate::stats::summation::{BlockedSum, LaneSum};
 
@@ -39,6 +40,11 @@ const SLICE: usize = 1 << 16;
 /// that many values per τ); otherwise it evaluates its leaving terms again.
 const MIN_SEGMENT_STEP: usize = 4;
 const MAX_SEGMENTS: usize = 1024;
+/// Runs of at most this many terms (a small step's entering and leaving terms) are added a term at a time,
+/// without the slicing and lane alignment that pay off only over longer runs.
+const FEW_TERMS: u64 = 4;
+/// A batch holds at most this many windows × τ (16 bytes each), so that it stays in cache.
+const BATCH_CELLS: usize = 1 << 14;
 
 /// One τ's sums over the current window.
 struct TauSums {
@@ -80,12 +86,47 @@ impl TauSums {
         self.complete_valid = 0;
     }
 
+    /// Adds `sign·term` for the valid terms `from..to` to the running sum (not segmented); returns how many were
+    /// valid. A small step's few entering or leaving terms go one at a time, each term's magnitude noted.
+    #[inline(always)]
+    fn running(
+        &mut self,
+        plan: &Plan,
+        prefix: &PrefixBuffer,
+        m: u32,
+        from: u64,
+        to: u64,
+        sign: f64,
+    ) -> u64 {
+        if to - from > FEW_TERMS {
+            return plan
+                .estimator
+                .accumulate(prefix, m, from, to, sign, &mut self.complete);
+        }
+        let (complete, m) = (&mut self.complete, m as u64);
+        let mut add_each = |term: &dyn Fn(u64) -> Option<f64>| {
+            let mut valid = 0;
+            for i in from..to {
+                if let Some(x) = term(i) {
+                    complete.add(i, sign * x);
+                    complete.note(x, 1);
+                    valid += 1;
+                }
+            }
+            valid
+        };
+        match plan.estimator {
+            DavarEstimator::Avar => add_each(&|i| prefix.second_term(m, i)),
+            DavarEstimator::Hvar => add_each(&|i| prefix.third_term(m, i, false)),
+            DavarEstimator::Mvar => add_each(&|i| prefix.third_term(m, i, true)),
+        }
+    }
+
     /// Adds terms `from..to` (of one window, in order).
+    #[inline(always)]
     fn add_terms(&mut self, plan: &Plan, prefix: &PrefixBuffer, m: u32, from: u64, to: u64) {
         if !self.segmented {
-            self.complete_valid +=
-                plan.estimator
-                    .accumulate(prefix, m, from, to, 1.0, &mut self.complete);
+            self.complete_valid += self.running(plan, prefix, m, from, to, 1.0);
             return;
         }
         let step = plan.step as u64;
@@ -111,6 +152,12 @@ impl TauSums {
         }
     }
 
+    /// Recomputes the sums over all the terms of the window starting at `start` directly from the buffer.
+    fn recompute(&mut self, plan: &Plan, prefix: &PrefixBuffer, m: u32, start: u64) {
+        self.reset(start / plan.step as u64);
+        self.add_terms(plan, prefix, m, start, start + plan.total_terms(m));
+    }
+
     /// Σ (D_m/τ0)² over the window's terms so far, and how many were valid.
     fn window(&self) -> (f64, u64) {
         (
@@ -121,6 +168,7 @@ impl TauSums {
 
     /// The window moves on from `start` by one step: its first `step` terms leave (`shared`: the next window has
     /// terms in common with this one).
+    #[inline(always)]
     fn advance(&mut self, plan: &Plan, prefix: &PrefixBuffer, m: u32, start: u64, shared: bool) {
         let next = self.front + 1;
         if !shared {
@@ -136,9 +184,7 @@ impl TauSums {
             self.complete_valid -= valid;
         } else {
             let leaving = start + plan.step as u64;
-            self.complete_valid -=
-                plan.estimator
-                    .accumulate(prefix, m, start, leaving, -1.0, &mut self.complete);
+            self.complete_valid -= self.running(plan, prefix, m, start, leaving, -1.0);
         }
         self.front = next;
         if self.complete_valid == 0 {
@@ -159,6 +205,8 @@ pub(super) struct FastDavar {
     processed: u64,
     windows_until_reanchor: usize,
     reanchor_period: usize,
+    /// A batch's windows, row-major `[window][tau]`: Σ D_m² (τ0 put back) and the valid terms.
+    batch: Vec<(f64, u64)>,
 }
 
 impl FastDavar {
@@ -183,84 +231,109 @@ impl FastDavar {
             processed: 0,
             windows_until_reanchor: reanchor_period,
             reanchor_period,
+            batch: Vec::new(),
         }
     }
 
-    /// Adds the terms completed by samples `c` in `(from, to]`: `i = c − span`, kept if inside the current window.
-    fn add_entering_terms(&mut self, plan: &Plan, from: u64, to: u64) {
-        for (mi, &m) in plan.m.iter().enumerate() {
-            let span = plan.span(m);
-            let first = (from + 1).saturating_sub(span).max(self.start);
-            let end = (to + 1).saturating_sub(span);
-            self.sums[mi].add_terms(plan, &self.prefix, m, first, end);
-        }
-    }
-
-    /// Recomputes τ number `mi`'s sums over the current window's terms directly from the buffer.
-    fn recompute(&mut self, plan: &Plan, mi: usize) {
-        let m = plan.m[mi];
-        let end = self.start + plan.total_terms(m);
-        let sums = &mut self.sums[mi];
-        sums.reset(self.start / plan.step as u64);
-        sums.add_terms(plan, &self.prefix, m, self.start, end);
-    }
-
-    /// Emits the window whose last sample just arrived, then removes the terms that leave with the next step.
-    fn complete_window(&mut self, plan: &Plan, out: &mut DavarWindows) {
-        self.windows_until_reanchor -= 1;
-        if self.windows_until_reanchor == 0 {
-            self.prefix.recentre();
-            (0..plan.m.len()).for_each(|mi| self.recompute(plan, mi));
-            self.windows_until_reanchor = self.reanchor_period;
-        }
-        // A sum that once held terms 10³⁰ times its value cannot promise its digits: recompute that τ exactly.
-        for mi in 0..plan.m.len() {
-            if !self.sums[mi].complete.is_accurate_to(ACCURACY) {
-                self.recompute(plan, mi);
-            }
-        }
+    /// Takes one τ through the batch: the windows `0..count` (the first starting at `self.start`) completed
+    /// without re-centring, then the terms the samples up to `upto` complete for the window after (unless that
+    /// window re-anchors, which recomputes its sums). One τ at a time, so that its sums stay in cache.
+    fn run_tau(&mut self, plan: &Plan, mi: usize, count: usize, upto: u64, reanchors: bool) {
+        let (m, window, step) = (plan.m[mi], plan.window as u64, plan.step as u64);
+        let (span, total) = (plan.span(m), plan.total_terms(m));
+        let (sums, prefix) = (&mut self.sums[mi], &self.prefix);
         let tau0_sq = plan.tau0 * plan.tau0;
-        plan.emit(
-            self.k,
-            self.sums.iter().map(|s| {
-                let (sum, valid) = s.window();
-                (sum * tau0_sq, valid)
-            }),
-            out,
-        );
+        let taus = plan.m.len();
+        // Adds the terms completed by samples `c` in `(from, to]`: `i = c − span`, kept if inside the window.
+        let enter = |sums: &mut TauSums, start: u64, from: u64, to: u64| {
+            let first = (from + 1).saturating_sub(span).max(start);
+            sums.add_terms(plan, prefix, m, first, (to + 1).saturating_sub(span));
+        };
+        let (mut start, mut processed) = (self.start, self.processed);
+        for w in 0..count {
+            let end = start + window;
+            enter(sums, start, processed, end);
+            processed = end;
+            // A sum that once held terms 10³⁰ times its value cannot promise its digits: recompute it exactly.
+            if !sums.complete.is_accurate_to(ACCURACY) {
+                sums.recompute(plan, prefix, m, start);
+            }
+            let (sum, valid) = sums.window();
+            self.batch[w * taus + mi] = (sum * tau0_sq, valid);
+            let next = start + step;
+            sums.advance(plan, prefix, m, start, next < start + total);
+            start = next;
+        }
+        if !reanchors {
+            enter(sums, start, processed, upto);
+        }
+    }
 
-        let next_start = self.start + plan.step as u64;
-        for (sums, &m) in self.sums.iter_mut().zip(&plan.m) {
-            let shared = next_start < self.start + plan.total_terms(m);
+    /// Completes the re-anchoring window (the batch's last, starting at `self.start`): the buffer is re-centred
+    /// and every τ's sums recomputed exactly from it.
+    fn reanchor(&mut self, plan: &Plan, row: usize) {
+        self.prefix.recentre();
+        let taus = plan.m.len();
+        let tau0_sq = plan.tau0 * plan.tau0;
+        let step = plan.step as u64;
+        for (mi, sums) in self.sums.iter_mut().enumerate() {
+            let m = plan.m[mi];
+            sums.recompute(plan, &self.prefix, m, self.start);
+            let (sum, valid) = sums.window();
+            self.batch[row * taus + mi] = (sum * tau0_sq, valid);
+            let shared = self.start + step < self.start + plan.total_terms(m);
             sums.advance(plan, &self.prefix, m, self.start, shared);
         }
-        self.start = next_start;
-        self.k += 1;
     }
 }
 
 impl WindowEngine for FastDavar {
     fn push(&mut self, plan: &Plan, rate: &[f64], out: &mut DavarWindows) {
-        let window = plan.window as u64;
+        let (window, step) = (plan.window as u64, plan.step as u64);
+        let taus = plan.m.len();
         let mut rest = rate;
         while !rest.is_empty() {
             // Removal and re-anchoring reach back to the window's start; entering terms never before it.
             self.prefix.discard_before(self.start.min(self.processed));
-            // Samples enter the buffer only up to the next window's end, so that re-centring (at window ends)
-            // sees the same buffer whatever the chunking: results are bit-identical for any chunk sizes.
-            let window_end = self.start + window;
+            // A batch of samples ends at the latest with the next re-anchoring window, so that re-centring (at that
+            // window's end) sees the same buffer whatever the chunking: results are bit-identical for any chunk
+            // sizes. Its windows are then computed a τ at a time.
+            let reanchor_end =
+                self.start + (self.windows_until_reanchor as u64 - 1) * step + window;
+            let most_windows = (BATCH_CELLS / taus.max(1)).max(1) as u64;
+            let batch_end = self.start + (most_windows - 1) * step + window;
             let take = rest
                 .len()
-                .min((window_end - self.processed) as usize)
+                .min((reanchor_end.min(batch_end) - self.processed) as usize)
                 .min(SLICE);
             let (now, later) = rest.split_at(take);
             rest = later;
             self.prefix.push(now);
             let upto = self.processed + take as u64;
-            self.add_entering_terms(plan, self.processed, upto);
+            let windows = if upto >= self.start + window {
+                ((upto - self.start - window) / step + 1) as usize
+            } else {
+                0
+            };
+            let reanchors = windows == self.windows_until_reanchor;
+            let plain = windows - reanchors as usize;
+            self.batch.clear();
+            self.batch.resize(windows * taus, (0.0, 0));
+            for mi in 0..taus {
+                self.run_tau(plan, mi, plain, upto, reanchors);
+            }
+            self.start += plain as u64 * step;
+            if reanchors {
+                self.reanchor(plan, plain);
+                self.start += step;
+                self.windows_until_reanchor = self.reanchor_period;
+            } else {
+                self.windows_until_reanchor -= plain;
+            }
             self.processed = upto;
-            if upto == window_end {
-                self.complete_window(plan, out);
+            for row in self.batch.chunks_exact(taus.max(1)).take(windows) {
+                plan.emit(self.k, row.iter().copied(), out);
+                self.k += 1;
             }
         }
     }

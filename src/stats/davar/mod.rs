@@ -384,11 +384,14 @@ impl Davar {
             value,
         })?;
         let rate = self.to_rate.convert(samples);
+        // A conversion (from angle or increments) may take a sample beyond the range.
+        if let std::borrow::Cow::Owned(converted) = &rate {
+            check_samples(converted).map_err(|(i, value)| PushError::Sample {
+                index: self.samples + i as u64,
+                value,
+            })?;
+        }
         let rate = &rate[..];
-        check_samples(rate).map_err(|(i, value)| PushError::Sample {
-            index: self.samples + i as u64,
-            value,
-        })?;
         self.samples += rate.len() as u64;
         let before = self.pending.count();
         self.engine.push(&self.plan, rate, &mut self.pending);
