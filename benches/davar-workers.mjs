@@ -1,14 +1,17 @@
 // The speed cases' DAVAR split by τ band across worker threads, as the page and the helpers split an analysis (the
 // DAVAR part alone: no fits, no whole-record curve): each worker computes its band of the grid on the same record
 // (target/bench/*.f64, fed in chunks of 65,536 samples), the bands are joined and checked equal, to the bit, to
-// one worker's. Timed from the start signal to the last band in, after a first run that loads and compiles the
-// module in each worker (as a page's workers are warm after their first seconds); best of three. Prints one JSON
+// one worker's. Timed from the start signal to the last band in, after untimed runs that load the module in each
+// worker and let V8 replace its baseline code by the optimised code it compiles in the background (as a page's
+// workers are warm after their first seconds); best of three. Prints one JSON
 // line. Usage: node benches/davar-workers.mjs [dir] [workers]
 import { Worker, isMainThread, parentPort, workerData } from 'node:worker_threads';
 import { createRequire } from 'node:module';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+
+const WARM_UP_RUNS = 3;
 
 const rateOf = (file) => {
   const bytes = readFileSync(file);
@@ -48,7 +51,7 @@ if (!isMainThread) {
       t.once('message', resolve);
       t.postMessage('go');
     })));
-    await go();
+    for (let round = 0; round < WARM_UP_RUNS; round++) await go();
     const started = performance.now();
     const results = await go();
     const seconds = (performance.now() - started) / 1000;

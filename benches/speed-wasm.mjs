@@ -1,5 +1,6 @@
 // The speed cases of benches/speed.rs repeated in wasm under Node, on the same records (target/bench/*.f64,
-// written by the native run), fed in chunks of 65,536 samples as there. Prints one JSON line.
+// written by the native run), fed in chunks of 65,536 samples as there, after untimed warm-up runs. Prints one
+// JSON line.
 import { createRequire } from 'node:module';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -8,6 +9,8 @@ const require = createRequire(import.meta.url);
 const davar = require('../pkg/node/davar.js');
 const dir = process.argv[2] || 'target/bench';
 const native = JSON.parse(readFileSync(join(dir, 'native.json'), 'utf8'));
+
+const WARM_UP_RUNS = 3;
 
 function time(rate, options) {
   const started = performance.now();
@@ -28,6 +31,9 @@ const cases = native.cases.map((c) => {
   const options = { tau0: c.tau0, window: c.window, step: c.step, taus: c.m };
   let fast = Infinity;
   let classical = Infinity;
+  // V8 runs a wasm function's baseline code until it is hot and its optimised code, compiled in the background,
+  // is ready: a few untimed runs first, so that the short cases time the code a long run uses.
+  for (let round = 0; round < WARM_UP_RUNS; round++) time(rate, options);
   for (let round = 0; round < 3; round++) {
     const a = time(rate, { ...options, algorithm: 'classical' });
     const b = time(rate, options);

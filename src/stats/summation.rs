@@ -75,13 +75,15 @@ impl LaneSum {
         self.terms += terms;
     }
 
-    /// Whether `value()` is within `relative` of the exact sum, by the bound `2u|S| + 4n u² Σ|x|` of compensated
+    /// `value()` where it is within `relative` of the exact sum (else None), by the bound `2u|S| + 4n u² Σ|x|` of compensated
     /// summation (Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., §4.3), plus the lanes' sum.
-    pub fn is_accurate_to(&self, relative: f64) -> bool {
-        let value = self.value().abs();
-        self.magnitude == 0.0
-            || 5.0 * U * value + 4.0 * self.terms as f64 * U * U * self.magnitude
-                <= relative * value
+    #[inline]
+    pub fn accurate_value(&self, relative: f64) -> Option<f64> {
+        let value = self.value();
+        let size = value.abs();
+        let accurate = self.magnitude == 0.0
+            || 5.0 * U * size + 4.0 * self.terms as f64 * U * U * self.magnitude <= relative * size;
+        accurate.then_some(value)
     }
 }
 
@@ -197,16 +199,16 @@ mod tests {
         s.add(0, -1e16);
         s.note(1e16, 1);
         assert_eq!(s.value(), 16.0);
-        assert!(s.is_accurate_to(1e-12));
+        assert!(s.accurate_value(1e-12).is_some());
         let mut wide = LaneSum::default();
         for (i, x) in [1e180, 1.0, -1e180].into_iter().enumerate() {
             wide.add(i as u64 * 4, x);
             wide.note(x.abs(), 1);
         }
         assert!(
-            !wide.is_accurate_to(1e-12),
+            !wide.accurate_value(1e-12).is_some(),
             "1e180 against 1 is beyond what compensation can promise"
         );
-        assert!(LaneSum::default().is_accurate_to(1e-12));
+        assert!(LaneSum::default().accurate_value(1e-12).is_some());
     }
 }

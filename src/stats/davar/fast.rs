@@ -98,7 +98,7 @@ impl TauSums {
         to: u64,
         sign: f64,
     ) -> u64 {
-        if to - from > FEW_TERMS {
+        if to.saturating_sub(from) > FEW_TERMS {
             return plan
                 .estimator
                 .accumulate(prefix, m, from, to, sign, &mut self.complete);
@@ -160,10 +160,22 @@ impl TauSums {
 
     /// Σ (D_m/τ0)² over the window's terms so far, and how many were valid.
     fn window(&self) -> (f64, u64) {
-        (
-            self.complete.value() + self.filling.value(),
-            self.complete_valid + self.filling_valid,
-        )
+        self.window_if_accurate(f64::INFINITY)
+            .expect("any sum is within an infinite error")
+    }
+
+    /// [`window`](Self::window) if the complete segments' sum is within `relative` of exact, else None.
+    #[inline(always)]
+    fn window_if_accurate(&self, relative: f64) -> Option<(f64, u64)> {
+        let complete = self.complete.accurate_value(relative)?;
+        Some(if self.segmented {
+            (
+                complete + self.filling.value(),
+                self.complete_valid + self.filling_valid,
+            )
+        } else {
+            (complete, self.complete_valid)
+        })
     }
 
     /// The window moves on from `start` by one step: its first `step` terms leave (`shared`: the next window has
@@ -255,10 +267,10 @@ impl FastDavar {
             enter(sums, start, processed, end);
             processed = end;
             // A sum that once held terms 10³⁰ times its value cannot promise its digits: recompute it exactly.
-            if !sums.complete.is_accurate_to(ACCURACY) {
+            let (sum, valid) = sums.window_if_accurate(ACCURACY).unwrap_or_else(|| {
                 sums.recompute(plan, prefix, m, start);
-            }
-            let (sum, valid) = sums.window();
+                sums.window()
+            });
             self.batch[w * taus + mi] = (sum * tau0_sq, valid);
             let next = start + step;
             sums.advance(plan, prefix, m, start, next < start + total);
@@ -317,8 +329,10 @@ impl WindowEngine for FastDavar {
             };
             let reanchors = windows == self.windows_until_reanchor;
             let plain = windows - reanchors as usize;
-            self.batch.clear();
-            self.batch.resize(windows * taus, (0.0, 0));
+            // Every cell of the batch's windows is written before it is read.
+            if self.batch.len() < windows * taus {
+                self.batch.resize(windows * taus, (0.0, 0));
+            }
             for mi in 0..taus {
                 self.run_tau(plan, mi, plain, upto, reanchors);
             }
@@ -331,7 +345,7 @@ impl WindowEngine for FastDavar {
                 self.windows_until_reanchor -= plain;
             }
             self.processed = upto;
-            for row in self.batch.chunks_exact(taus.max(1)).take(windows) {
+            for row in self.batch[..windows * taus].chunks_exact(taus.max(1)) {
                 plan.emit(self.k, row.iter().copied(), out);
                 self.k += 1;
             }
