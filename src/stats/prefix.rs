@@ -14,7 +14,8 @@ pub(crate) struct PrefixBuffer {
     /// With the double integral on: `T[c] = Σ_{k<c} S[k]` for `c` from the base to one past the newest sample
     /// (T[c + 1] needs only S[c]), for the modified Allan variance, whose terms are its third differences.
     double: Option<Vec<f64>>,
-    /// Running count of missing samples; wrapping arithmetic is exact for differences below 2³².
+    /// Running count of missing samples, beside `sums`; empty until the first one (a third of the memory saved
+    /// for the usual gap-free record). Wrapping arithmetic is exact for differences below 2³².
     missing: Vec<u32>,
     /// The `c` of `sums[0]`.
     base: u64,
@@ -26,7 +27,7 @@ impl PrefixBuffer {
         Self {
             sums: vec![0.0],
             double: None,
-            missing: vec![0],
+            missing: Vec::new(),
             base: 0,
             offset: None,
         }
@@ -46,20 +47,26 @@ impl PrefixBuffer {
     }
 
     pub fn push(&mut self, rate: &[f64]) {
-        let (mut sum, mut missing) = (*self.sums.last().unwrap(), *self.missing.last().unwrap());
+        let mut sum = *self.sums.last().unwrap();
         if self.offset.is_none() {
             self.offset = rate.iter().copied().find(|w| !w.is_nan());
         }
         let offset = self.offset.unwrap_or(0.0);
         // Without a missing sample (the usual chunk) the count stays as it is, and the sums are one tight loop.
         if !rate.iter().fold(false, |any, w| any | w.is_nan()) {
-            self.missing
-                .resize(self.missing.len() + rate.len(), missing);
+            if let Some(&missing) = self.missing.last() {
+                self.missing
+                    .resize(self.missing.len() + rate.len(), missing);
+            }
             self.sums.extend(rate.iter().map(|&w| {
                 sum += w - offset;
                 sum
             }));
         } else {
+            if self.missing.is_empty() {
+                self.missing.resize(self.sums.len(), 0);
+            }
+            let mut missing = *self.missing.last().unwrap();
             self.sums.extend(rate.iter().map(|&w| {
                 if !w.is_nan() {
                     sum += w - offset;
@@ -88,7 +95,9 @@ impl PrefixBuffer {
         let drop = c.saturating_sub(self.base).min(self.sums.len() as u64 - 1) as usize;
         if drop > 0 && drop >= self.sums.len() / 2 {
             self.sums.drain(..drop);
-            self.missing.drain(..drop);
+            if !self.missing.is_empty() {
+                self.missing.drain(..drop);
+            }
             if let Some(double) = &mut self.double {
                 double.drain(..drop);
             }
@@ -161,7 +170,7 @@ impl PrefixBuffer {
         let before = if PLAIN { 0.0 } else { acc.value() };
         let mut valid = 0;
         for k in lo..lo + (to - from) as usize {
-            if self.missing[k] != self.missing[k + reach] {
+            if self.gap_between(k, k + reach) {
                 continue;
             }
             let h = v[k + 3 * m] - 3.0 * v[k + 2 * m] + 3.0 * v[k + m] - v[k];
@@ -178,11 +187,17 @@ impl PrefixBuffer {
         valid
     }
 
+    /// Whether a sample is missing between buffer entries `k` and `later`.
+    #[inline(always)]
+    fn gap_between(&self, k: usize, later: usize) -> bool {
+        !self.missing.is_empty() && self.missing[k] != self.missing[later]
+    }
+
     /// `(D_m[i]/τ0)²` of term `i`, or None when one of the 2m samples it spans is missing.
     #[inline(always)]
     pub fn second_term(&self, m: u64, i: u64) -> Option<f64> {
         let (k, m) = ((i - self.base) as usize, m as usize);
-        if self.missing[k] != self.missing[k + 2 * m] {
+        if self.gap_between(k, k + 2 * m) {
             return None;
         }
         let d = self.sums[k + 2 * m] - 2.0 * self.sums[k + m] + self.sums[k];
@@ -195,7 +210,7 @@ impl PrefixBuffer {
     pub fn third_term(&self, m: u64, i: u64, of_double: bool) -> Option<f64> {
         let (k, m) = ((i - self.base) as usize, m as usize);
         let (v, reach) = self.third_of(of_double, m);
-        if self.missing[k] != self.missing[k + reach] {
+        if self.gap_between(k, k + reach) {
             return None;
         }
         let h = v[k + 3 * m] - 3.0 * v[k + 2 * m] + 3.0 * v[k + m] - v[k];
@@ -248,15 +263,17 @@ impl PrefixBuffer {
             (to - from) as usize,
             m as usize,
         );
+        let gaps = !self.missing.is_empty();
+        let missing = |range: std::ops::Range<usize>| if gaps { &self.missing[range] } else { &[] };
         let terms = Terms {
             s0: &self.sums[lo..lo + n],
             s1: &self.sums[lo + m..lo + m + n],
             s2: &self.sums[lo + 2 * m..lo + 2 * m + n],
-            g0: &self.missing[lo..lo + n],
-            g2: &self.missing[lo + 2 * m..lo + 2 * m + n],
+            g0: missing(lo..lo + n),
+            g2: missing(lo + 2 * m..lo + 2 * m + n),
         };
         // The missing count never decreases, so when it is the same at both ends of the span no term has a gap.
-        if terms.g0[0] == terms.g2[n - 1] {
+        if !gaps || terms.g0[0] == terms.g2[n - 1] {
             terms.accumulate::<false, PLAIN>(from, sign, acc)
         } else {
             terms.accumulate::<true, PLAIN>(from, sign, acc)
@@ -264,7 +281,8 @@ impl PrefixBuffer {
     }
 }
 
-/// The slices one τ's terms are made of: `D_m[i]/τ0 = s2[k] − 2 s1[k] + s0[k]`, valid when `g0[k] == g2[k]`.
+/// The slices one τ's terms are made of: `D_m[i]/τ0 = s2[k] − 2 s1[k] + s0[k]`, valid when `g0[k] == g2[k]`
+/// (`g0` and `g2` are empty for a buffer without gaps, read only with `GAPS`).
 struct Terms<'a> {
     s0: &'a [f64],
     s1: &'a [f64],
@@ -396,7 +414,12 @@ impl Terms<'_> {
             &self.s1[range.clone()],
             &self.s2[range.clone()],
         );
-        let (g0, g2) = (&self.g0[range.clone()], &self.g2[range]);
+        // Without gaps the missing counts are not kept (empty).
+        let (g0, g2) = if GAPS {
+            (&self.g0[range.clone()], &self.g2[range])
+        } else {
+            (&[][..], &[][..])
+        };
         let n = s0.len();
         // SAFETY: every load reads s·[j..j + 2] with j + 2 ≤ n, and the three slices have length n.
         let load = |s: &[f64], j: usize| unsafe { v128_load(s.as_ptr().add(j) as *const v128) };
