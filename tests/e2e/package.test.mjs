@@ -72,11 +72,15 @@ test('two and three worker threads give the same events as one thread, episodes 
     const taus = Array.from({ length: 48 }, (_, i) => Math.round(1.2 ** i + i));
     const options = { tau0: 0.01, window: 20000, step: 5000, format: 'f32le', taus };
     const collect = async (workers) => {
-      const out = { meta: null, windows: [], overall: null, done: null, first: null };
+      // The windows, whatever events they come in (band 0 joins the rows the other bands have sent so far).
+      const out = { meta: null, avar: [], coefficients: [], overall: null, done: null, first: null };
       for await (const e of analyse('episodes.f32', options, { workers })) {
         out.first ??= e.type;
         if (e.type === 'meta') out.meta = { channels: e.channels, m: Array.from(e.m), tau0: e.tau0 };
-        if (e.type === 'windows') out.windows.push(...e.avar, ...e.coefficients);
+        if (e.type === 'windows') {
+          out.avar.push(...e.avar);
+          out.coefficients.push(...e.coefficients);
+        }
         if (e.type === 'overall') out.overall = Array.from(e.result.adev);
         if (e.type === 'done') out.done = { report: e.report, samples: e.samples, parts: e.parts, lost: e.lost, events: e.events.map((c) => ({ start: Array.from(c.start), end: Array.from(c.end), kind: c.kind, strength: Array.from(c.strength) })) };
       }
