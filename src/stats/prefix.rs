@@ -165,19 +165,16 @@ impl PrefixBuffer {
         if from >= to {
             return 0;
         }
-        let (lo, m) = ((from - self.base) as usize, m as usize);
-        let (v, reach) = self.third_of(of_double, m);
         let before = if PLAIN { 0.0 } else { acc.value() };
         let mut valid = 0;
-        for k in lo..lo + (to - from) as usize {
-            if self.gap_between(k, k + reach) {
+        for i in from..to {
+            let Some(x) = self.third_term(m, i, of_double) else {
                 continue;
-            }
-            let h = v[k + 3 * m] - 3.0 * v[k + 2 * m] + 3.0 * v[k + m] - v[k];
+            };
             if PLAIN {
-                acc.add_plain(self.base + k as u64, h * h);
+                acc.add_plain(i, x);
             } else {
-                acc.add(self.base + k as u64, sign * (h * h));
+                acc.add(i, sign * x);
             }
             valid += 1;
         }
