@@ -90,6 +90,22 @@ impl PrefixBuffer {
         }
     }
 
+    /// Entries held (from the base to the newest).
+    pub fn held(&self) -> usize {
+        self.sums.len()
+    }
+
+    /// Makes room for `entries` entries at once, where the buffer is to grow to that many: growing there by
+    /// doubling would allocate every size in between, each while the one before is still held.
+    pub fn reserve_entries(&mut self, entries: usize) {
+        if self.sums.capacity() < entries {
+            self.sums.reserve_exact(entries - self.sums.len());
+            if !self.missing.is_empty() {
+                self.missing.reserve_exact(entries - self.missing.len());
+            }
+        }
+    }
+
     /// Forgets entries before `c` (never the newest), once they are a large enough share to be worth moving.
     pub fn discard_before(&mut self, c: u64) {
         let drop = c.saturating_sub(self.base).min(self.sums.len() as u64 - 1) as usize;

@@ -93,6 +93,12 @@ impl AllanStream {
         // Re-centring touches every value held (`reach` of them): done once per `reach` samples or more, its cost
         // stays below one operation a sample, and the values' magnitude at most doubles in between.
         let recentre_every = SLICE * reach.div_ceil(SLICE);
+        // Trimmed at multiples of SLICE once half of it is behind `reach`, the buffer settles at up to two reaches
+        // and a slice: it is given that room at once, when it holds half a reach (a record that long goes on).
+        if self.prefix.held() as u64 >= reach / 2 {
+            self.prefix
+                .reserve_entries((2 * reach + 2 * SLICE) as usize);
+        }
         while !rate.is_empty() {
             // Slices end at multiples of SLICE samples, so re-centring happens at the same samples (and the
             // result is bit-identical) whatever the chunking.
