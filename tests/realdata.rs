@@ -9,7 +9,10 @@ use davar::ingest::{ColumnSelector, Reader, ReaderOptions};
 use davar::stats::noise_fit::{fit_noise, FitSettings, NoiseFit};
 use davar::stats::readings::{annex_c_readings, Reading};
 use davar::stats::units::{datasheet_values, RateUnit};
-use davar::stats::{allan, AllanOptions, AllanResult, InputKind, TauGrid};
+use davar::stats::{
+    allan, Algorithm, AllanOptions, AllanResult, AllanStream, Davar, DavarConfig, DavarWindows,
+    GapPolicy, InputKind, TauGrid,
+};
 
 /// The whole-record curve of a rate record on the octave grid, its fit and its Annex C readings.
 fn analyse(samples: &[f64], tau0: f64, input: InputKind) -> (AllanResult, NoiseFit, [Reading; 5]) {
@@ -148,4 +151,99 @@ fn kvh1750_increments_and_angles_give_the_same_adev() {
         from_increments.adev[0],
         from_angles.adev[0]
     );
+}
+
+/// Largest relative difference between two sets of variances (NaN only where both are).
+fn worst_relative(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).fold(0.0, |worst, (x, y)| {
+        assert_eq!(x.is_nan(), y.is_nan(), "{x} vs {y}");
+        if x.is_nan() {
+            worst
+        } else {
+            f64::max(worst, (x / y - 1.0).abs())
+        }
+    })
+}
+
+/// The streaming engines on measured gyros: the fast DAVAR against the classical recomputation (segmented steps,
+/// a running sum with a small step), and the whole-record stream against `allan()`, fed in uneven chunks, with
+/// the record whole and with 5 s of telemetry lost (NaN) partway, where the missing-sample counts begin.
+#[test]
+fn streaming_engines_equal_their_references_on_measured_gyros() {
+    let Some(adis) = shared_file("realdata/adis16405_calgary/adis_16405_imu1.csv.gz") else {
+        return;
+    };
+    let Some(mtig) = shared_file("realdata/mtig_cont_imu1/cont_imu1.csv.gz") else {
+        return;
+    };
+    let records = [
+        (
+            "ADIS16405 run 1 gyro_x",
+            csv_columns(&read_text(&adis)).1.swap_remove(0),
+        ),
+        (
+            "MTi-G gyro X",
+            csv_columns(&read_text(&mtig)).1.swap_remove(0),
+        ),
+    ];
+    for (name, whole) in records {
+        let mut lost = whole.clone();
+        lost[100_000..100_500]
+            .iter_mut()
+            .for_each(|w| *w = f64::NAN);
+        for (record, rate) in [("whole", &whole), ("5 s lost", &lost)] {
+            let davar = |window, step, samples: usize, algorithm| -> DavarWindows {
+                let cfg = DavarConfig {
+                    algorithm,
+                    taus: TauGrid::Octave,
+                    ..DavarConfig::new(0.01, window, step)
+                };
+                let mut d = Davar::new(&cfg).unwrap();
+                let mut out = DavarWindows::default();
+                for chunk in rate[..samples].chunks(40_009) {
+                    d.push(chunk).unwrap();
+                    let taken = d.take();
+                    out.avar.extend(taken.avar);
+                    out.terms_valid.extend(taken.terms_valid);
+                }
+                out.avar.extend(d.finish().avar);
+                out
+            };
+            // 10-minute windows every minute (segments), and 20 s windows every 20 ms (a running sum).
+            for (window, step, samples) in [(60_000, 6_000, rate.len()), (2_000, 2, 120_000)] {
+                let fast = davar(window, step, samples, Algorithm::Fast);
+                let classical = davar(window, step, samples, Algorithm::Classical);
+                assert_eq!(fast.terms_valid, classical.terms_valid);
+                let worst = worst_relative(&fast.avar, &classical.avar);
+                eprintln!(
+                    "{name}, {record}: fast vs classical DAVAR, W {window} step {step}, {} cells: worst {worst:.1e}",
+                    fast.avar.len()
+                );
+                assert!(worst <= 1e-9);
+            }
+            let mut stream =
+                AllanStream::new(0.01, &TauGrid::Octave, GapPolicy::Omit, 0.0, 1 << 20).unwrap();
+            rate.chunks(65_537)
+                .for_each(|chunk| stream.push(chunk).unwrap());
+            let streamed = stream.result(false);
+            let reference = allan(
+                rate,
+                &AllanOptions {
+                    taus: TauGrid::Explicit(streamed.m.clone()),
+                    min_coverage: 0.0,
+                    ..AllanOptions::new(0.01)
+                },
+            )
+            .unwrap();
+            assert_eq!(streamed.terms, reference.terms);
+            let worst = worst_relative(&streamed.avar, &reference.avar);
+            eprintln!(
+                "{name}, {record}: whole-record stream vs allan(), {} τ up to m = {}: worst {worst:.1e}",
+                streamed.m.len(),
+                streamed.m.last().unwrap()
+            );
+            assert!(worst <= 1e-9);
+        }
+    }
 }
