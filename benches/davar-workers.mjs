@@ -3,8 +3,8 @@
 // (target/bench/*.f64, fed in chunks of 65,536 samples), the bands are joined and checked equal, to the bit, to
 // one worker's. Timed from the start signal to the last band in, after untimed runs that load the module in each
 // worker and let V8 replace its baseline code by the optimised code it compiles in the background (as a page's
-// workers are warm after their first seconds); best of three. Prints one JSON
-// line. Usage: node benches/davar-workers.mjs [dir] [workers]
+// workers are warm after their first seconds); best of three. Prints one JSON line.
+// Usage: node benches/davar-workers.mjs [dir] [workers]
 import { Worker, isMainThread, parentPort, workerData } from 'node:worker_threads';
 import { createRequire } from 'node:module';
 import { readFileSync } from 'node:fs';

@@ -75,8 +75,9 @@ impl LaneSum {
         self.terms += terms;
     }
 
-    /// `value()` where it is within `relative` of the exact sum (else None), by the bound `2u|S| + 4n u² Σ|x|` of compensated
-    /// summation (Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., §4.3), plus the lanes' sum.
+    /// `value()` where it is within `relative` of the exact sum (else None), by the bound `2u|S| + 4n u² Σ|x|` of
+    /// compensated summation (Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., §4.3), plus the
+    /// lanes' sum.
     #[inline]
     pub fn accurate_value(&self, relative: f64) -> Option<f64> {
         let value = self.value();
@@ -206,7 +207,7 @@ mod tests {
             wide.note(x.abs(), 1);
         }
         assert!(
-            !wide.accurate_value(1e-12).is_some(),
+            wide.accurate_value(1e-12).is_none(),
             "1e180 against 1 is beyond what compensation can promise"
         );
         assert!(LaneSum::default().accurate_value(1e-12).is_some());

@@ -160,30 +160,36 @@ impl TauSums {
 
     /// Σ (D_m/τ0)² over the window's terms so far, and how many were valid.
     fn window(&self) -> (f64, u64) {
-        self.window_if_accurate(f64::INFINITY)
-            .expect("any sum is within an infinite error")
+        self.window_from(self.complete.value())
     }
 
     /// [`window`](Self::window) if the complete segments' sum is within `relative` of exact, else None.
     #[inline(always)]
     fn window_if_accurate(&self, relative: f64) -> Option<(f64, u64)> {
         let complete = self.complete.accurate_value(relative)?;
-        Some(if self.segmented {
+        Some(self.window_from(complete))
+    }
+
+    /// The window's sum and valid terms, given the value of the complete segments' sum (a running sum has no
+    /// segment filling).
+    #[inline(always)]
+    fn window_from(&self, complete: f64) -> (f64, u64) {
+        if self.segmented {
             (
                 complete + self.filling.value(),
                 self.complete_valid + self.filling_valid,
             )
         } else {
             (complete, self.complete_valid)
-        })
+        }
     }
 
-    /// The window moves on from `start` by one step: its first `step` terms leave (`shared`: the next window has
-    /// terms in common with this one).
+    /// The window moves on from `start` by one step: its first `step` terms leave.
     #[inline(always)]
-    fn advance(&mut self, plan: &Plan, prefix: &PrefixBuffer, m: u32, start: u64, shared: bool) {
+    fn advance(&mut self, plan: &Plan, prefix: &PrefixBuffer, m: u32, start: u64) {
         let next = self.front + 1;
-        if !shared {
+        // The next window shares no term with this one when a step is at least its terms.
+        if plan.step as u64 >= plan.total_terms(m) {
             return self.reset(next);
         }
         if self.segmented {
@@ -252,7 +258,7 @@ impl FastDavar {
     /// window re-anchors, which recomputes its sums). One τ at a time, so that its sums stay in cache.
     fn run_tau(&mut self, plan: &Plan, mi: usize, count: usize, upto: u64, reanchors: bool) {
         let (m, window, step) = (plan.m[mi], plan.window as u64, plan.step as u64);
-        let (span, total) = (plan.span(m), plan.total_terms(m));
+        let span = plan.span(m);
         let (sums, prefix) = (&mut self.sums[mi], &self.prefix);
         let tau0_sq = plan.tau0 * plan.tau0;
         let taus = plan.m.len();
@@ -273,7 +279,7 @@ impl FastDavar {
             });
             self.batch[w * taus + mi] = (sum * tau0_sq, valid);
             let next = start + step;
-            sums.advance(plan, prefix, m, start, next < start + total);
+            sums.advance(plan, prefix, m, start);
             start = next;
         }
         if !reanchors {
@@ -287,14 +293,12 @@ impl FastDavar {
         self.prefix.recentre();
         let taus = plan.m.len();
         let tau0_sq = plan.tau0 * plan.tau0;
-        let step = plan.step as u64;
         for (mi, sums) in self.sums.iter_mut().enumerate() {
             let m = plan.m[mi];
             sums.recompute(plan, &self.prefix, m, self.start);
             let (sum, valid) = sums.window();
             self.batch[row * taus + mi] = (sum * tau0_sq, valid);
-            let shared = self.start + step < self.start + plan.total_terms(m);
-            sums.advance(plan, &self.prefix, m, self.start, shared);
+            sums.advance(plan, &self.prefix, m, self.start);
         }
     }
 }
