@@ -3,11 +3,11 @@
 // results arrive as events davar-meta, davar-windows, davar-overall, davar-progress, davar-done, davar-error.
 import init, * as api from './web/davar.js';
 import { analyse } from './stream.js';
-import { RunResults, adevCurves } from './client.js';
+import { RunResults, adevCurves, heatmapInput } from './client.js';
 
 const ready = init();
 const REDRAW_EVERY_MS = 200;
-const EMPTY = { k: new Uint32Array(0), tCentre: new Float64Array(0), avar: new Float64Array(0), adev: new Float64Array(0), termsValid: new Uint32Array(0), coefficients: new Float64Array(0), errors: new Float64Array(0) };
+const EMPTY = { k: new Uint32Array(0), tCentre: new Float64Array(0), avar: new Float64Array(0), adev: new Float64Array(0), termsValid: new Uint32Array(0), coefficients: new Float64Array(0), errors: new Float64Array(0), adevMin: new Float64Array(0), adevMax: new Float64Array(0) };
 const TEMPLATE = `
 <style>
   :host { display: block; font: 13px system-ui, sans-serif; }
@@ -117,7 +117,9 @@ export class DavarSurface extends HTMLElement {
     // The first channel's curve with the fit that comes with it from the worker (null while too few points).
     const first = this.results.channels.slice(0, 1);
     api.drawAdev(this.ui.adev, adevCurves(first, first.map((c) => c.fit && c.fit.value)), 'σ(τ)', none);
-    api.drawHeatmap(this.ui.surface, w.tCentre, w.tau || none, w.adev, none, none, 'ADEV');
+    const taus = w.tau ? w.tau.length : 0;
+    const heat = heatmapInput({ tCentre: w.tCentre, k: w.k, values: w.adev, width: taus }, this.ui.surface.width, [w.adevMin, w.adevMax]);
+    api.drawHeatmap(this.ui.surface, heat.tCentre, w.tau || none, heat.values, none, none, 'ADEV', heat.scale);
     api.drawCoefficients(this.ui.coefficients, w.tCentre, w.coefficients, w.errors, none, none);
   }
 }

@@ -20,6 +20,9 @@ pub struct Heatmap<'a> {
     pub events: &'a [(f64, f64)],
     /// What the colour shows, e.g. "ADEV" or "ADEV, lower 68.3 % bound".
     pub quantity: &'a str,
+    /// The values the colours span, (lo, hi) with 0 < lo ≤ hi: those of windows not drawn too. None: the
+    /// range of the cells drawn.
+    pub scale: Option<(f64, f64)>,
 }
 
 /// Paints the cells over the rectangle at `(x, y)` of size `(width, height)` of the drawing area; the raster
@@ -41,15 +44,16 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     if windows == 0 || taus == 0 || map.adev.len() != windows * taus {
         return placeholder(area, "DAVAR surface: no windows yet").map(|()| None);
     }
-    // The colour scale spans every window (drawn or thinned out); logarithms only for the cells drawn.
+    // Logarithms only for the cells drawn.
     let log = |a: f64| if a > 0.0 { a.log10() } else { f64::NAN };
-    let (lo, hi) = map
-        .adev
-        .iter()
-        .filter(|a| **a > 0.0 && a.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &a| {
-            (l.min(a), h.max(a))
-        });
+    let (lo, hi) = map.scale.unwrap_or_else(|| {
+        map.adev
+            .iter()
+            .filter(|a| **a > 0.0 && a.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &a| {
+                (l.min(a), h.max(a))
+            })
+    });
     let (lo, hi) = (log(lo), log(hi));
     let (lo, hi) = if lo.is_nan() {
         (f64::INFINITY, f64::NEG_INFINITY)
@@ -246,6 +250,7 @@ mod tests {
             adev: &adev,
             events: &[],
             quantity: "ADEV",
+            scale: None,
         };
         let edges = edges_log(&tau);
         let colour = |k: usize, j: usize| RGBColor(k as u8, j as u8, 7);

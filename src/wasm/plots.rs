@@ -97,8 +97,9 @@ pub fn draw_adev(
 }
 
 /// Draws a DAVAR surface (`adev` row-major `[window][tau]`, described by `quantity`) with event bands
-/// `[eventStart, eventEnd]` (s); returns where its plotting area is on the canvas (pixels) and the time and τ it
-/// spans, or null while there is nothing to draw.
+/// `[eventStart, eventEnd]` (s), coloured over `scale` ([lo, hi]: the range of every window's values when only some
+/// are given; empty or omitted: the cells'); returns where its plotting area is on the canvas (pixels) and the
+/// time and τ it spans, or null while there is nothing to draw.
 #[wasm_bindgen(js_name = drawHeatmap, unchecked_return_type = "PlotFrame | null")]
 pub fn draw_heatmap(
     canvas: HtmlCanvasElement,
@@ -108,9 +109,19 @@ pub fn draw_heatmap(
     #[wasm_bindgen(js_name = eventStart)] event_start: &[f64],
     #[wasm_bindgen(js_name = eventEnd)] event_end: &[f64],
     quantity: &str,
+    scale: Option<Vec<f64>>,
 ) -> Result<JsValue, JsError> {
     let events = spans("drawHeatmap", event_start, event_end)?;
     check_grid("drawHeatmap", t_centre, tau, adev)?;
+    let colour_scale = match scale.as_deref() {
+        None | Some([]) => None,
+        Some(&[lo, hi]) if lo > 0.0 && lo <= hi && hi.is_finite() => Some((lo, hi)),
+        Some(_) => {
+            return Err(error(
+                "drawHeatmap: scale must be empty or [lo, hi] with 0 < lo ≤ hi < ∞",
+            ))
+        }
+    };
     let mut frame = None;
     let mut shown_scale = 1.0;
     on_canvas(canvas, "drawHeatmap", |area, context, scale| {
@@ -139,6 +150,7 @@ pub fn draw_heatmap(
                 adev,
                 events: &events,
                 quantity,
+                scale: colour_scale,
             },
             &mut put_image,
         )?;

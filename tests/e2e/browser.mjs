@@ -19,9 +19,13 @@ export async function launch() {
   });
 }
 
-/** Opens the page from disk; `requests` collects every URL the page asks for. */
-export async function openPage(browser) {
+/**
+ * Opens the page from disk; `requests` collects every URL the page asks for. `cores`, where given, is the
+ * navigator.hardwareConcurrency the page sees (it runs an analysis on that many workers, up to its most).
+ */
+export async function openPage(browser, { cores } = {}) {
   const context = await browser.newContext({ acceptDownloads: true, viewport: { width: 1360, height: 1280 } });
+  if (cores) await context.addInitScript((n) => Object.defineProperty(Navigator.prototype, 'hardwareConcurrency', { get: () => n }), cores);
   const page = await context.newPage();
   const requests = [];
   const problems = [];

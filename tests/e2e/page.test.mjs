@@ -140,6 +140,54 @@ test('bad options and a malformed file give a clear error and the page keeps wor
   assert.equal(await analyse(page, file, { window: 100, step: 10, column: '0', format: 'auto', channels: 1 }), 'done');
 });
 
+test('three workers share one read of a file of many pieces: the exports of one worker, and the classical DAVAR', async () => {
+  // 5 M samples as f32 (20 MB: five of the pieces a file is read in), 10 s of them lost.
+  const next = gaussian(23);
+  const w = Float32Array.from({ length: 5_000_000 }, () => 15 + next());
+  w.fill(NaN, 3_000_000, 3_001_000);
+  const file = join(dir, 'pieces.f32');
+  writeFileSync(file, new Uint8Array(w.buffer));
+  const options = { format: 'f32le', channels: '1', column: '0', tau0: 0.01, window: 200, step: 50_000, taus: 'all', gaps: 'omit' };
+  const exported = [];
+  for (const cores of [1, 3]) {
+    const { page, problems } = await openPage(browser, { cores });
+    assert.equal(await analyse(page, file, options), 'done', await page.textContent('[data-testid=error]'));
+    assert.match(await page.textContent('[data-testid=status]'), /5,000,000 samples/);
+    const texts = [];
+    for (const id of ['export-csv', 'export-overall', 'export-coeffs', 'export-events']) texts.push((await download(page, id)).text);
+    exported.push(texts);
+    assert.deepEqual(problems, []);
+    await page.context().close();
+  }
+  assert.deepEqual(exported[1], exported[0], 'the same exports, byte for byte');
+  assert.match(exported[0][3], /\n0,lost data,30000,30010,1000\n/);
+  const all = (maxM) => Array.from({ length: maxM }, (_, i) => i + 1);
+  assert.equal(compareCsv(exported[0][0], davarRows(Array.from(w), { ...options, grid: all })), 99, 'the window over the loss is NaN at every m');
+});
+
+test('a surface of more windows than pixel columns draws one a column, coloured over every window', async () => {
+  const { page } = await openPage(browser);
+  const input = await page.evaluate(() => {
+    // 10 windows of 2 τ; window 4 (not drawn at 4 columns) holds the smallest and the largest value.
+    const values = Float64Array.from({ length: 20 }, (_, i) => 1 + (i % 5) / 10);
+    values[8] = 0.01;
+    values[9] = 100;
+    values[6] = NaN;
+    const store = new WindowStore();
+    const windows = { k: Uint32Array.from({ length: 10 }, (_, i) => i), tCentre: Float64Array.from({ length: 10 }, (_, i) => 5 + 10 * i), adev: values };
+    store.add({ ...windows, avar: values, termsValid: new Uint32Array(20), coefficients: new Float64Array(50), errors: new Float64Array(50) });
+    const w = store.view();
+    const shown = (columns, extremes) => {
+      const h = heatmapInput({ tCentre: w.tCentre, k: w.k, values: w.adev, width: 2 }, columns, extremes);
+      return { k: Array.from(h.k), scale: Array.from(h.scale), values: Array.from(h.values).slice(0, 4) };
+    };
+    return { fromStore: shown(4, [w.adevMin, w.adevMax]), fromCells: shown(4, null), all: shown(10, null) };
+  });
+  assert.deepEqual(input.fromStore, { k: [0, 3, 6, 9], scale: [0.01, 100], values: [1, 1.1, NaN, 1.2] });
+  assert.deepEqual(input.fromCells, input.fromStore);
+  assert.deepEqual(input.all.k, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]);
+});
+
 test('cancel stops a long run promptly and the next run works', async () => {
   const { page } = await openPage(browser);
   const next = gaussian(3);

@@ -34,21 +34,76 @@ class GrowingArray {
 const WINDOW_ARRAYS = [['k', Uint32Array], ['tCentre', Float64Array], ['avar', Float64Array], ['adev', Float64Array],
   ['termsValid', Uint32Array], ['coefficients', Float64Array], ['errors', Float64Array]];
 
-/** One channel's windows as they arrive: `add(message)`, `view()` → the arrays so far, `count`. */
+/**
+ * One channel's windows as they arrive: `add(message)`, `view()` → the arrays so far with each window's smallest and
+ * largest positive ADEV (`adevMin`, `adevMax`: the surface's colour scale over any run of windows without reading
+ * their cells again), `count`.
+ */
 class WindowStore {
   constructor() {
-    this.arrays = Object.fromEntries(WINDOW_ARRAYS.map(([key, Type]) => [key, new GrowingArray(Type)]));
+    const arrays = [...WINDOW_ARRAYS, ['adevMin', Float64Array], ['adevMax', Float64Array]];
+    this.arrays = Object.fromEntries(arrays.map(([key, Type]) => [key, new GrowingArray(Type)]));
     this.count = 0;
   }
 
   add(windows) {
     for (const [key] of WINDOW_ARRAYS) this.arrays[key].push(windows[key]);
-    this.count += windows.k.length;
+    const count = windows.k.length;
+    const [low, high] = extremesPerRow(windows.adev, count);
+    this.arrays.adevMin.push(low);
+    this.arrays.adevMax.push(high);
+    this.count += count;
   }
 
   view() {
-    return Object.fromEntries(WINDOW_ARRAYS.map(([key]) => [key, this.arrays[key].view()]));
+    return Object.fromEntries(Object.entries(this.arrays).map(([key, a]) => [key, a.view()]));
   }
+}
+
+/** The smallest and largest positive finite value of each of the `rows` rows of `values` (±Infinity: none). */
+function extremesPerRow(values, rows) {
+  const width = rows > 0 ? values.length / rows : 0;
+  const low = new Float64Array(rows).fill(Infinity);
+  const high = new Float64Array(rows).fill(-Infinity);
+  for (let r = 0; r < rows; r++) {
+    for (let i = r * width; i < (r + 1) * width; i++) {
+      const v = values[i];
+      if (v > 0 && v < Infinity) {
+        if (v < low[r]) low[r] = v;
+        if (v > high[r]) high[r] = v;
+      }
+    }
+  }
+  return [low, high];
+}
+
+/**
+ * What a heatmap of `rows` windows (`tCentre`, `k` and `values`, `width` values a row) draws on a canvas `columns`
+ * device pixels wide: every stride-th window, stride = ⌈rows / columns⌉ (the raster shows one window a pixel
+ * column, so the others would cross into the drawing code for nothing), and the colour scale [lo, hi] of every
+ * window's values, from `extremes` ([adevMin, adevMax] of the same rows) where the values are the ADEV, else read
+ * off the cells. A redraw then costs the same however long the record.
+ */
+function heatmapInput({ tCentre, k, values, width }, columns, extremes) {
+  const rows = tCentre.length;
+  const [low, high] = extremes || extremesPerRow(values, rows);
+  let lo = Infinity;
+  let hi = -Infinity;
+  for (let r = 0; r < rows; r++) {
+    if (low[r] < lo) lo = low[r];
+    if (high[r] > hi) hi = high[r];
+  }
+  const scale = lo <= hi ? Float64Array.of(lo, hi) : new Float64Array(0);
+  const stride = Math.ceil(rows / Math.max(1, columns));
+  if (stride <= 1) return { tCentre, k, values, scale };
+  const kept = Math.ceil(rows / stride);
+  const out = { tCentre: new Float64Array(kept), k: new k.constructor(kept), values: new values.constructor(kept * width), scale };
+  for (let r = 0, j = 0; r < rows; r += stride, j++) {
+    out.tCentre[j] = tCentre[r];
+    out.k[j] = k[r];
+    out.values.set(values.subarray(r * width, (r + 1) * width), j * width);
+  }
+  return out;
 }
 
 /** The key of a fit over `range` (null: every τ) in `unit`, under which a channel keeps its last fit. */

@@ -142,7 +142,7 @@ function inView(current, w) {
   const rows = (a, width) => a.subarray(start * width, end * width);
   return {
     k: rows(w.k, 1), tCentre: rows(w.tCentre, 1), avar: rows(w.avar, taus), adev: rows(w.adev, taus), termsValid: rows(w.termsValid, taus),
-    coefficients: rows(w.coefficients, 5), errors: rows(w.errors, 5), start, end, taus,
+    coefficients: rows(w.coefficients, 5), errors: rows(w.errors, 5), adevMin: rows(w.adevMin, 1), adevMax: rows(w.adevMax, 1), start, end, taus,
   };
 }
 
@@ -257,8 +257,10 @@ async function drawAll(current) {
         quantity = `ADEV, ${ui.surface.value === 'lo' ? 'lower' : 'upper'} 68.3 % bound`;
       }
     }
-    const frame = wasm_bindgen.drawHeatmap(ui.plotSurface, w.tCentre, current.tau || none, surface, ...bands(current, c), quantity);
-    // What the hover readout and the 3-D view read from.
+    const extremes = surface === w.adev ? [w.adevMin, w.adevMax] : null;
+    const heat = heatmapInput({ tCentre: w.tCentre, k: w.k, values: surface, width: w.taus }, ui.plotSurface.width, extremes);
+    const frame = wasm_bindgen.drawHeatmap(ui.plotSurface, heat.tCentre, current.tau || none, heat.values, ...bands(current, c), quantity, heat.scale);
+    // What the hover readout reads from: every window in view (the drawing shows one a pixel column).
     surfaceShown = frame && { frame, tCentre: w.tCentre, k: w.k, tau: current.tau, values: surface, quantity };
     await awaitFree(nextTask());
     if (superseded()) return busy;

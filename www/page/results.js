@@ -84,7 +84,9 @@ function start(file) {
       fail(message);
     });
     const ports = index === 0 ? { bandPorts: links.map((c) => c.port1) } : { bandPort: links[index - 1].port2 };
-    worker.start(file, { ...options, parts, band, ...(band ? ports : {}) }, current.controller.signal, band ? Object.values(ports).flat() : []);
+    // Band 0 reads the file for all: each read of it costs the browser's other processes CPU.
+    const banded = band ? { ...ports, sharedReads: true } : {};
+    worker.start(file, { ...options, parts, band, ...banded }, current.controller.signal, band ? Object.values(ports).flat() : []);
     if (index === 0) current.byPart.windows = worker;
     if (parts.includes('overall')) current.byPart.overall = worker;
   });

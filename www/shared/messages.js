@@ -5,7 +5,7 @@
 const MSG = Object.freeze({
   // page → worker
   INIT: 'init', // { wasm: ArrayBuffer }: first, before anything else
-  START: 'start', // { file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn, input, entry?, estimator?, curves?: ('hvar' | 'mvar')[], parts?: ('windows' | 'overall')[], band?: [index, count], bandPorts?: MessagePort[] (band 0: one per other band), bandPort?: MessagePort (another band: to band 0) } }
+  START: 'start', // { file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn, input, entry?, estimator?, curves?: ('hvar' | 'mvar')[], parts?: ('windows' | 'overall')[], band?: [index, count], bandPorts?: MessagePort[] (band 0: one per other band), bandPort?: MessagePort (another band: to band 0), sharedReads?: true (band 0 reads the file for every band) } }
   CALL: 'call', // { id, method, args }: one of the worker's CALLS (worker.js), answered by ANSWER
   DEBUG_PANIC: 'debug-panic', // {}: makes the engine panic, to exercise the panic path
   BYTES: 'bytes', // { id, bytes: ArrayBuffer } or { id, error: the DOMException's name }: the answer to a READ
@@ -20,6 +20,9 @@ const MSG = Object.freeze({
   READ: 'read', // { id, start, end }: bytes start…end of the File, which this worker may not read itself
   // band → band 0, over its bandPort
   BAND: 'band', // { band, channel, windows: { k, tCentre, avar, termsValid } } (its columns), then { band, done: true }
+  TAKEN: 'taken', // { piece }: with sharedReads, the band has taken that PIECE (band 0 reads at most a few ahead)
+  // band 0 → another band, with sharedReads
+  PIECE: 'piece', // { piece, start, bytes: Uint8Array } (piece number `piece` of the file, from byte `start`; empty at its end) or { piece, start, error }
 });
 
 // Workers an analysis is split across at most: each reads and decodes the whole file.

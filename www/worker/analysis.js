@@ -10,6 +10,9 @@ const DECODE_BYTES = 1 << 20;
 const DECODE_COMPRESSED_BYTES = 64 << 10;
 // Records taken through the engines between two progress reports.
 const SLICE_RECORDS = 1 << 16;
+// Windows and progress go out at most this often, so that a long record's thousands of slices do not become as
+// many messages for the page to handle; the whole-record curve less often still.
+const REPORT_EVERY_MS = 100;
 const OVERALL_EVERY_MS = 300;
 
 // Long analyses hand the event loop back every YIELD_EVERY_MS (`pause`), so that messages (a cancel, a call, a
@@ -21,7 +24,7 @@ const YIELD_EVERY_MS = 50;
  * defaults are the engine's own.
  */
 function engineOptions(options, size) {
-  const { columns, parts, bandPorts, bandPort, ...rest } = options;
+  const { columns, parts, bandPorts, bandPort, sharedReads, ...rest } = options;
   const out = { column: columns, sizeBytes: Number.isFinite(size) ? size : undefined };
   if (parts) out.parts = parts;
   for (const [key, value] of Object.entries(rest)) if (value !== null && value !== undefined) out[key] = value;
@@ -39,7 +42,8 @@ async function analyseRecording(api, source, options, emit, pause) {
   const parts = options.parts || ['windows', 'overall'];
   const analysis = new api.Analysis(engineOptions(options, source.size));
   try {
-    return await stream(api, analysis, source, parts, bandsOf(options, emit), emit, pause);
+    const bands = bandsOf(options, emit);
+    return await stream(api, analysis, bands.source(source), parts, bands, emit, pause);
   } catch (e) {
     analysis.free();
     throw e;
@@ -49,16 +53,19 @@ async function analyseRecording(api, source, options, emit, pause) {
 /**
  * How this worker's DAVAR band meets the others (workerLayout): band 0 collects theirs (`join` them into its
  * analysis as they come, `finished` once each has said done), another band sends its columns (`send`) and then
- * `done` over its port. Alone: neither.
+ * `done` over its port. Alone: neither. `source(own)` is what the band reads: with `sharedReads`, band 0 reads the
+ * file for every band (`readForAll`) and the others take its pieces (`piecesFrom`); else each reads its own.
  */
 function bandsOf(options, emit) {
   const [index, count] = options.band || [0, 1];
-  if (count === 1) return { lead: true, member: false, join() {}, finished: Promise.resolve(), send: null, done() {} };
+  const own = (source) => source;
+  if (count === 1) return { lead: true, member: false, source: own, join() {}, finished: Promise.resolve(), send: null, done() {} };
   if (index > 0) {
     const port = options.bandPort;
     return {
       lead: false,
       member: true,
+      source: options.sharedReads ? (source) => piecesFrom(port, source) : own,
       join() {},
       finished: Promise.resolve(),
       send: (channel, { k, tCentre, avar, termsValid }) => port.postMessage({ type: MSG.BAND, band: index, channel, windows: { k, tCentre, avar, termsValid } }, [k.buffer, tCentre.buffer, avar.buffer, termsValid.buffer]),
@@ -69,15 +76,18 @@ function bandsOf(options, emit) {
   let open = options.bandPorts.length;
   let allDone;
   const finished = new Promise((resolve) => { allDone = resolve; });
-  for (const port of options.bandPorts) {
+  const readers = options.sharedReads ? readForAll(options.bandPorts) : null;
+  options.bandPorts.forEach((port, i) => {
     port.onmessage = ({ data }) => {
-      if (!data.done) inbox.push(data);
+      if (data.type === MSG.TAKEN) readers.taken(i, data.piece);
+      else if (!data.done) inbox.push(data);
       else if (--open === 0) allDone();
     };
-  }
+  });
   return {
     lead: true,
     member: false,
+    source: readers ? readers.source : own,
     // The other bands' windows, into the analysis once it has started (they may be ahead of it).
     join(analysis) {
       if (!analysis.meta()) return;
@@ -86,6 +96,71 @@ function bandsOf(options, emit) {
     finished,
     send: null,
     done() {},
+  };
+}
+
+// Pieces band 0 reads ahead of the slowest band that takes them: it waits rather than queue the file in memory.
+const PIECES_AHEAD = 2;
+
+/**
+ * Band 0's side of a shared read: `source(own)` reads `own` and sends each piece, copied, to every other band
+ * (MSG.PIECE), at most PIECES_AHEAD pieces ahead of the last one each has taken (`taken(band, piece)`, from its
+ * MSG.TAKEN). One read of the file instead of one per band: a browser's file reads cost CPU in its other processes.
+ */
+function readForAll(ports) {
+  const taken = ports.map(() => -1);
+  let advanced = null;
+  return {
+    taken(band, piece) {
+      taken[band] = piece;
+      advanced?.();
+    },
+    source: (own) => {
+      let pieces = 0;
+      return {
+        name: own.name,
+        size: own.size,
+        read: async (start, end) => {
+          const piece = pieces++;
+          while (Math.min(...taken) < piece - PIECES_AHEAD) await new Promise((resolve) => { advanced = resolve; });
+          let bytes;
+          try {
+            bytes = await own.read(start, end);
+          } catch (e) {
+            for (const port of ports) port.postMessage({ type: MSG.PIECE, piece, start, error: e.message });
+            throw e;
+          }
+          for (const port of ports) {
+            const copy = bytes.slice();
+            port.postMessage({ type: MSG.PIECE, piece, start, bytes: copy }, [copy.buffer]);
+          }
+          return bytes;
+        },
+      };
+    },
+  };
+}
+
+/** Another band's side of a shared read: `own` (its name and size) read as the pieces band 0 sends over `port`. */
+function piecesFrom(port, own) {
+  const arrived = [];
+  let more = null;
+  port.onmessage = ({ data }) => {
+    if (data.type !== MSG.PIECE) return;
+    arrived.push(data);
+    more?.();
+  };
+  return {
+    name: own.name,
+    size: own.size,
+    read: async (start) => {
+      while (arrived.length === 0) await new Promise((resolve) => { more = resolve; });
+      const { piece, start: at, bytes, error } = arrived.shift();
+      port.postMessage({ type: MSG.TAKEN, piece });
+      if (error) throw new Error(error);
+      if (at !== start) throw new Error(`band 0 sent bytes from ${at} where ${start} was asked for`);
+      return new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+    },
   };
 }
 
@@ -101,6 +176,7 @@ async function stream(api, analysis, source, parts, bands, emit, pause) {
   // Another band's windows go to band 0, which reports the whole rows.
   const reportsWindows = windowsPart && bands.lead;
   let channels = 0;
+  let lastReport = -Infinity;
   let lastOverall = 0;
 
   const sendWindows = () => {
@@ -131,23 +207,32 @@ async function stream(api, analysis, source, parts, bands, emit, pause) {
         if (reportsWindows) emit(MSG.META, meta);
       }
       if (!channels) break;
-      if (windowsPart) sendWindows();
-      const through = analysis.samples - before;
-      const done = through / Math.max(1, through + analysis.queued);
-      emit(MSG.PROGRESS, {
-        bytes: bytesBefore + done * (bytesAfter - bytesBefore), total: source.size, samples: analysis.samples,
-        wasmBytes: api.wasmMemoryBytes(),
-      });
+      if (performance.now() - lastReport >= REPORT_EVERY_MS) {
+        lastReport = performance.now();
+        if (windowsPart) sendWindows();
+        const through = analysis.samples - before;
+        const done = through / Math.max(1, through + analysis.queued);
+        emit(MSG.PROGRESS, {
+          bytes: bytesBefore + done * (bytesAfter - bytesBefore), total: source.size, samples: analysis.samples,
+          wasmBytes: api.wasmMemoryBytes(),
+        });
+      }
       if (overallPart && Date.now() - lastOverall > OVERALL_EVERY_MS) sendOverall();
       await breathe();
     }
   };
 
-  // Until the source runs dry: a stream's size may be unknown (Infinity).
+  // Until the source runs dry: a stream's size may be unknown (Infinity). The next piece is asked for before this
+  // one is decoded, so that the file is read while the engine works.
   let offset = 0;
+  const readFrom = (start) => source.read(start, Math.min(start + CHUNK_BYTES, source.size));
+  let ahead = readFrom(0);
   for (;;) {
-    const bytes = await source.read(offset, Math.min(offset + CHUNK_BYTES, source.size));
+    const bytes = await ahead;
     if (bytes.length === 0) break;
+    ahead = readFrom(offset + bytes.length);
+    // Settled later: a failure of the piece ahead is reported when the loop awaits it, not as unhandled.
+    ahead.catch(() => {});
     for (let at = 0; at < bytes.length;) {
       const step = analysis.report().container ? DECODE_COMPRESSED_BYTES : DECODE_BYTES;
       const piece = bytes.subarray(at, at + step);

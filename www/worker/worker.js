@@ -11,7 +11,7 @@ let analysis = null;
 async function analyse({ file, options }) {
   analysis?.free();
   analysis = null;
-  analysis = await analyseRecording(wasm_bindgen, blobSource(file, pageReader(file.size)), options, post, pause);
+  analysis = await analyseRecording(wasm_bindgen, blobSource(file, pageReader()), options, post, pause);
 }
 
 // Reader options of a preview, and how many of its first lines or samples it shows.
@@ -75,27 +75,15 @@ function answer({ id, method, args }) {
 }
 
 /**
- * Reads through the page (READ, answered by BYTES with the bytes transferred), one piece ahead of the engine so
- * that the page's reading overlaps the engine's work.
+ * Reads through the page (READ, answered by BYTES with the bytes transferred); the analysis asks for the next piece
+ * before it works on the last, so the page's reading overlaps the engine's work.
  */
-function pageReader(size) {
-  let ahead = null;
-  const request = (start, end) => {
+function pageReader() {
+  return (start, end) => {
     const id = nextRead++;
     const answer = new Promise((resolve, reject) => pendingReads.set(id, { resolve, reject }));
     post(MSG.READ, { id, start, end });
     return answer;
-  };
-  return (start, end) => {
-    const bytes = ahead && ahead.start === start && ahead.end === end ? ahead.bytes : request(start, end);
-    ahead = null;
-    if (end < size) {
-      const next = { start: end, end: Math.min(size, 2 * end - start) };
-      next.bytes = request(next.start, next.end);
-      next.bytes.catch(() => {}); // reported when (and if) the engine asks for it
-      ahead = next;
-    }
-    return bytes;
   };
 }
 let nextRead = 0;
