@@ -28,8 +28,16 @@ fn naive_window_avar(w: &[f64], tau0: f64, s: usize, window: usize, m: usize) ->
 
 #[test]
 fn long_biased_streams_stay_equal_to_the_classical_recomputation() {
-    let (samples, window, step, tau0) = (2_000_000, 1000, 1, 0.01);
-    let w = biased_record(samples);
+    let w = biased_record(2_000_000);
+    // Step 1: running sums, recomputed at every re-centring; step 50: segment sums, never recomputed unless their
+    // error bound says so.
+    for step in [1, 50] {
+        last_window_equals_the_classical_recomputation(&w, step);
+    }
+}
+
+fn last_window_equals_the_classical_recomputation(w: &[f64], step: usize) {
+    let (samples, window, tau0) = (w.len(), 1000, 0.01);
     let cfg = DavarConfig {
         taus: TauGrid::Explicit(vec![1, 16, 256]),
         ..DavarConfig::new(tau0, window, step)
@@ -62,17 +70,17 @@ fn long_biased_streams_stay_equal_to_the_classical_recomputation() {
     assert_eq!(classical_last.avar, reference.avar);
 
     let mut tail = Davar::new(&cfg).unwrap();
-    tail.push(&w).unwrap();
+    tail.push(w).unwrap();
     let out = tail.finish();
     let got = &out.avar[out.avar.len() - 3..];
     for (j, (&a, &b)) in got.iter().zip(&reference.avar).enumerate() {
         assert!(
             (a / b - 1.0).abs() < 1e-10,
-            "m index {j}: fast {a} vs classical {b}"
+            "step {step}, m index {j}: fast {a} vs classical {b}"
         );
     }
     // The naive way (θ from the record's start, plain sums) loses many digits on the same window.
-    let naive = naive_window_avar(&w, tau0, s, window, 1);
+    let naive = naive_window_avar(w, tau0, s, window, 1);
     assert!(
         (naive / reference.avar[0] - 1.0).abs() > 1e-8,
         "naive {naive} vs {}",

@@ -13,11 +13,13 @@
 //! is kept beside the sum so that both gap policies come from the same pass.
 //!
 //! Drift: sums of squares use compensated summation (a segment's terms, only ever added, plainly in runs of
-//! FOLD_TERMS folded into a compensated sum: within 1.2e-13 of exact, at half the cost); every `REANCHOR_SAMPLES_PER_WINDOW·W` samples the buffer
-//! of the integrated signal is re-centred (so it never grows with the record) and each sum is recomputed
-//! exactly from it, at an amortised cost of 1/8 of the recursion. Every segment sum subtracted is the very value
-//! added, and the compensated sums cancel exactly enough to keep even a window whose variance is 10⁻¹⁰ of its
-//! predecessors' to 1e-12.
+//! FOLD_TERMS folded into a compensated sum: within 1.2e-13 of exact, at half the cost); every
+//! `REANCHOR_SAMPLES_PER_WINDOW·W` samples the buffer of the integrated signal is re-centred, so that it never
+//! grows with the record. Every segment sum subtracted is the very value added, so segmented sums need nothing
+//! more: their compensated sums cancel exactly enough to keep even a window whose variance is 10⁻¹⁰ of its
+//! predecessors' to 1e-12, and a sum whose error bound passes ACCURACY is recomputed. Running sums evaluate a
+//! leaving term again, from a buffer re-centred since it entered, so theirs are recomputed exactly at every
+//! re-centring, at an amortised cost of 1/8 of the recursion.
 
 use std::collections::VecDeque;
 
@@ -214,6 +216,8 @@ impl TauSums {
 
 pub(super) struct FastDavar {
     prefix: PrefixBuffer,
+    /// Whether the τ keep their terms by segment (else as running sums).
+    segmented: bool,
     /// Per τ: the sums of (D_m/τ0)² over the current window's terms added so far.
     sums: Vec<TauSums>,
     /// Next window to complete and its first sample.
@@ -234,16 +238,12 @@ impl FastDavar {
             _ => REANCHOR_SAMPLES_PER_WINDOW,
         };
         let reanchor_period = (per_window * plan.window).div_ceil(plan.step).max(1);
+        let segmented =
+            plan.step >= MIN_SEGMENT_STEP && plan.window.div_ceil(plan.step) <= MAX_SEGMENTS;
         Self {
             prefix: plan.estimator.buffer(),
-            sums: (0..plan.m.len())
-                .map(|_| {
-                    TauSums::new(
-                        plan.step >= MIN_SEGMENT_STEP
-                            && plan.window.div_ceil(plan.step) <= MAX_SEGMENTS,
-                    )
-                })
-                .collect(),
+            segmented,
+            sums: (0..plan.m.len()).map(|_| TauSums::new(segmented)).collect(),
             k: 0,
             start: 0,
             processed: 0,
@@ -255,8 +255,8 @@ impl FastDavar {
 
     /// Takes one τ through the batch: the windows `0..count` (the first starting at `self.start`) completed
     /// without re-centring, then the terms the samples up to `upto` complete for the window after (unless that
-    /// window re-anchors, which recomputes its sums). One τ at a time, so that its sums stay in cache.
-    fn run_tau(&mut self, plan: &Plan, mi: usize, count: usize, upto: u64, reanchors: bool) {
+    /// window's sums are to be recomputed). One τ at a time, so that its sums stay in cache.
+    fn run_tau(&mut self, plan: &Plan, mi: usize, count: usize, upto: u64, recomputes: bool) {
         let (m, window, step) = (plan.m[mi], plan.window as u64, plan.step as u64);
         let span = plan.span(m);
         let (sums, prefix) = (&mut self.sums[mi], &self.prefix);
@@ -282,13 +282,13 @@ impl FastDavar {
             sums.advance(plan, prefix, m, start);
             start = next;
         }
-        if !reanchors {
+        if !recomputes {
             enter(sums, start, processed, upto);
         }
     }
 
-    /// Completes the re-anchoring window (the batch's last, starting at `self.start`): the buffer is re-centred
-    /// and every τ's sums recomputed exactly from it.
+    /// Completes the re-anchoring window of running sums (the batch's last, starting at `self.start`): the buffer
+    /// is re-centred and every τ's sums recomputed exactly from it.
     fn reanchor(&mut self, plan: &Plan, row: usize) {
         self.prefix.recentre();
         let taus = plan.m.len();
@@ -332,18 +332,24 @@ impl WindowEngine for FastDavar {
                 0
             };
             let reanchors = windows == self.windows_until_reanchor;
-            let plain = windows - reanchors as usize;
+            // Segmented sums go through the re-anchoring window like any other; the buffer is re-centred after.
+            let recomputes = reanchors && !self.segmented;
+            let plain = windows - recomputes as usize;
             // Every cell of the batch's windows is written before it is read.
             if self.batch.len() < windows * taus {
                 self.batch.resize(windows * taus, (0.0, 0));
             }
             for mi in 0..taus {
-                self.run_tau(plan, mi, plain, upto, reanchors);
+                self.run_tau(plan, mi, plain, upto, recomputes);
             }
             self.start += plain as u64 * step;
-            if reanchors {
+            if recomputes {
                 self.reanchor(plan, plain);
                 self.start += step;
+            } else if reanchors {
+                self.prefix.recentre();
+            }
+            if reanchors {
                 self.windows_until_reanchor = self.reanchor_period;
             } else {
                 self.windows_until_reanchor -= plain;
