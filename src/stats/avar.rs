@@ -63,19 +63,47 @@ impl Coverage {
 
     /// `AVAR(m) = Σ D_m[i]² / (2 (m τ0)² C)` (DESIGN §1), with `C` and the NaN rule set by the gap policy.
     pub fn avar(&self, sum_d2: f64, tau: f64, valid: u64, total: u64) -> f64 {
+        self.of_tau(tau, total).avar(sum_d2, valid)
+    }
+
+    /// The rule for one τ of `total` terms, worked out once for the many windows that apply it.
+    pub(crate) fn of_tau(&self, tau: f64, total: u64) -> TauCoverage {
+        // valid < min_coverage·total ⇔ valid < ⌈min_coverage·total⌉ for a whole valid (the product taken in f64).
+        let fewest_valid = match self.policy {
+            GapPolicy::Omit => ((self.min_coverage * total as f64).ceil() as u64).max(1),
+            GapPolicy::Zero => 0,
+        };
+        TauCoverage {
+            policy: self.policy,
+            fewest_valid,
+            total,
+            two_tau_sq: 2.0 * tau * tau,
+        }
+    }
+}
+
+/// [`Coverage::avar`] for one τ: its term count, the fewest valid terms that give a value, and 2τ².
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct TauCoverage {
+    policy: GapPolicy,
+    fewest_valid: u64,
+    total: u64,
+    two_tau_sq: f64,
+}
+
+impl TauCoverage {
+    /// The AVAR of `valid` terms summing to `sum_d2`.
+    #[inline]
+    pub fn avar(&self, sum_d2: f64, valid: u64) -> f64 {
         let c = match self.policy {
-            GapPolicy::Omit => {
-                if valid == 0 || (valid as f64) < self.min_coverage * total as f64 {
-                    return f64::NAN;
-                }
-                valid
-            }
-            GapPolicy::Zero => total,
+            GapPolicy::Omit if valid < self.fewest_valid => return f64::NAN,
+            GapPolicy::Omit => valid,
+            GapPolicy::Zero => self.total,
         };
         if c == 0 {
             return f64::NAN;
         }
-        sum_d2 / (2.0 * tau * tau * c as f64)
+        sum_d2 / (self.two_tau_sq * c as f64)
     }
 }
 

@@ -355,6 +355,7 @@ impl WindowEngine for FastDavar {
                 self.windows_until_reanchor -= plain;
             }
             self.processed = upto;
+            out.reserve(windows, taus);
             for row in self.batch[..windows * taus].chunks_exact(taus.max(1)) {
                 plan.emit(self.k, row.iter().copied(), out);
                 self.k += 1;

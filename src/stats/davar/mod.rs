@@ -7,7 +7,9 @@
 mod classical;
 mod fast;
 
-use super::avar::{check_samples, max_m, sample_message, validate_tau0, Coverage, GapPolicy};
+use super::avar::{
+    check_samples, max_m, sample_message, validate_tau0, Coverage, GapPolicy, TauCoverage,
+};
 use super::input::{InputKind, ToRate};
 use super::taus::TauGrid;
 use crate::OptionError;
@@ -201,8 +203,9 @@ pub(crate) struct Plan {
     pub window: usize,
     pub step: usize,
     pub m: Vec<u32>,
-    pub coverage: Coverage,
     pub estimator: DavarEstimator,
+    /// Per m: the estimator's scale of Σ D_m² and the coverage rule of a full window, for `emit`.
+    cells: Vec<(f64, TauCoverage)>,
 }
 
 impl Plan {
@@ -227,14 +230,22 @@ impl Plan {
         let m = cfg
             .taus
             .resolve(cfg.estimator.max_m(cfg.window).max(1) as u32)?;
-        Ok(Self {
+        let mut plan = Self {
             tau0,
             window: cfg.window,
             step: cfg.step,
             m,
-            coverage,
             estimator: cfg.estimator,
-        })
+            cells: Vec::new(),
+        };
+        plan.cells = (plan.m.iter())
+            .map(|&m| {
+                let tau = m as f64 * tau0;
+                let rule = coverage.of_tau(tau, plan.total_terms(m));
+                (plan.estimator.scale(m), rule)
+            })
+            .collect();
+        Ok(plan)
     }
 
     /// First sample of window `k`: `s = k·step`.
@@ -257,14 +268,8 @@ impl Plan {
         out.k.push(k as u32);
         out.t_centre
             .push((self.start(k) as f64 + self.window as f64 / 2.0) * self.tau0);
-        for (&m, (sum_d2, valid)) in self.m.iter().zip(sums) {
-            let tau = m as f64 * self.tau0;
-            out.avar.push(self.coverage.avar(
-                sum_d2 * self.estimator.scale(m),
-                tau,
-                valid,
-                self.total_terms(m),
-            ));
+        for (&(scale, coverage), (sum_d2, valid)) in self.cells.iter().zip(sums) {
+            out.avar.push(coverage.avar(sum_d2 * scale, valid));
             out.terms_valid.push(valid as u32);
         }
     }
@@ -282,6 +287,14 @@ pub struct DavarWindows {
 impl DavarWindows {
     pub fn count(&self) -> usize {
         self.k.len()
+    }
+
+    /// Room for `windows` more windows of `taus` τ, so that appending them does not reallocate as it goes.
+    pub(crate) fn reserve(&mut self, windows: usize, taus: usize) {
+        self.k.reserve(windows);
+        self.t_centre.reserve(windows);
+        self.avar.reserve(windows * taus);
+        self.terms_valid.reserve(windows * taus);
     }
 }
 
