@@ -11,7 +11,10 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
+// Untimed runs first: at least this many, and for at least this long (see speed-wasm.mjs: V8 optimises a wasm
+// function once it has run enough).
 const WARM_UP_RUNS = 3;
+const WARM_UP_SECONDS = 1;
 
 const rateOf = (file) => {
   const bytes = readFileSync(file);
@@ -51,7 +54,8 @@ if (!isMainThread) {
       t.once('message', resolve);
       t.postMessage('go');
     })));
-    for (let round = 0; round < WARM_UP_RUNS; round++) await go();
+    const warming = performance.now();
+    for (let round = 0; round < WARM_UP_RUNS || performance.now() - warming < 1000 * WARM_UP_SECONDS; round++) await go();
     const started = performance.now();
     const results = await go();
     const seconds = (performance.now() - started) / 1000;

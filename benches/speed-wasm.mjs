@@ -10,7 +10,11 @@ const davar = require('../pkg/node/davar.js');
 const dir = process.argv[2] || 'target/bench';
 const native = JSON.parse(readFileSync(join(dir, 'native.json'), 'utf8'));
 
+// Untimed runs before the timed ones: at least this many, and for at least this long. V8 moves a wasm function
+// from its baseline code to the optimised code once the function has run enough, so a case of a fraction of a
+// millisecond needs hundreds of runs before it times the code that a longer analysis runs.
 const WARM_UP_RUNS = 3;
+const WARM_UP_SECONDS = 1;
 
 function time(rate, options) {
   const started = performance.now();
@@ -31,9 +35,12 @@ const cases = native.cases.map((c) => {
   const options = { tau0: c.tau0, window: c.window, step: c.step, taus: c.m };
   let fast = Infinity;
   let classical = Infinity;
-  // V8 runs a wasm function's baseline code until it is hot and its optimised code, compiled in the background,
-  // is ready: a few untimed runs first, so that the short cases time the code a long run uses.
-  for (let round = 0; round < WARM_UP_RUNS; round++) time(rate, options);
+  const warmUp = (opts, runs) => {
+    const started = performance.now();
+    for (let round = 0; round < runs || performance.now() - started < 1000 * WARM_UP_SECONDS; round++) time(rate, opts);
+  };
+  warmUp(options, WARM_UP_RUNS);
+  warmUp({ ...options, algorithm: 'classical' }, 1);
   for (let round = 0; round < 3; round++) {
     const a = time(rate, { ...options, algorithm: 'classical' });
     const b = time(rate, options);

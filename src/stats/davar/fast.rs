@@ -59,6 +59,8 @@ struct TauSums {
     filling_valid: u64,
     /// Index (first term / step) of the window's first segment.
     front: u64,
+    /// The term after the filling segment's last (kept, rather than divided out of a term number each time).
+    filling_end: u64,
     /// Σ of the complete segments' sums (segment j in lane j mod 4), or of every term when not segmented, and the
     /// valid terms in it.
     complete: LaneSum,
@@ -66,24 +68,26 @@ struct TauSums {
 }
 
 impl TauSums {
-    fn new(segmented: bool) -> Self {
+    fn new(segmented: bool, step: u64) -> Self {
         Self {
             segmented,
             segments: VecDeque::new(),
             filling: BlockedSum::default(),
             filling_valid: 0,
             front: 0,
+            filling_end: step,
             complete: LaneSum::default(),
             complete_valid: 0,
         }
     }
 
-    /// Starts afresh at segment `front`.
-    fn reset(&mut self, front: u64) {
+    /// Starts afresh at segment `front` (segments of `step` terms).
+    fn reset(&mut self, front: u64, step: u64) {
         self.segments.clear();
         self.filling = BlockedSum::default();
         self.filling_valid = 0;
         self.front = front;
+        self.filling_end = (front + 1) * step;
         self.complete = LaneSum::default();
         self.complete_valid = 0;
     }
@@ -134,14 +138,15 @@ impl TauSums {
         let step = plan.step as u64;
         let mut at = from;
         while at < to {
-            let index = at / step;
-            debug_assert_eq!(index, self.front + self.segments.len() as u64);
-            let segment_end = (index + 1) * step;
+            debug_assert_eq!(at / step + 1, self.filling_end / step);
+            let segment_end = self.filling_end;
             let piece_end = to.min(segment_end);
             self.filling_valid +=
                 plan.estimator
                     .accumulate_blocked(prefix, m, at, piece_end, &mut self.filling);
             if piece_end == segment_end {
+                let index = self.front + self.segments.len() as u64;
+                self.filling_end += step;
                 let value = self.filling.value();
                 self.complete.add(index, value);
                 self.complete.note(value.abs(), 1);
@@ -156,7 +161,8 @@ impl TauSums {
 
     /// Recomputes the sums over all the terms of the window starting at `start` directly from the buffer.
     fn recompute(&mut self, plan: &Plan, prefix: &PrefixBuffer, m: u32, start: u64) {
-        self.reset(start / plan.step as u64);
+        let step = plan.step as u64;
+        self.reset(start / step, step);
         self.add_terms(plan, prefix, m, start, start + plan.total_terms(m));
     }
 
@@ -192,7 +198,7 @@ impl TauSums {
         let next = self.front + 1;
         // The next window shares no term with this one when a step is at least its terms.
         if plan.step as u64 >= plan.total_terms(m) {
-            return self.reset(next);
+            return self.reset(next, plan.step as u64);
         }
         if self.segmented {
             let (value, valid) = self
@@ -243,7 +249,9 @@ impl FastDavar {
         Self {
             prefix: plan.estimator.buffer(),
             segmented,
-            sums: (0..plan.m.len()).map(|_| TauSums::new(segmented)).collect(),
+            sums: (0..plan.m.len())
+                .map(|_| TauSums::new(segmented, plan.step as u64))
+                .collect(),
             k: 0,
             start: 0,
             processed: 0,
