@@ -43,9 +43,9 @@ impl CompensatedSum {
 pub(crate) struct LaneSum {
     pub(crate) sum: [f64; 4],
     pub(crate) compensation: [f64; 4],
-    /// Σ|x| and the number of terms (a float: the bound is computed in floats), for the error bound.
+    /// Σ|x| and the number of terms, for the error bound.
     magnitude: f64,
-    terms: f64,
+    terms: u64,
 }
 
 impl LaneSum {
@@ -72,7 +72,7 @@ impl LaneSum {
     #[inline]
     pub fn note(&mut self, magnitude: f64, terms: u64) {
         self.magnitude += magnitude;
-        self.terms += terms as f64;
+        self.terms += terms;
     }
 
     /// `value()` where it is within `relative` of the exact sum (else None), by the bound `2u|S| + 4n u² Σ|x|` of
@@ -83,7 +83,7 @@ impl LaneSum {
         let value = self.value();
         let size = value.abs();
         let accurate = self.magnitude == 0.0
-            || 5.0 * U * size + 4.0 * self.terms * U * U * self.magnitude <= relative * size;
+            || 5.0 * U * size + 4.0 * self.terms as f64 * U * U * self.magnitude <= relative * size;
         accurate.then_some(value)
     }
 }
