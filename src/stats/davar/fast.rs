@@ -17,7 +17,7 @@
 //! `REANCHOR_SAMPLES_PER_WINDOW·W` samples the buffer of the integrated signal is re-centred, so that it never
 //! grows with the record. Every segment sum subtracted is the very value added, so segmented sums need nothing
 //! more: their compensated sums cancel exactly enough to keep even a window whose variance is 10⁻¹⁰ of its
-//! predecessors' to 1e-12, and a sum whose error bound passes ACCURACY is recomputed. Running sums evaluate a
+//! predecessors' to 1e-12, and a sum whose error bound exceeds ACCURACY is recomputed. Running sums evaluate a
 //! leaving term again, from a buffer re-centred since it entered, so theirs are recomputed exactly at every
 //! re-centring, at an amortised cost of 1/8 of the recursion.
 
