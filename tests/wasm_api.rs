@@ -706,3 +706,47 @@ fn one_analysis_from_bytes_to_results_through_the_api() {
         "gz",
     );
 }
+
+#[wasm_bindgen_test]
+fn f32_records_decode_to_the_same_bits_four_at_a_time_and_one_by_one() {
+    use davar::ingest::{BinaryFormat, ColumnSelector, Format, Reader, ReaderOptions};
+    let scale = 1e300;
+    // One record per place of a value that is not finite (alone in its record, so that no other one hides it):
+    // at each position of a block of four, past the last whole block, and one that the scale makes infinite.
+    let bad: [(usize, f32); 7] = [
+        (4, f32::NAN),
+        (5, f32::INFINITY),
+        (10, f32::NEG_INFINITY),
+        (11, f32::NAN),
+        (998, f32::NAN),
+        (1001, f32::INFINITY),
+        (700, f32::MAX),
+    ];
+    for (at, value) in bad {
+        let mut values: Vec<f32> = (0..1003).map(|j| (j as f32 * 0.37).sin() * 1e3).collect();
+        values[at] = value;
+        let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+        let expected: Vec<f64> = values
+            .iter()
+            .map(|&v| v as f64 * scale)
+            .map(|v| if v.is_finite() { v } else { f64::NAN })
+            .collect();
+        for piece in [bytes.len(), 4096, 7] {
+            let mut reader = Reader::new(ReaderOptions {
+                format: Format::Binary(BinaryFormat::F32Le),
+                columns: vec![ColumnSelector::Index(0)],
+                scale,
+                ..Default::default()
+            })
+            .unwrap();
+            let mut out = Vec::new();
+            for part in bytes.chunks(piece) {
+                out.extend(reader.push(part).unwrap());
+            }
+            out.extend(reader.finish().unwrap());
+            let case = format!("{value} at {at}, pieces of {piece} bytes");
+            assert!(same(&out, &expected), "{case}");
+            assert_eq!(reader.report().unreadable, 1, "{case}");
+        }
+    }
+}

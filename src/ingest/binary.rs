@@ -152,15 +152,25 @@ impl BinaryDecoder {
             )
         };
         if let [channel] = self.selected[..] {
-            // The common case, one channel: a plain decoding loop, then one pass to find the non-finite values.
+            // The common case, one channel: a plain decoding loop (f32 in wasm: four at a time), then a pass to find
+            // the non-finite values if there are any.
             let first = out.len();
             let scale = self.scale;
-            out.extend(
-                bytes
-                    .chunks_exact(self.frame)
-                    .map(|frame| value(frame, channel) * scale),
-            );
-            if out[first..].iter().any(|v| !v.is_finite()) {
+            let all_finite = match () {
+                #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+                () if self.frame == 4 && self.format == BinaryFormat::F32Le => {
+                    f32_samples(bytes, scale, out)
+                }
+                () => {
+                    out.extend(
+                        bytes
+                            .chunks_exact(self.frame)
+                            .map(|frame| value(frame, channel) * scale),
+                    );
+                    out[first..].iter().all(|v| v.is_finite())
+                }
+            };
+            if !all_finite {
                 for i in first..out.len() {
                     if !out[i].is_finite() {
                         let frame = self.frames + (i - first) as u64;
@@ -227,6 +237,49 @@ impl BinaryDecoder {
             }
         }
     }
+}
+
+/// Appends the f32 samples of `bytes` (one channel), times `scale`, to `out`; returns whether all are finite.
+/// simd128, four samples a step: promoted exactly and scaled as the scalar code does (the same bits), their
+/// finiteness kept as a lane mask instead of a second pass.
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+fn f32_samples(bytes: &[u8], scale: f64, out: &mut Vec<f64>) -> bool {
+    use core::arch::wasm32::*;
+    let samples = bytes.len() / 4;
+    let first = out.len();
+    out.reserve(samples);
+    let blocks = samples / 4;
+    let (factor, infinity) = (f64x2_splat(scale), f64x2_splat(f64::INFINITY));
+    let mut finite = i64x2_splat(-1);
+    // SAFETY: block b reads bytes[16b..16b + 16] (within `bytes`) and writes out[first + 4b..first + 4b + 4],
+    // within the capacity reserved above; the length is set once they are written.
+    unsafe {
+        let (from, to) = (bytes.as_ptr(), out.as_mut_ptr().add(first));
+        for b in 0..blocks {
+            let four = v128_load(from.add(16 * b) as *const v128);
+            let low = f64x2_mul(f64x2_promote_low_f32x4(four), factor);
+            let high = f64x2_mul(
+                f64x2_promote_low_f32x4(i64x2_shuffle::<1, 1>(four, four)),
+                factor,
+            );
+            v128_store(to.add(4 * b) as *mut v128, low);
+            v128_store(to.add(4 * b + 2) as *mut v128, high);
+            finite = v128_and(
+                finite,
+                v128_and(
+                    f64x2_lt(f64x2_abs(low), infinity),
+                    f64x2_lt(f64x2_abs(high), infinity),
+                ),
+            );
+        }
+        out.set_len(first + 4 * blocks);
+    }
+    let rest = &bytes[16 * blocks..4 * samples];
+    out.extend(
+        rest.chunks_exact(4)
+            .map(|b| BinaryFormat::F32Le.decode(b) * scale),
+    );
+    i64x2_all_true(finite) && out[first + 4 * blocks..].iter().all(|v| v.is_finite())
 }
 
 #[cfg(test)]
