@@ -351,13 +351,13 @@ impl WindowEngine for FastDavar {
                 self.run_tau(plan, mi, plain, upto, recomputes);
             }
             self.start += plain as u64 * step;
-            if recomputes {
-                self.reanchor(plan, plain);
-                self.start += step;
-            } else if reanchors {
-                self.prefix.recentre();
-            }
             if reanchors {
+                if recomputes {
+                    self.reanchor(plan, plain);
+                    self.start += step;
+                } else {
+                    self.prefix.recentre();
+                }
                 self.windows_until_reanchor = self.reanchor_period;
             } else {
                 self.windows_until_reanchor -= plain;
