@@ -78,6 +78,20 @@ function extremesPerRow(values, rows) {
 }
 
 /**
+ * Every stride-th row (`width` values each) of `rows`, stride = ⌈windows / most⌉: the windows a thinned plot
+ * draws, so only those are copied into the drawing code (the arrays themselves when every window is drawn).
+ */
+function thinned(windows, most, arrays) {
+  const stride = Math.ceil(windows / most);
+  if (stride <= 1) return arrays.map(([a]) => a);
+  return arrays.map(([a, width]) => {
+    const out = new a.constructor(Math.ceil(windows / stride) * width);
+    for (let i = 0, k = 0; i < windows; i += stride, k++) out.set(a.subarray(i * width, (i + 1) * width), k * width);
+    return out;
+  });
+}
+
+/**
  * What a heatmap of `rows` windows (`tCentre`, `k` and `values`, `width` values a row) draws on a canvas `columns`
  * device pixels wide: every stride-th window, stride = ⌈rows / columns⌉ (the raster shows one window a pixel
  * column, so the others would cross into the drawing code for nothing), and the colour scale [lo, hi] of every
@@ -94,16 +108,8 @@ function heatmapInput({ tCentre, k, values, width }, columns, extremes) {
     if (high[r] > hi) hi = high[r];
   }
   const scale = lo <= hi ? Float64Array.of(lo, hi) : new Float64Array(0);
-  const stride = Math.ceil(rows / Math.max(1, columns));
-  if (stride <= 1) return { tCentre, k, values, scale };
-  const kept = Math.ceil(rows / stride);
-  const out = { tCentre: new Float64Array(kept), k: new k.constructor(kept), values: new values.constructor(kept * width), scale };
-  for (let r = 0, j = 0; r < rows; r += stride, j++) {
-    out.tCentre[j] = tCentre[r];
-    out.k[j] = k[r];
-    out.values.set(values.subarray(r * width, (r + 1) * width), j * width);
-  }
-  return out;
+  const [shownT, shownK, shownValues] = thinned(rows, Math.max(1, columns), [[tCentre, 1], [k, 1], [values, width]]);
+  return { tCentre: shownT, k: shownK, values: shownValues, scale };
 }
 
 /** The key of a fit over `range` (null: every τ) in `unit`, under which a channel keeps its last fit. */

@@ -170,20 +170,6 @@ function sizeForDevice() {
 // The 3-D view's orientation (radians), turned by dragging or the arrow keys.
 const view3d = { yaw: 0.6, pitch: 0.35 };
 
-/**
- * Every stride-th row (`width` values each) of `rows`, stride = ⌈windows / most⌉: the windows a thinned plot
- * draws (plotLimits), so only those are copied into the drawing code.
- */
-function thinned(windows, most, arrays) {
-  const stride = Math.ceil(windows / most);
-  if (stride <= 1) return arrays.map(([a]) => a);
-  return arrays.map(([a, width]) => {
-    const out = new a.constructor(Math.ceil(windows / stride) * width);
-    for (let i = 0, k = 0; i < windows; i += stride, k++) out.set(a.subarray(i * width, (i + 1) * width), k * width);
-    return out;
-  });
-}
-
 function drawSurface3d(tCentre, tau, values, quantity) {
   view3d.drawn = { tCentre, tau, values, quantity };
   wasm_bindgen.drawSurface3d(ui.surface3d, tCentre, tau, values, quantity, view3d.yaw, view3d.pitch);
