@@ -28,6 +28,7 @@ use bands::Join;
 
 use crate::ingest::{ReadError, ReadReport, Reader, ReaderOptions};
 use crate::stats::coefficients::WindowFitter;
+use crate::stats::davar::RecordSums;
 use crate::stats::events::{column_events, drift_column, Column, Event, GapFinder};
 use crate::stats::input::ToRate;
 use crate::stats::noise_fit::{fit_noise, FitSettings, NoiseFit};
@@ -143,6 +144,9 @@ struct Channel {
     /// for together, and computing it (with its intervals) is the costly part.
     curve: RefCell<Option<(u64, Rc<AllanResult>)>>,
     extras: Vec<(DavarEstimator, AllanStream)>,
+    /// In the band that streams the curves: the latest whole-record sums of every other band's DAVAR, by band.
+    /// The curve of the DAVAR's estimator leaves the m they keep to them (and to this band's own DAVAR).
+    given: Vec<Vec<RecordSums>>,
     gaps: GapFinder,
 }
 
@@ -171,13 +175,22 @@ impl Channel {
         append(&mut pending.windows, batch);
     }
 
+    /// The whole-record sums the curves take from DAVARs: this band's own and the other bands' latest.
+    fn given_sums(&self) -> Vec<RecordSums> {
+        let own = self.davar.as_ref().map(Davar::whole_record);
+        own.into_iter()
+            .chain(self.given.iter().cloned())
+            .flatten()
+            .collect()
+    }
+
     fn curve(&self, records: u64) -> Option<Rc<AllanResult>> {
         let stream = self.overall.as_ref()?;
         let mut cached = self.curve.borrow_mut();
         match &*cached {
             Some((at, curve)) if *at == records => Some(curve.clone()),
             _ => {
-                let curve = Rc::new(stream.result(true));
+                let curve = Rc::new(stream.result_with(true, &self.given_sums()));
                 *cached = Some((records, curve.clone()));
                 Some(curve)
             }
@@ -251,7 +264,17 @@ impl Analysis {
         };
         let grid = c.windows.then(|| Davar::new(&davar_cfg)).transpose()?;
         let m = grid.as_ref().map_or(Vec::new(), |d| d.m().to_vec());
-        let ranges = Band::ranges(c.band.count, m.len(), self.curve_taus(max_m));
+        // The curve of the DAVAR's estimator takes the m whose whole-record sums the DAVAR keeps (in whichever band
+        // computes them) from it, rather than evaluating their terms again.
+        let kept = grid.as_ref().map_or(Vec::new(), Davar::record_m);
+        let curve = |estimator| {
+            let mut curve = stream(estimator)?;
+            if estimator == c.davar.estimator {
+                curve.leave(&kept);
+            }
+            Ok::<_, OptionError>(curve)
+        };
+        let ranges = Band::ranges(c.band.count, m.len(), self.curve_taus(max_m, &kept));
         let own = ranges.get(c.band.index).cloned().unwrap_or_default();
         // Band 0 fits and finds the episodes in the whole rows; the other bands only compute their columns.
         let whole_rows = grid.is_some() && c.band.is_lead();
@@ -285,19 +308,17 @@ impl Analysis {
             centres: Vec::new(),
             short: column(m.first().copied().unwrap_or(0)),
             long: (long_j > 0).then(|| (long_j, column(m[long_j]))),
-            overall: c
-                .overall
-                .then(|| stream(DavarEstimator::Avar))
-                .transpose()?,
+            overall: c.overall.then(|| curve(DavarEstimator::Avar)).transpose()?,
             curve: RefCell::new(None),
             extras: if c.overall {
                 c.curves
                     .iter()
-                    .map(|&e| stream(e).map(|s| (e, s)))
+                    .map(|&e| curve(e).map(|s| (e, s)))
                     .collect::<Result<_, _>>()?
             } else {
                 Vec::new()
             },
+            given: vec![Vec::new(); c.band.count],
             gaps: GapFinder::default(),
         })
     }
@@ -375,10 +396,16 @@ impl Analysis {
         Ok(self.queued_from < self.queue.len())
     }
 
-    /// τ of the whole-record curves (octaves up to `max_m`, for each curve): with the grid, what the bands are
-    /// sized by.
-    fn curve_taus(&self, max_m: u32) -> usize {
-        (max_m.ilog2() as usize + 1) * (1 + self.config.curves.len())
+    /// τ whose terms the whole-record curves evaluate (octaves up to `max_m`, for each curve, but those the curve
+    /// of the DAVAR's estimator leaves to it, `kept`): with the grid, what the bands are sized by.
+    fn curve_taus(&self, max_m: u32, kept: &[u32]) -> usize {
+        let octaves = max_m.ilog2() as usize + 1;
+        let left = (kept.iter())
+            .filter(|m| m.is_power_of_two() && **m <= max_m)
+            .count();
+        let shares = self.config.davar.estimator == DavarEstimator::Avar
+            || self.config.curves.contains(&self.config.davar.estimator);
+        octaves * (1 + self.config.curves.len()) - if shares { left } else { 0 }
     }
 
     /// Band 0 of several: joins `batch`, band `band`'s next windows (what its `take_windows` gave), to its own;
@@ -406,6 +433,41 @@ impl Analysis {
         join.add(band, batch).map_err(AnalysisError)?;
         let rows = join.whole_rows();
         c.absorb(rows);
+        Ok(())
+    }
+
+    /// The whole-record sums this band's DAVAR keeps for `channel` so far (for the band that streams the curves;
+    /// empty without the windows part).
+    pub fn record_sums(&self, channel: usize) -> Vec<RecordSums> {
+        let channel = self.channels.get(channel);
+        channel
+            .and_then(|c| c.davar.as_ref())
+            .map_or(Vec::new(), Davar::whole_record)
+    }
+
+    /// The band that streams the curves: `sums`, band `band`'s latest [`record_sums`](Self::record_sums), replace
+    /// the ones it gave before.
+    pub fn give_record(
+        &mut self,
+        channel: usize,
+        band: usize,
+        sums: Vec<RecordSums>,
+    ) -> Result<(), AnalysisError> {
+        let count = self.channels.len();
+        let own = self.config.band.index;
+        let c = self.channels.get_mut(channel).ok_or_else(|| {
+            AnalysisError(format!(
+                "channel {channel} does not exist: there are {count}"
+            ))
+        })?;
+        if c.overall.is_none() || band == own || band >= c.given.len() {
+            return Err(AnalysisError(format!(
+                "band {band}'s whole-record sums go to the band streaming the curves, from another of the {} bands",
+                c.given.len()
+            )));
+        }
+        c.given[band] = sums;
+        *c.curve.borrow_mut() = None;
         Ok(())
     }
 
@@ -477,7 +539,10 @@ impl Analysis {
     ) -> Option<(Rc<AllanResult>, Vec<(DavarEstimator, AllanResult)>)> {
         let c = self.channels.get(channel)?;
         let overall = c.curve(self.records)?;
-        let extras = c.extras.iter().map(|(e, s)| (*e, s.result(true))).collect();
+        let given = c.given_sums();
+        let extras = (c.extras.iter())
+            .map(|(e, s)| (*e, s.result_with(true, &given)))
+            .collect();
         Some((overall, extras))
     }
 

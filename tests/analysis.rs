@@ -94,10 +94,34 @@ fn equals_the_engines_run_separately() {
         );
         assert!(same(&batch.coefficients, &fits.coefficients) && same(&batch.errors, &fits.errors));
         let (overall, extras) = analysis.overall(channel).unwrap();
-        let mut stream =
-            AllanStream::new(0.01, &TauGrid::Octave, GapPolicy::Omit, 0.5, 1 << 20).unwrap();
+        // The curve's m that the DAVAR keeps the whole-record sums of come from it: the ones below 325, whose
+        // terms the windows (800 samples, step 150) all overlap on.
+        let mut davar = Davar::new(&davar_config()).unwrap();
+        davar.push(rate).unwrap();
+        assert_eq!(davar.record_m(), [1, 2, 4, 8, 16, 32, 64, 128, 256]);
+        let new_stream =
+            || AllanStream::new(0.01, &TauGrid::Octave, GapPolicy::Omit, 0.5, 1 << 20).unwrap();
+        let mut stream = new_stream();
+        stream.leave(&davar.record_m());
         stream.push(rate).unwrap();
-        assert!(same_curve(&overall, &stream.result(true)));
+        assert!(same_curve(
+            &overall,
+            &stream.result_with(true, &davar.whole_record())
+        ));
+        // And they are the sums of every term evaluated again, to rounding, with the same valid terms.
+        let mut every_term = new_stream();
+        every_term.push(rate).unwrap();
+        let every_term = every_term.result(true);
+        assert_eq!(
+            (&overall.m, &overall.terms),
+            (&every_term.m, &every_term.terms)
+        );
+        for (a, b) in overall.avar.iter().zip(&every_term.avar) {
+            assert!(
+                a.is_nan() && b.is_nan() || (a / b - 1.0).abs() < 1e-13,
+                "{a} vs {b}"
+            );
+        }
         assert_eq!(extras.len(), 1);
         assert_eq!(extras[0].0, DavarEstimator::Hvar);
         // The episodes from the two columns kept equal those of the whole DAVAR.
@@ -257,7 +281,7 @@ fn bad_input_is_said_with_its_place() {
 
 /// The analysis split in `count` bands as the page's workers run it: band 0 with the windows, the last with the
 /// whole-record curves too; every band fed `chunk` bytes at a time, the others' windows joined to band 0's as
-/// they come (band `lag` behind band 0 by that many chunks).
+/// they come and their whole-record sums given to the last (band `lag` behind band 0 by that many chunks).
 fn in_bands(
     count: usize,
     bytes: &[u8],
@@ -283,6 +307,14 @@ fn in_bands(
                 _ => continue,
             }
             while band.work(97).unwrap() {}
+        }
+        // Every other band's whole-record sums to the curves' band, as band 0 passes them on.
+        let (others, curves) = bands.split_at_mut(count - 1);
+        for (index, band) in others.iter().enumerate() {
+            for channel in 0..band.channels().min(curves[0].channels()) {
+                let sums = band.record_sums(channel);
+                curves[0].give_record(channel, index, sums).unwrap();
+            }
         }
         let (lead, others) = bands.split_at_mut(1);
         for (index, band) in others.iter_mut().enumerate() {
@@ -377,4 +409,17 @@ fn bands_refuse_what_does_not_fit_them() {
     assert!(message.contains("band 1"), "{message}");
     let mut alone = analyse(two_channels(), &bytes, 4096, 1000);
     assert!(alone.join_band(0, 1, DavarWindows::default()).is_err());
+    // Whole-record sums go to the curves' band only, from another band.
+    let message = alone
+        .give_record(0, 0, Vec::new())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(message.contains("band 0's whole-record sums"), "{message}");
+    let mut curves = two_channels();
+    curves.band = Band { index: 1, count: 2 };
+    let mut curves = analyse(curves, &bytes, 4096, 1000);
+    assert!(curves.give_record(0, 0, Vec::new()).is_ok());
+    assert!(curves.give_record(0, 1, Vec::new()).is_err());
+    assert!(curves.give_record(2, 0, Vec::new()).is_err());
 }

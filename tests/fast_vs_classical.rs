@@ -3,7 +3,7 @@
 
 use davar::simulate::Gaussian;
 use davar::stats::{
-    Algorithm, Davar, DavarConfig, DavarEstimator, DavarWindows, GapPolicy, TauGrid,
+    Algorithm, AllanStream, Davar, DavarConfig, DavarEstimator, DavarWindows, GapPolicy, TauGrid,
 };
 use proptest::prelude::*;
 
@@ -107,6 +107,11 @@ fn series(c: &Case) -> Vec<f64> {
 }
 
 fn run(c: &Case, algorithm: Algorithm, chunk: usize, w: &[f64]) -> DavarWindows {
+    engine(c, algorithm, chunk, w).take()
+}
+
+/// The engine after the whole record, `chunk` samples at a time.
+fn engine(c: &Case, algorithm: Algorithm, chunk: usize, w: &[f64]) -> Davar {
     let cfg = DavarConfig {
         taus: c.taus.clone(),
         algorithm,
@@ -119,9 +124,7 @@ fn run(c: &Case, algorithm: Algorithm, chunk: usize, w: &[f64]) -> DavarWindows 
     for part in w.chunks(chunk) {
         davar.push(part).unwrap();
     }
-    let out = davar.take();
-    assert_eq!(davar.finish().count(), 0);
-    out
+    davar
 }
 
 proptest! {
@@ -131,7 +134,9 @@ proptest! {
     fn fast_equals_classical(c in case()) {
         let w = series(&c);
         let classical = run(&c, Algorithm::Classical, c.samples, &w);
-        let fast = run(&c, Algorithm::Fast, c.chunk, &w);
+        let mut engine_fast = engine(&c, Algorithm::Fast, c.chunk, &w);
+        let fast = engine_fast.take();
+        prop_assert_eq!(engine_fast.finish().count(), 0);
         // Any chunking gives bit-identical results.
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         prop_assert_eq!(bits(&run(&c, Algorithm::Fast, c.samples, &w).avar), bits(&fast.avar));
@@ -149,6 +154,40 @@ proptest! {
                 let largest = row.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
                 prop_assert!((a - b).abs() <= 1e-9 * b.abs() + 1e-13 * largest, "cell {}: fast {} vs classical {}", i, a, b);
             }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    /// The whole-record sums the fast DAVAR keeps are the record's own: a stream that evaluates every term gives
+    /// the same variances (to rounding) and valid terms, at any length of record, and any chunking the same bits.
+    #[test]
+    fn whole_record_sums_are_the_records_own(c in case()) {
+        let w = series(&c);
+        let davar = engine(&c, Algorithm::Fast, c.chunk, &w);
+        let kept = davar.record_m();
+        prop_assume!(!kept.is_empty());
+        let whole = engine(&c, Algorithm::Fast, c.samples, &w).whole_record();
+        let sums = davar.whole_record();
+        prop_assert_eq!(sums.len(), kept.len());
+        for (a, b) in sums.iter().zip(&whole) {
+            prop_assert_eq!((a.m, a.sum.to_bits(), a.valid, a.samples), (b.m, b.sum.to_bits(), b.valid, b.samples));
+        }
+        prop_assert!(engine(&c, Algorithm::Classical, c.samples, &w).record_m().is_empty());
+        let stream = || AllanStream::of(c.estimator, 0.01, &TauGrid::Explicit(kept.clone()), c.gaps, c.min_coverage, 1 << 20).unwrap();
+        let mut every_term = stream();
+        every_term.push(&w).unwrap();
+        let every_term = every_term.result(false);
+        let mut left = stream();
+        left.leave(&kept);
+        left.push(&w).unwrap();
+        let left = left.result_with(false, &sums);
+        prop_assert_eq!(&left.m, &every_term.m);
+        prop_assert_eq!(&left.terms, &every_term.terms);
+        for (a, b) in left.avar.iter().zip(&every_term.avar) {
+            prop_assert!(a.to_bits() == b.to_bits() || (a - b).abs() <= 1e-9 * b.abs(), "{} vs {}", a, b);
         }
     }
 }

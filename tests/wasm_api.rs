@@ -708,6 +708,51 @@ fn one_analysis_from_bytes_to_results_through_the_api() {
 }
 
 #[wasm_bindgen_test]
+fn split_bands_hand_their_whole_record_sums_to_the_curves_band() {
+    let text: String = simulate::white(5000, 1.0, 4)
+        .iter()
+        .map(|w| format!("{w}\n"))
+        .collect();
+    let run = |json: &str| {
+        let mut analysis = AnalysisJs::new(opts(json)).unwrap();
+        analysis.push(text.as_bytes()).unwrap();
+        analysis.finish().unwrap();
+        while analysis.work(1000).unwrap() {}
+        analysis
+    };
+    let base = r#""tau0": 0.01, "window": 800, "step": 100, "taus": "all""#;
+    let alone = run(&format!("{{{base}}}"));
+    let lead = run(&format!(
+        r#"{{{base}, "band": [0, 2], "parts": ["windows"]}}"#
+    ));
+    let mut curves = run(&format!(r#"{{{base}, "band": [1, 2]}}"#));
+    let sums = lead.record_sums(0);
+    // Band 0 holds the first τ of the grid: every m below 350 overlaps from window to window.
+    assert!(!u32s(&sums, "m").is_empty() && u32s(&sums, "m").iter().all(|&m| m < 350));
+    assert_eq!(f64s(&sums, "samples")[0], 5000.0);
+    let curve = |a: &AnalysisJs| f64s(&get(&a.overall(0), "result"), "avar");
+    let before = curve(&curves);
+    curves.give_record(0, 0, sums).unwrap();
+    assert!(same(&curve(&curves), &curve(&alone)));
+    assert!(
+        before.len() < curve(&alone).len(),
+        "band 0's τ are missing until given"
+    );
+    let short = js_sys::Object::new();
+    js_sys::Reflect::set(&short, &"m".into(), &js_sys::Uint32Array::from(&[1u32][..])).unwrap();
+    assert_rejected(
+        curves.give_record(0, 0, short.into()),
+        "giveRecord",
+        "one length",
+    );
+    assert_rejected(
+        curves.give_record(0, 1, lead.record_sums(0)),
+        "giveRecord",
+        "band 1",
+    );
+}
+
+#[wasm_bindgen_test]
 fn f32_records_decode_to_the_same_bits_four_at_a_time_and_one_by_one() {
     use davar::ingest::{BinaryFormat, ColumnSelector, Format, Reader, ReaderOptions};
     let scale = 1e300;

@@ -1,7 +1,8 @@
 //! An analysis split across workers by τ band: each worker's DAVAR computes a contiguous band of the τ grid (every
 //! τ's sums are independent of the others', so a band's columns are bit for bit the single engine's), band 0
 //! joins the other bands' windows to its own and fits the whole rows, and the last band also streams the
-//! whole-record curves. The bands are sized so that every worker has about the same work.
+//! whole-record curves, given every other band's whole-record sums for the curve τ it leaves to their DAVARs. The
+//! bands are sized so that every worker has about the same work.
 
 use std::ops::Range;
 

@@ -4,13 +4,14 @@
 //! Same estimator as [`allan`](super::allan), but fed in chunks with state bounded by the largest m: the last
 //! `2·max_m + 1` integrated values (3·max_m + 1 for the others, plus one slice) and one blocked sum per τ
 //! (compensated, its terms added plainly in runs of FOLD_TERMS). The page uses it for the overall curves of a
-//! file that is never held in memory.
+//! file that is never held in memory. The m whose sums a DAVAR of the same record keeps ([`Davar::whole_record`])
+//! can be left to it: the stream then skips their terms and takes their sums at [`AllanStream::result_with`].
 
 use super::avar::{
     allan_from_sums, alpha_from_slopes, check_samples, sample_message, validate_tau0, AllanResult,
     Coverage, GapPolicy, Intervals, TermSums,
 };
-use super::davar::DavarEstimator;
+use super::davar::{DavarEstimator, RecordSums};
 use super::edf::CONFIDENCE;
 use super::prefix::PrefixBuffer;
 use super::summation::BlockedSum;
@@ -28,6 +29,8 @@ pub struct AllanStream {
     prefix: PrefixBuffer,
     sums: Vec<BlockedSum>,
     valid: Vec<u64>,
+    /// Per m: its sums come from elsewhere (see [`AllanStream::leave`]).
+    left: Vec<bool>,
 }
 
 impl AllanStream {
@@ -74,8 +77,22 @@ impl AllanStream {
             prefix: estimator.buffer(),
             sums: vec![BlockedSum::default(); m.len()],
             valid: vec![0; m.len()],
+            left: vec![false; m.len()],
             m,
         })
+    }
+
+    /// The stream's m (those a record long enough would have).
+    pub fn m(&self) -> &[u32] {
+        &self.m
+    }
+
+    /// Leaves the m of `m` to another engine of the same record: their terms are not evaluated here, and
+    /// [`result_with`](Self::result_with) is to be given their sums.
+    pub fn leave(&mut self, m: &[u32]) {
+        for (left, own) in self.left.iter_mut().zip(&self.m) {
+            *left |= m.contains(own);
+        }
     }
 
     pub fn samples(&self) -> u64 {
@@ -110,6 +127,9 @@ impl AllanStream {
             let newest = self.prefix.len();
             // Sample c completes the term i = c − 2m of each m.
             for (mi, &m) in self.m.iter().enumerate() {
+                if self.left[mi] {
+                    continue;
+                }
                 let span = self.estimator.span(m as usize) as u64;
                 let (first, end) = (
                     (before + 1).saturating_sub(span),
@@ -138,26 +158,42 @@ impl AllanStream {
 
     /// The AVAR of everything pushed so far, over the grid's m that the record is long enough for.
     pub fn result(&self, ci: bool) -> AllanResult {
-        let samples = self.prefix.len();
-        let allowed = self
-            .estimator
-            .max_m(samples.min(usize::MAX as u64) as usize) as u32;
+        self.result_with(ci, &[])
+    }
+
+    /// [`result`](Self::result), with the sums of the m left to another engine from `given` (as of the samples
+    /// that engine has had); an m left and not given is not on the curve.
+    pub fn result_with(&self, ci: bool, given: &[RecordSums]) -> AllanResult {
         let tau0_sq = self.tau0 * self.tau0;
-        let (m, sums): (Vec<u32>, Vec<TermSums>) = self
-            .m
-            .iter()
-            .enumerate()
-            .take_while(|&(_, &m)| m <= allowed)
-            .map(|(mi, &m)| {
-                let total = samples + 1 - self.estimator.span(m as usize) as u64;
-                (
-                    m,
-                    TermSums {
-                        sum_sq: self.sums[mi].value() * tau0_sq * self.estimator.scale(m),
-                        valid: self.valid[mi],
-                        total,
-                    },
-                )
+        let own = (self.m.iter().enumerate()).map(|(mi, &m)| {
+            let sums = if self.left[mi] {
+                given
+                    .iter()
+                    .find(|g| g.m == m)
+                    .map(|g| (g.sum, g.valid, g.samples))
+            } else {
+                Some((self.sums[mi].value(), self.valid[mi], self.prefix.len()))
+            };
+            (m, sums)
+        });
+        let (m, sums): (Vec<u32>, Vec<TermSums>) = own
+            .filter_map(|(m, sums)| {
+                let (sum, valid, samples) = sums?;
+                let allowed = self
+                    .estimator
+                    .max_m(samples.min(usize::MAX as u64) as usize);
+                (m as usize <= allowed).then(|| {
+                    let total = samples + 1 - self.estimator.span(m as usize) as u64;
+                    let sum_sq = sum * tau0_sq * self.estimator.scale(m);
+                    (
+                        m,
+                        TermSums {
+                            sum_sq,
+                            valid,
+                            total,
+                        },
+                    )
+                })
             })
             .unzip();
         let intervals = Intervals {

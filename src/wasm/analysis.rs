@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::analysis::{Analysis, OverallFit};
+use crate::stats::davar::RecordSums;
 use crate::stats::DavarWindows;
 
 #[wasm_bindgen(js_name = Analysis)]
@@ -113,6 +114,50 @@ impl AnalysisJs {
             terms_valid: js_sys::Uint32Array::new(&field("termsValid")).to_vec(),
         };
         self.inner.join_band(channel, band, batch).map_err(error)
+    }
+
+    /// The whole-record sums this band's DAVAR keeps (`{ m, sum, valid, samples }`), for the band that streams
+    /// the curves (`giveRecord`).
+    #[wasm_bindgen(js_name = recordSums, unchecked_return_type = "RecordSums")]
+    pub fn record_sums(&self, channel: usize) -> JsValue {
+        let sums = self.inner.record_sums(channel);
+        let column = |f: fn(&RecordSums) -> f64| f64s(&sums.iter().map(f).collect::<Vec<_>>());
+        object(vec![
+            ("m", u32s(&sums.iter().map(|s| s.m).collect::<Vec<_>>())),
+            ("sum", column(|s| s.sum)),
+            ("valid", column(|s| s.valid as f64)),
+            ("samples", column(|s| s.samples as f64)),
+        ])
+    }
+
+    /// The band that streams the curves: band `band`'s latest `recordSums` for `channel`, replacing its last.
+    #[wasm_bindgen(js_name = giveRecord)]
+    pub fn give_record(
+        &mut self,
+        channel: usize,
+        band: usize,
+        #[wasm_bindgen(unchecked_param_type = "RecordSums")] record: JsValue,
+    ) -> Result<(), JsError> {
+        let field = |key: &str| {
+            js_sys::Reflect::get(&record, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
+        };
+        let m = js_sys::Uint32Array::new(&field("m")).to_vec();
+        let [sum, valid, samples] =
+            ["sum", "valid", "samples"].map(|key| js_sys::Float64Array::new(&field(key)).to_vec());
+        if [sum.len(), valid.len(), samples.len()] != [m.len(); 3] {
+            return Err(JsError::new(
+                "giveRecord: m, sum, valid and samples must be arrays of one length",
+            ));
+        }
+        let sums = (0..m.len())
+            .map(|i| RecordSums {
+                m: m[i],
+                sum: sum[i],
+                valid: valid[i] as u64,
+                samples: samples[i] as u64,
+            })
+            .collect();
+        self.inner.give_record(channel, band, sums).map_err(error)
     }
 
     /// `{ result, extras }`: the whole-record Allan curve so far and the further curves by estimator; null

@@ -303,8 +303,18 @@ export interface AnalysisOptions extends DavarOptions, ReaderOptions {
   /** The recording's size, when known: it bounds the longest τ the whole-record curves keep state for. */
   sizeBytes?: number;
   /** `[index, count]`: this analysis computes τ band `index` of the DAVAR split in `count` (the same options
-   *  otherwise in every band); band 0 joins the others' `takeWindows` (`joinBand`) and fits the whole rows. */
+   *  otherwise in every band); band 0 joins the others' `takeWindows` (`joinBand`) and fits the whole rows; the
+   *  band with the overall part takes every other band's `recordSums` (`giveRecord`) for the curves' τ whose
+   *  terms the DAVAR evaluates. */
   band?: [number, number];
+}
+
+/** recordSums(): per m, the whole record's Σ (term/τ0)² the DAVAR keeps, its valid terms and the samples so far. */
+export interface RecordSums {
+  m: Uint32Array;
+  sum: Float64Array;
+  valid: Float64Array;
+  samples: Float64Array;
 }
 
 export interface AnalysisMeta {

@@ -165,6 +165,38 @@ test('three workers share one read of a file of many pieces: the exports of one 
   assert.equal(compareCsv(exported[0][0], davarRows(Array.from(w), { ...options, grid: all })), 99, 'the window over the loss is NaN at every m');
 });
 
+test('the whole-record curve takes its short τ from the DAVAR of whichever worker has them: the same bytes on 1, 2 and 3 workers, and the classical whole-record OADEV', async () => {
+  // Overlapping windows (4000 samples, step 1000): every octave m up to 1024 on the curve is summed from the
+  // DAVAR's segments, in band 0, a middle band or the curves' own; 2 s of the record lost.
+  const next = gaussian(31);
+  const w = Float32Array.from({ length: 300_000 }, () => 3 + next());
+  w.fill(NaN, 100_000, 100_200);
+  const file = join(dir, 'shared-sums.f32');
+  writeFileSync(file, new Uint8Array(w.buffer));
+  const options = { format: 'f32le', channels: '1', column: '0', tau0: 0.01, window: 4000, step: 1000, taus: 'octave', gaps: 'omit' };
+  const exported = [];
+  for (const cores of [1, 2, 3]) {
+    const { page, problems } = await openPage(browser, { cores });
+    assert.equal(await analyse(page, file, options), 'done', await page.textContent('[data-testid=error]'));
+    exported.push((await download(page, 'export-overall')).text);
+    assert.deepEqual(problems, []);
+    await page.context().close();
+  }
+  assert.equal(exported[1], exported[0], '2 workers: the same curve, byte for byte');
+  assert.equal(exported[2], exported[0], '3 workers: the same curve, byte for byte');
+  // The record as one window is the classical whole-record OADEV (at the m the DAVAR gives).
+  const whole = davarRows(Array.from(w), { ...options, window: w.length, step: w.length, grid: () => octave(1024) });
+  const rows = exported[0].trim().split('\n').slice(1).map((line) => line.split(',')).filter((r) => r[1] === 'oadev');
+  let compared = 0;
+  for (const want of whole) {
+    const row = rows.find((r) => Number(r[2]) === want.m);
+    if (!row) continue;
+    assert.ok(Math.abs(Number(row[4]) / want.avar - 1) < 1e-9, `m ${want.m}: ${row[4]} vs ${want.avar}`);
+    compared++;
+  }
+  assert.equal(compared, 11);
+});
+
 test('a surface of more windows than pixel columns draws one a column, coloured over every window', async () => {
   const { page } = await openPage(browser);
   const input = await page.evaluate(() => {

@@ -19,8 +19,10 @@ const MSG = Object.freeze({
   ERROR: 'error', // { message }
   READ: 'read', // { id, start, end }: bytes start…end of the File, which this worker may not read itself
   // band → band 0, over its bandPort
-  BAND: 'band', // { band, channel, windows: { k, tCentre, avar, termsValid } } (its columns), then { band, done: true }
+  BAND: 'band', // { band, channel, windows: { k, tCentre, avar, termsValid } (its columns), record?: Analysis.recordSums (a band other than the last) }, then { band, done: true }
   TAKEN: 'taken', // { piece }: with sharedReads, the band has taken that PIECE (band 0 reads at most a few ahead)
+  // band 0 → the last band (the curves'): every other band's latest record sums, then { final: true } once all are in
+  RECORD: 'record', // { band, channel, record: Analysis.recordSums } or { final: true }
   // band 0 → another band, with sharedReads
   PIECE: 'piece', // { piece, start, bytes: Uint8Array } (piece number `piece` of the file, from byte `start`; empty at its end) or { piece, start, error }
 });
@@ -31,7 +33,8 @@ const MOST_WORKERS = 4;
 /**
  * Which part of an analysis each of `workers` workers computes (MSG.START's `parts` and `band`): alone, all of
  * it; else the DAVAR split in τ bands, band 0 joining the others' windows and fitting them, the last band also
- * streaming the whole-record curves with the lost data (src/analysis/bands.rs sizes the bands for that).
+ * streaming the whole-record curves with the lost data, given the whole-record sums the other bands' DAVARs keep
+ * (MSG.RECORD) for the τ it leaves to them (src/analysis/bands.rs sizes the bands for that).
  * @param {number} workers
  * @returns {{ parts: ('windows' | 'overall')[], band?: [number, number] }[]}
  */

@@ -53,23 +53,44 @@ async function analyseRecording(api, source, options, emit, pause) {
 /**
  * How this worker's DAVAR band meets the others (workerLayout): band 0 collects theirs (`join` them into its
  * analysis as they come, `finished` once each has said done), another band sends its columns (`send`) and then
- * `done` over its port. Alone: neither. `source(own)` is what the band reads: with `sharedReads`, band 0 reads the
- * file for every band (`readForAll`) and the others take its pieces (`piecesFrom`); else each reads its own.
+ * `done` over its port. The last band streams the curves: every other band's record sums reach it through band 0
+ * (`share` for band 0's own, the others' passed on as they come), it takes them before each curve (`take`) and
+ * waits for all the last ones (`recordsIn`) before the final curves. Alone: none of it. `source(own)` is what the
+ * band reads: with `sharedReads`, band 0 reads the file for every band (`readForAll`) and the others take its
+ * pieces (`piecesFrom`); else each reads its own.
  */
 function bandsOf(options, emit) {
   const [index, count] = options.band || [0, 1];
   const own = (source) => source;
-  if (count === 1) return { lead: true, member: false, source: own, join() {}, finished: Promise.resolve(), send: null, done() {} };
+  const nothing = { share() {}, take() {}, recordsIn: Promise.resolve() };
+  if (count === 1) return { lead: true, member: false, source: own, join() {}, finished: Promise.resolve(), send: null, done() {}, ...nothing };
   if (index > 0) {
     const port = options.bandPort;
+    const curves = index === count - 1;
+    const messages = bandMessages(port);
+    const records = [];
+    let recordsArrived;
+    const recordsIn = curves ? new Promise((resolve) => { recordsArrived = resolve; }) : Promise.resolve();
+    messages.on(MSG.RECORD, (data) => (data.final ? recordsArrived() : records.push(data)));
     return {
       lead: false,
       member: true,
-      source: options.sharedReads ? (source) => piecesFrom(port, source) : own,
+      source: options.sharedReads ? (source) => piecesFrom(messages, port, source) : own,
       join() {},
       finished: Promise.resolve(),
-      send: (channel, { k, tCentre, avar, termsValid }) => port.postMessage({ type: MSG.BAND, band: index, channel, windows: { k, tCentre, avar, termsValid } }, [k.buffer, tCentre.buffer, avar.buffer, termsValid.buffer]),
+      send: (channel, { k, tCentre, avar, termsValid }, analysis) => {
+        const record = curves ? undefined : analysis.recordSums(channel);
+        if (k.length === 0 && !record?.m.length) return;
+        port.postMessage({ type: MSG.BAND, band: index, channel, windows: { k, tCentre, avar, termsValid }, record }, [k.buffer, tCentre.buffer, avar.buffer, termsValid.buffer]);
+      },
       done: () => port.postMessage({ type: MSG.BAND, band: index, done: true }),
+      share() {},
+      // Into the analysis once it has started (the others may be ahead of it).
+      take(analysis) {
+        if (!analysis.meta()) return;
+        for (const { band, channel, record } of records.splice(0)) analysis.giveRecord(channel, band, record);
+      },
+      recordsIn,
     };
   }
   const inbox = [];
@@ -77,11 +98,16 @@ function bandsOf(options, emit) {
   let allDone;
   const finished = new Promise((resolve) => { allDone = resolve; });
   const readers = options.sharedReads ? readForAll(options.bandPorts) : null;
+  const curvesPort = options.bandPorts[count - 2];
   options.bandPorts.forEach((port, i) => {
     port.onmessage = ({ data }) => {
       if (data.type === MSG.TAKEN) readers.taken(i, data.piece);
-      else if (!data.done) inbox.push(data);
-      else if (--open === 0) allDone();
+      else if (data.done) {
+        if (--open === 0) allDone();
+      } else {
+        if (data.record) curvesPort.postMessage({ type: MSG.RECORD, band: data.band, channel: data.channel, record: data.record });
+        if (data.windows.k.length > 0) inbox.push(data);
+      }
     };
   });
   return {
@@ -95,8 +121,22 @@ function bandsOf(options, emit) {
     },
     finished,
     send: null,
+    // Band 0's own record sums to the curves' band; with `last`, once every band has sent its last (`finished`).
+    share(analysis, channels, last) {
+      for (let channel = 0; channel < channels; channel++) curvesPort.postMessage({ type: MSG.RECORD, band: 0, channel, record: analysis.recordSums(channel) });
+      if (last) curvesPort.postMessage({ type: MSG.RECORD, final: true });
+    },
     done() {},
+    take() {},
+    recordsIn: Promise.resolve(),
   };
+}
+
+/** Another band's messages from band 0, by type: `on(type, handle)`. */
+function bandMessages(port) {
+  const handlers = new Map();
+  port.onmessage = ({ data }) => handlers.get(data.type)?.(data);
+  return { on: (type, handle) => handlers.set(type, handle) };
 }
 
 // Pieces band 0 reads ahead of the slowest band that takes them: it waits rather than queue the file in memory.
@@ -141,15 +181,17 @@ function readForAll(ports) {
   };
 }
 
-/** Another band's side of a shared read: `own` (its name and size) read as the pieces band 0 sends over `port`. */
-function piecesFrom(port, own) {
+/**
+ * Another band's side of a shared read: `own` (its name and size) read as the pieces band 0 sends (`messages` of
+ * its `port`).
+ */
+function piecesFrom(messages, port, own) {
   const arrived = [];
   let more = null;
-  port.onmessage = ({ data }) => {
-    if (data.type !== MSG.PIECE) return;
+  messages.on(MSG.PIECE, (data) => {
     arrived.push(data);
     more?.();
-  };
+  });
   return {
     name: own.name,
     size: own.size,
@@ -179,16 +221,17 @@ async function stream(api, analysis, source, parts, bands, emit, pause) {
   let lastReport = -Infinity;
   let lastOverall = 0;
 
-  const sendWindows = () => {
+  const sendWindows = (last = false) => {
     bands.join(analysis);
     for (let channel = 0; channel < channels; channel++) {
       const windows = analysis.takeWindows(channel);
-      if (windows.count === 0) continue;
-      if (bands.send) bands.send(channel, windows);
-      else emit(MSG.WINDOWS, { channel, ...windows });
+      if (bands.send) bands.send(channel, windows, analysis);
+      else if (windows.count > 0) emit(MSG.WINDOWS, { channel, ...windows });
     }
+    bands.share(analysis, channels, last);
   };
   const sendOverall = () => {
+    bands.take(analysis);
     // With the IEEE-952 fit over every τ (another τ range is a call away, see worker.js).
     for (let channel = 0; channel < channels; channel++) emit(MSG.OVERALL, { channel, ...analysis.overall(channel), fit: analysis.noiseFit(channel) });
     lastOverall = Date.now();
@@ -248,10 +291,13 @@ async function stream(api, analysis, source, parts, bands, emit, pause) {
   if (windowsPart) {
     // Band 0's last whole rows once every band has sent its last columns.
     await bands.finished;
-    sendWindows();
+    sendWindows(true);
     bands.done();
   }
-  if (overallPart) sendOverall();
+  if (overallPart) {
+    await bands.recordsIn;
+    sendOverall();
+  }
   const events = Array.from({ length: channels }, (_, channel) => analysis.events(channel));
   const lost = overallPart ? events.map((e) => onlyLost(e)) : [];
   const reported = bands.member ? parts.filter((p) => p !== 'windows') : parts;

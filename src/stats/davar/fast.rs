@@ -20,12 +20,17 @@
 //! predecessors' to 1e-12, and a sum whose error bound exceeds ACCURACY is recomputed. Running sums evaluate a
 //! leaving term again, from a buffer re-centred since it entered, so theirs are recomputed exactly at every
 //! re-centring, at an amortised cost of 1/8 of the recursion.
+//!
+//! Whole record: where windows overlap (a step shorter than a window's terms), every term of the record enters
+//! some window, so segmented sums also give the whole record's Σ D_m² as a by-product, each complete segment's sum
+//! added once, in order, to a compensated sum: the whole-record curve takes those τ from here instead of
+//! evaluating their terms a second time.
 
 use std::collections::VecDeque;
 
 use super::{DavarEstimator, DavarWindows, Plan, WindowEngine};
 use crate::stats::prefix::PrefixBuffer;
-use crate::stats::summation::{BlockedSum, LaneSum};
+use crate::stats::summation::{BlockedSum, CompensatedSum, LaneSum};
 
 /// Relative accuracy every emitted sum is guaranteed to (else it is recomputed exactly).
 const ACCURACY: f64 = 1e-12;
@@ -65,6 +70,11 @@ struct TauSums {
     /// valid terms in it.
     complete: LaneSum,
     complete_valid: u64,
+    /// The whole record's complete segments (segmented sums): Σ of each one's sum as first computed (a window
+    /// recomputed does not count its segments again), with their valid terms, and how many segments are in it.
+    record: CompensatedSum,
+    record_valid: u64,
+    recorded: u64,
 }
 
 impl TauSums {
@@ -78,6 +88,9 @@ impl TauSums {
             filling_end: step,
             complete: LaneSum::default(),
             complete_valid: 0,
+            record: CompensatedSum::default(),
+            record_valid: 0,
+            recorded: 0,
         }
     }
 
@@ -151,6 +164,11 @@ impl TauSums {
                 self.complete.add(index, value);
                 self.complete.note(value.abs(), 1);
                 self.complete_valid += self.filling_valid;
+                if index == self.recorded {
+                    self.record.add(value);
+                    self.record_valid += self.filling_valid;
+                    self.recorded += 1;
+                }
                 self.segments.push_back((value, self.filling_valid));
                 self.filling = BlockedSum::default();
                 self.filling_valid = 0;
@@ -164,6 +182,15 @@ impl TauSums {
         let step = plan.step as u64;
         self.reset(start / step, step);
         self.add_terms(plan, prefix, m, start, start + plan.total_terms(m));
+    }
+
+    /// Σ (D_m/τ0)² over every term of the record entered so far, and how many were valid: the complete segments'
+    /// and the one filling (always the segment after them, also after a recomputation, which rebuilds segments
+    /// up to the same term).
+    fn whole_record(&self) -> (f64, u64) {
+        let mut sum = self.record;
+        sum.add(self.filling.value());
+        (sum.value(), self.record_valid + self.filling_valid)
     }
 
     /// Σ (D_m/τ0)² over the window's terms so far, and how many were valid.
@@ -220,6 +247,16 @@ impl TauSums {
     }
 }
 
+fn segmented(plan: &Plan) -> bool {
+    plan.step >= MIN_SEGMENT_STEP && plan.window.div_ceil(plan.step) <= MAX_SEGMENTS
+}
+
+/// Whether the engine keeps the whole record's sums at m: segmented, with windows that overlap at m, so that every
+/// term enters one.
+pub(super) fn keeps_record(plan: &Plan, m: u32) -> bool {
+    segmented(plan) && (plan.step as u64) < plan.total_terms(m)
+}
+
 pub(super) struct FastDavar {
     prefix: PrefixBuffer,
     /// Whether the τ keep their terms by segment (else as running sums).
@@ -244,8 +281,7 @@ impl FastDavar {
             _ => REANCHOR_SAMPLES_PER_WINDOW,
         };
         let reanchor_period = (per_window * plan.window).div_ceil(plan.step).max(1);
-        let segmented =
-            plan.step >= MIN_SEGMENT_STEP && plan.window.div_ceil(plan.step) <= MAX_SEGMENTS;
+        let segmented = segmented(plan);
         Self {
             prefix: plan.estimator.buffer(),
             segmented,
@@ -312,6 +348,10 @@ impl FastDavar {
 }
 
 impl WindowEngine for FastDavar {
+    fn whole_record(&self, plan: &Plan, mi: usize) -> Option<(f64, u64)> {
+        keeps_record(plan, plan.m[mi]).then(|| self.sums[mi].whole_record())
+    }
+
     fn push(&mut self, plan: &Plan, rate: &[f64], out: &mut DavarWindows) {
         let (window, step) = (plan.window as u64, plan.step as u64);
         let taus = plan.m.len();

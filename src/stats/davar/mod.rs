@@ -301,6 +301,21 @@ impl DavarWindows {
 /// A streaming window engine: consumes samples and appends every window they complete.
 trait WindowEngine {
     fn push(&mut self, plan: &Plan, rate: &[f64], out: &mut DavarWindows);
+
+    /// The whole record's Σ (term/τ0)² and valid terms at τ index `mi` so far, where the engine keeps them.
+    fn whole_record(&self, _plan: &Plan, _mi: usize) -> Option<(f64, u64)> {
+        None
+    }
+}
+
+/// One m's sums over a whole record of `samples` samples, kept by a DAVAR for a whole-record curve: Σ (term/τ0)²
+/// (neither τ0² nor the estimator's scale applied) and the valid terms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecordSums {
+    pub m: u32,
+    pub sum: f64,
+    pub valid: u64,
+    pub samples: u64,
 }
 
 /// A push the engine refuses, leaving its state as it was.
@@ -348,6 +363,8 @@ impl std::error::Error for PushError {}
 pub struct Davar {
     plan: Plan,
     engine: Box<dyn WindowEngine + Send>,
+    /// Indices of the m whose whole-record sums the engine keeps.
+    record_taus: Vec<usize>,
     to_rate: ToRate,
     pending: DavarWindows,
     completed: u64,
@@ -363,7 +380,14 @@ impl Davar {
             Algorithm::Classical => Box::new(classical::ClassicalDavar::new(&plan)),
             Algorithm::Fast => Box::new(fast::FastDavar::new(&plan)),
         };
+        let record_taus = match cfg.algorithm {
+            Algorithm::Classical => Vec::new(),
+            Algorithm::Fast => (0..plan.m.len())
+                .filter(|&mi| fast::keeps_record(&plan, plan.m[mi]))
+                .collect(),
+        };
         Ok(Self {
+            record_taus,
             to_rate: ToRate::new(cfg.input, cfg.tau0),
             plan,
             engine,
@@ -384,6 +408,28 @@ impl Davar {
             .m
             .iter()
             .map(|&m| m as f64 * self.plan.tau0)
+            .collect()
+    }
+
+    /// The m whose whole-record sums this DAVAR keeps as it goes (see [`whole_record`](Self::whole_record)).
+    pub fn record_m(&self) -> Vec<u32> {
+        self.record_taus.iter().map(|&mi| self.plan.m[mi]).collect()
+    }
+
+    /// Per m of [`record_m`](Self::record_m): the sums over every term of the samples pushed so far, from the
+    /// terms the windows evaluate anyway (bit for bit the same whatever the chunking).
+    pub fn whole_record(&self) -> Vec<RecordSums> {
+        self.record_taus
+            .iter()
+            .filter_map(|&mi| {
+                let (sum, valid) = self.engine.whole_record(&self.plan, mi)?;
+                Some(RecordSums {
+                    m: self.plan.m[mi],
+                    sum,
+                    valid,
+                    samples: self.samples,
+                })
+            })
             .collect()
     }
 
