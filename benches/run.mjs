@@ -91,6 +91,8 @@ step('288 M samples through the page in headless Chromium');
 const streamChromium = json('node', ['benches/stream-chromium.mjs', RECORD_FILE]);
 step('288 M samples: the whole analysis through the Node helper, one worker thread and then every core');
 const analyseNode = json('node', ['benches/analyse-node.mjs', RECORD_FILE, String(WORKERS)]);
+step('288 M samples, octave grid: the whole-record curve beside the DAVAR, the parts alone and together');
+const curveSharing = json('node', ['benches/curve-sharing.mjs', RECORD_FILE]);
 step("profile of the page's worker (first 20 M samples, scaled)");
 const profile = json('node', ['benches/worker-profile.mjs', RECORD_FILE]);
 
@@ -160,6 +162,13 @@ helper(`Node helper \`analyse()\`, everything the page shows, ${WORKERS} worker 
 row('Chromium, the page (file input → done, everything it shows)', fmt(streamChromium.seconds, 3), (streamChromium.samples / streamChromium.seconds).toExponential(2),
   `${(streamChromium.peakWasmBytes / MiB).toFixed(0)} MiB (all workers)`, '—',
   `≤ 15 s: ${mark(streamChromium.seconds <= 15)}; ≤ 128 MB: ${mark(streamChromium.peakWasmBytes <= 128 * MB)}; network requests: ${streamChromium.networkRequests}`);
+
+const cs = curveSharing;
+table([`288 M samples, the page's default octave grid (W = ${cs.window.toLocaleString()}, step ${cs.step.toLocaleString()}), one Analysis in wasm under Node`, 's', '']);
+row('windows part alone (DAVAR with the fits and episodes)', fmt(cs.windowsSeconds, 3), '');
+row(`overall part alone (whole-record curve, ${cs.curveTaus} octave τ, with the lost data)`, fmt(cs.overallSeconds, 3), '');
+row(`both: the curve takes ${cs.sharedTaus} of its τ from the DAVAR's segment sums`, fmt(cs.bothSeconds, 3),
+  `the curve beside the DAVAR ${fmt(cs.curveBesideDavarSeconds, 3)} s against ${fmt(cs.overallSeconds, 3)} s alone; worst difference from the curve alone ${cs.worstRelative.toExponential(1)}`);
 
 table(["the page's worker, per part (wasm under Node, 20 M samples scaled to 288 M)", 's', 'share']);
 const profileTotal = Object.values(profile).reduce((a, b) => a + b, 0);
