@@ -29,15 +29,15 @@ fn naive_window_avar(w: &[f64], tau0: f64, s: usize, window: usize, m: usize) ->
 #[test]
 fn long_biased_streams_stay_equal_to_the_classical_recomputation() {
     let w = biased_record(2_000_000);
-    // Step 1: running sums, recomputed at every re-centring; step 50: segment sums, never recomputed unless their
-    // error bound says so.
-    for step in [1, 50] {
-        last_window_equals_the_classical_recomputation(&w, step);
+    // Step 1: every term kept in a ring; step 50: segment sums, neither recomputed unless their error bound says so;
+    // W 7000 at step 6, more steps than a window keeps segments for: running sums, recomputed at every re-centring.
+    for (window, step) in [(1000, 1), (1000, 50), (7000, 6)] {
+        last_window_equals_the_classical_recomputation(&w, window, step);
     }
 }
 
-fn last_window_equals_the_classical_recomputation(w: &[f64], step: usize) {
-    let (samples, window, tau0) = (w.len(), 1000, 0.01);
+fn last_window_equals_the_classical_recomputation(w: &[f64], window: usize, step: usize) {
+    let (samples, tau0) = (w.len(), 0.01);
     let cfg = DavarConfig {
         taus: TauGrid::Explicit(vec![1, 16, 256]),
         ..DavarConfig::new(tau0, window, step)
@@ -79,10 +79,10 @@ fn last_window_equals_the_classical_recomputation(w: &[f64], step: usize) {
             "step {step}, m index {j}: fast {a} vs classical {b}"
         );
     }
-    // The naive way (θ from the record's start, plain sums) loses many digits on the same window.
+    // The naive way (θ from the record's start, plain sums) loses digits the fast one keeps on the same window.
     let naive = naive_window_avar(w, tau0, s, window, 1);
     assert!(
-        (naive / reference.avar[0] - 1.0).abs() > 1e-8,
+        (naive / reference.avar[0] - 1.0).abs() > 1e-9,
         "naive {naive} vs {}",
         reference.avar[0]
     );

@@ -49,7 +49,7 @@ impl WindowEngine for ClassicalDavar {
                     };
                     (s.sum_sq, s.valid)
                 });
-                plan.emit(self.k, sums, out);
+                plan.emit(self.k, &sums.collect::<Vec<_>>(), out);
                 self.k += 1;
                 self.buffer.drain(..plan.step.min(plan.window));
             }

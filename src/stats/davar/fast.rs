@@ -7,8 +7,10 @@
 //! the windows a batch of samples completes are computed a τ at a time, so that each τ's sums stay in cache.
 //! Each term is evaluated once: its square goes to the sum of its segment (the `step` terms from a multiple of
 //! `step`, which is where windows start), a complete segment's sum joins the window's, and a window leaving takes
-//! its first segment's sum back out, bit for bit the value it put in. With a step of a few samples, or more steps
-//! to a window than MAX_SEGMENTS, the leaving terms are evaluated again instead (cheaper, or less memory).
+//! its first segment's sum back out, bit for bit the value it put in. With a step of a few samples, each term's
+//! square is kept instead, in a ring per τ, from when it enters until it leaves (a batch's terms evaluated in one
+//! loop, the windows then only adding and removing them). With more steps to a window than MAX_SEGMENTS, or rings
+//! that would take more than RING_BYTES, the leaving terms are evaluated again (running sums).
 //! Missing data (the paper's improved fast DAVAR): an invalid term adds nothing, and a valid-term counter per τ
 //! is kept beside the sum so that both gap policies come from the same pass.
 //!
@@ -19,12 +21,13 @@
 //! more: their compensated sums cancel exactly enough to keep even a window whose variance is 10⁻¹⁰ of its
 //! predecessors' to 1e-12, and a sum whose error bound exceeds ACCURACY is recomputed. Running sums evaluate a
 //! leaving term again, from a buffer re-centred since it entered, so theirs are recomputed exactly at every
-//! re-centring, at an amortised cost of 1/8 of the recursion.
+//! re-centring, at an amortised cost of 1/8 of the recursion. A ring's terms leave as the values that entered, like
+//! segments, and a sum whose bound fails is recomputed from the ring.
 //!
 //! Whole record: where windows overlap (a step shorter than a window's terms), every term of the record enters
 //! some window, so segmented sums also give the whole record's Σ D_m² as a by-product, each complete segment's sum
-//! added once, in order, to a compensated sum: the whole-record curve takes those τ from here instead of
-//! evaluating their terms a second time.
+//! added once, in order, to a compensated sum; a ring sums every term as it evaluates it, in runs as a stream does.
+//! The whole-record curve takes those τ from here instead of evaluating their terms a second time.
 
 use std::collections::VecDeque;
 
@@ -42,21 +45,61 @@ const REANCHOR_SAMPLES_PER_WINDOW_MVAR: usize = 1;
 /// Input is taken in slices of this many samples, which bounds the buffer to W + SLICE whatever `push` gets.
 const SLICE: usize = 1 << 16;
 
-/// A window keeps a sum per step of terms when its step is at least MIN_SEGMENT_STEP samples (below, evaluating the
-/// few leaving terms again costs less than the bookkeeping) and it spans at most MAX_SEGMENTS steps (their memory:
-/// that many values per τ); otherwise it evaluates its leaving terms again.
-const MIN_SEGMENT_STEP: usize = 4;
+/// A window keeps a sum per step of terms when its step is at least MIN_SEGMENT_STEP samples and it spans at most
+/// MAX_SEGMENTS steps (their memory: that many values per τ), else it evaluates its leaving terms again. Below
+/// MIN_SEGMENT_STEP it keeps each term in a ring instead, where all the rings take at most RING_BYTES: a term added
+/// and removed one at a time costs less than a segment's bookkeeping only for a few terms a step (natively, W 2000
+/// and 10 τ: 4.7 against 5.1 ms at step 5, 4.8 against 4.5 ms at step 6).
+const MIN_SEGMENT_STEP: usize = 6;
 const MAX_SEGMENTS: usize = 1024;
+const RING_BYTES: u64 = 16 << 20;
 /// Runs of at most this many terms (a small step's entering and leaving terms) are added a term at a time,
 /// without the slicing and lane alignment that pay off only over longer runs.
 const FEW_TERMS: u64 = 4;
 /// A batch holds at most this many windows × τ (16 bytes each), so that it stays in cache.
 const BATCH_CELLS: usize = 1 << 14;
 
+/// How the windows' sums leave terms behind (see the module's comment).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    /// A sum per segment (the `step` terms from a multiple of `step`), taken back out as it leaves.
+    Segmented,
+    /// Each term's square, taken back out as it leaves.
+    Ring,
+    /// Leaving terms evaluated again.
+    Running,
+}
+
+impl Mode {
+    fn of(plan: &Plan) -> Mode {
+        let ring_bytes = || (plan.m.iter()).map(|&m| 8 * ring_len(plan, m)).sum::<u64>();
+        if plan.step >= MIN_SEGMENT_STEP {
+            if plan.window.div_ceil(plan.step) <= MAX_SEGMENTS {
+                Mode::Segmented
+            } else {
+                Mode::Running
+            }
+        } else if ring_bytes() <= RING_BYTES {
+            Mode::Ring
+        } else {
+            Mode::Running
+        }
+    }
+}
+
+/// Windows of one batch: it holds at most BATCH_CELLS windows × τ.
+fn batch_windows(plan: &Plan) -> u64 {
+    (BATCH_CELLS / plan.m.len().max(1)).max(1) as u64
+}
+
+/// A ring's length at m: a power of two above the terms a batch spans, from its first window's first.
+fn ring_len(plan: &Plan, m: u32) -> u64 {
+    ((batch_windows(plan) - 1) * plan.step as u64 + plan.total_terms(m)).next_power_of_two()
+}
+
 /// One τ's sums over the current window.
 struct TauSums {
-    /// Whether the window's terms are kept by segment (the `step` terms from a multiple of `step`).
-    segmented: bool,
+    mode: Mode,
     /// The complete segments' sums and valid terms, from the window's first.
     segments: VecDeque<(f64, u64)>,
     /// The segment still filling (it follows the complete ones) and its valid terms.
@@ -75,12 +118,20 @@ struct TauSums {
     record: CompensatedSum,
     record_valid: u64,
     recorded: u64,
+    /// Ring mode: the square of every term from the window's first to `filled_end` at `term & (len − 1)` (NaN for
+    /// an invalid one), those before `added_end` in `complete`; and the whole record's terms, summed as they are
+    /// evaluated.
+    ring: Vec<f64>,
+    filled_end: u64,
+    added_end: u64,
+    whole: BlockedSum,
+    whole_valid: u64,
 }
 
 impl TauSums {
-    fn new(segmented: bool, step: u64) -> Self {
+    fn new(mode: Mode, step: u64, ring_len: u64) -> Self {
         Self {
-            segmented,
+            mode,
             segments: VecDeque::new(),
             filling: BlockedSum::default(),
             filling_valid: 0,
@@ -91,6 +142,15 @@ impl TauSums {
             record: CompensatedSum::default(),
             record_valid: 0,
             recorded: 0,
+            ring: if mode == Mode::Ring {
+                vec![f64::NAN; ring_len as usize]
+            } else {
+                Vec::new()
+            },
+            filled_end: 0,
+            added_end: 0,
+            whole: BlockedSum::default(),
+            whole_valid: 0,
         }
     }
 
@@ -144,7 +204,7 @@ impl TauSums {
     /// Adds terms `from..to` (of one window, in order).
     #[inline(always)]
     fn add_terms(&mut self, plan: &Plan, prefix: &PrefixBuffer, m: u32, from: u64, to: u64) {
-        if !self.segmented {
+        if self.mode == Mode::Running {
             self.complete_valid += self.running(plan, prefix, m, from, to, 1.0);
             return;
         }
@@ -188,9 +248,71 @@ impl TauSums {
     /// and the one filling (always the segment after them, also after a recomputation, which rebuilds segments
     /// up to the same term).
     fn whole_record(&self) -> (f64, u64) {
+        if self.mode == Mode::Ring {
+            return (self.whole.value(), self.whole_valid);
+        }
         let mut sum = self.record;
         sum.add(self.filling.value());
         (sum.value(), self.record_valid + self.filling_valid)
+    }
+
+    /// Ring mode: evaluates terms `filled_end..to` into the ring and the whole record's sum.
+    fn fill_ring(&mut self, plan: &Plan, prefix: &PrefixBuffer, m: u32, to: u64) {
+        let from = self.filled_end;
+        if to <= from {
+            return;
+        }
+        let (ring, m) = (&mut self.ring, m as u64);
+        let mask = ring.len() as u64 - 1;
+        // Monomorphised per estimator, so that the term is inlined into the loop.
+        fn fill(
+            ring: &mut [f64],
+            mask: u64,
+            sum: &mut BlockedSum,
+            from: u64,
+            to: u64,
+            term: impl Fn(u64) -> Option<f64>,
+        ) -> u64 {
+            sum.add_terms(from, to, |a, b, partial| {
+                let mut valid = 0;
+                for i in a..b {
+                    let x = term(i);
+                    ring[(i & mask) as usize] = x.unwrap_or(f64::NAN);
+                    if let Some(x) = x {
+                        partial.add_plain(i, x);
+                        valid += 1;
+                    }
+                }
+                valid
+            })
+        }
+        let sum = &mut self.whole;
+        self.whole_valid += match plan.estimator {
+            DavarEstimator::Avar => fill(ring, mask, sum, from, to, |i| prefix.second_term(m, i)),
+            DavarEstimator::Hvar => fill(ring, mask, sum, from, to, |i| {
+                prefix.third_term(m, i, false)
+            }),
+            DavarEstimator::Mvar => {
+                fill(ring, mask, sum, from, to, |i| prefix.third_term(m, i, true))
+            }
+        };
+        self.filled_end = to;
+    }
+
+    /// Ring mode: adds `sign·` the valid ring terms `from..to` to the window's sum; returns how many were valid.
+    #[inline(always)]
+    fn ring_terms(&mut self, from: u64, to: u64, sign: f64) -> u64 {
+        let mask = self.ring.len() as u64 - 1;
+        let mut valid = 0;
+        for i in from..to {
+            let x = self.ring[(i & mask) as usize];
+            if !x.is_nan() {
+                self.complete.add(i, sign * x);
+                self.complete.note(x, 1);
+                valid += 1;
+            }
+        }
+        valid
     }
 
     /// Σ (D_m/τ0)² over the window's terms so far, and how many were valid.
@@ -209,7 +331,7 @@ impl TauSums {
     /// segment filling).
     #[inline(always)]
     fn window_from(&self, complete: f64) -> (f64, u64) {
-        if self.segmented {
+        if self.mode == Mode::Segmented {
             (
                 complete + self.filling.value(),
                 self.complete_valid + self.filling_valid,
@@ -227,7 +349,7 @@ impl TauSums {
         if plan.step as u64 >= plan.total_terms(m) {
             return self.reset(next, plan.step as u64);
         }
-        if self.segmented {
+        if self.mode == Mode::Segmented {
             let (value, valid) = self
                 .segments
                 .pop_front()
@@ -247,20 +369,19 @@ impl TauSums {
     }
 }
 
-fn segmented(plan: &Plan) -> bool {
-    plan.step >= MIN_SEGMENT_STEP && plan.window.div_ceil(plan.step) <= MAX_SEGMENTS
-}
-
-/// Whether the engine keeps the whole record's sums at m: segmented, with windows that overlap at m, so that every
-/// term enters one.
+/// Whether the engine keeps the whole record's sums at m: a ring always, segments where windows overlap at m (so
+/// that every term enters one).
 pub(super) fn keeps_record(plan: &Plan, m: u32) -> bool {
-    segmented(plan) && (plan.step as u64) < plan.total_terms(m)
+    match Mode::of(plan) {
+        Mode::Segmented => (plan.step as u64) < plan.total_terms(m),
+        Mode::Ring => true,
+        Mode::Running => false,
+    }
 }
 
 pub(super) struct FastDavar {
     prefix: PrefixBuffer,
-    /// Whether the τ keep their terms by segment (else as running sums).
-    segmented: bool,
+    mode: Mode,
     /// Per τ: the sums of (D_m/τ0)² over the current window's terms added so far.
     sums: Vec<TauSums>,
     /// Next window to complete and its first sample.
@@ -276,17 +397,20 @@ pub(super) struct FastDavar {
 
 impl FastDavar {
     pub fn new(plan: &Plan) -> Self {
+        Self::in_mode(plan, Mode::of(plan))
+    }
+
+    fn in_mode(plan: &Plan, mode: Mode) -> Self {
         let per_window = match plan.estimator {
             super::DavarEstimator::Mvar => REANCHOR_SAMPLES_PER_WINDOW_MVAR,
             _ => REANCHOR_SAMPLES_PER_WINDOW,
         };
         let reanchor_period = (per_window * plan.window).div_ceil(plan.step).max(1);
-        let segmented = segmented(plan);
         Self {
             prefix: plan.estimator.buffer(),
-            segmented,
-            sums: (0..plan.m.len())
-                .map(|_| TauSums::new(segmented, plan.step as u64))
+            mode,
+            sums: (plan.m.iter())
+                .map(|&m| TauSums::new(mode, plan.step as u64, ring_len(plan, m)))
                 .collect(),
             k: 0,
             start: 0,
@@ -331,6 +455,49 @@ impl FastDavar {
         }
     }
 
+    /// [`run_tau`](Self::run_tau) in ring mode: the batch's terms are evaluated into the ring first, in one loop,
+    /// and each window then adds its entering terms and removes its leaving ones from there.
+    fn run_tau_ring(&mut self, plan: &Plan, mi: usize, count: usize, upto: u64) {
+        let (m, step) = (plan.m[mi], plan.step as u64);
+        let terms = plan.total_terms(m);
+        let sums = &mut self.sums[mi];
+        let tau0_sq = plan.tau0 * plan.tau0;
+        let taus = plan.m.len();
+        sums.fill_ring(
+            plan,
+            &self.prefix,
+            m,
+            (upto + 1).saturating_sub(plan.span(m)),
+        );
+        let mut start = self.start;
+        for w in 0..count {
+            let end = start + terms;
+            sums.complete_valid += sums.ring_terms(sums.added_end, end, 1.0);
+            sums.added_end = end;
+            let (sum, valid) = sums.window_if_accurate(ACCURACY).unwrap_or_else(|| {
+                // Exactly again, from the ring's values.
+                sums.complete = LaneSum::default();
+                sums.complete_valid = sums.ring_terms(start, end, 1.0);
+                sums.window()
+            });
+            self.batch[w * taus + mi] = (sum * tau0_sq, valid);
+            // The window moves on: its first `step` terms leave (all of them, when a step is at least its terms).
+            let leaving_end = (start + step).min(end);
+            sums.complete_valid -= sums.ring_terms(start, leaving_end, -1.0);
+            sums.added_end = sums.added_end.max(start + step);
+            if sums.complete_valid == 0 {
+                sums.complete = LaneSum::default();
+            }
+            start += step;
+        }
+        // The terms of the next window complete so far.
+        let (from, to) = (sums.added_end, sums.filled_end);
+        if to > from {
+            sums.complete_valid += sums.ring_terms(from, to, 1.0);
+            sums.added_end = to;
+        }
+    }
+
     /// Completes the re-anchoring window of running sums (the batch's last, starting at `self.start`): the buffer
     /// is re-centred and every τ's sums recomputed exactly from it.
     fn reanchor(&mut self, plan: &Plan, row: usize) {
@@ -357,15 +524,20 @@ impl WindowEngine for FastDavar {
         let taus = plan.m.len();
         let mut rest = rate;
         while !rest.is_empty() {
-            // Removal and re-anchoring reach back to the window's start; entering terms never before it.
-            self.prefix.discard_before(self.start.min(self.processed));
+            // Removal and re-anchoring reach back to the window's start; entering terms never before it, but a
+            // ring's evaluates every term, also those between windows that do not overlap.
+            let mut keep_from = self.start.min(self.processed);
+            if self.mode == Mode::Ring {
+                let widest = plan.span(plan.m.iter().copied().max().unwrap_or(1));
+                keep_from = keep_from.min((self.processed + 1).saturating_sub(widest));
+            }
+            self.prefix.discard_before(keep_from);
             // A batch of samples ends at the latest with the next re-anchoring window, so that re-centring (at that
             // window's end) sees the same buffer whatever the chunking: results are bit-identical for any chunk
             // sizes. Its windows are then computed a τ at a time.
             let reanchor_end =
                 self.start + (self.windows_until_reanchor as u64 - 1) * step + window;
-            let most_windows = (BATCH_CELLS / taus.max(1)).max(1) as u64;
-            let batch_end = self.start + (most_windows - 1) * step + window;
+            let batch_end = self.start + (batch_windows(plan) - 1) * step + window;
             let take = rest
                 .len()
                 .min((reanchor_end.min(batch_end) - self.processed) as usize)
@@ -380,15 +552,19 @@ impl WindowEngine for FastDavar {
                 0
             };
             let reanchors = windows == self.windows_until_reanchor;
-            // Segmented sums go through the re-anchoring window like any other; the buffer is re-centred after.
-            let recomputes = reanchors && !self.segmented;
+            // Segments and rings go through the re-anchoring window like any other; the buffer is re-centred after.
+            let recomputes = reanchors && self.mode == Mode::Running;
             let plain = windows - recomputes as usize;
             // Every cell of the batch's windows is written before it is read.
             if self.batch.len() < windows * taus {
                 self.batch.resize(windows * taus, (0.0, 0));
             }
             for mi in 0..taus {
-                self.run_tau(plan, mi, plain, upto, recomputes);
+                if self.mode == Mode::Ring {
+                    self.run_tau_ring(plan, mi, plain, upto);
+                } else {
+                    self.run_tau(plan, mi, plain, upto, recomputes);
+                }
             }
             self.start += plain as u64 * step;
             if reanchors {
@@ -405,8 +581,80 @@ impl WindowEngine for FastDavar {
             self.processed = upto;
             out.reserve(windows, taus);
             for row in self.batch[..windows * taus].chunks_exact(taus.max(1)) {
-                plan.emit(self.k, row.iter().copied(), out);
+                plan.emit(self.k, row, out);
                 self.k += 1;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::classical::ClassicalDavar;
+    use super::*;
+    use crate::simulate::Gaussian;
+    use crate::stats::avar::GapPolicy;
+    use crate::stats::davar::DavarConfig;
+    use crate::stats::TauGrid;
+
+    fn windows(
+        engine: &mut dyn WindowEngine,
+        plan: &Plan,
+        rate: &[f64],
+        chunk: usize,
+    ) -> DavarWindows {
+        let mut out = DavarWindows::default();
+        for part in rate.chunks(chunk) {
+            engine.push(plan, part, &mut out);
+        }
+        out
+    }
+
+    /// Each mode on configurations it is not chosen for, against the classical DAVAR: running sums at a few samples
+    /// a step (chosen there only when the rings would be too large), rings at steps of segments.
+    #[test]
+    fn every_mode_equals_the_classical_davar_at_every_step() {
+        let mut g = Gaussian::new(8);
+        let mut rate: Vec<f64> = (0..3000).map(|_| 1e3 + g.next()).collect();
+        rate[1200..1290].iter_mut().for_each(|w| *w = f64::NAN);
+        rate[2000] = f64::NAN;
+        for estimator in [
+            DavarEstimator::Avar,
+            DavarEstimator::Hvar,
+            DavarEstimator::Mvar,
+        ] {
+            for (window, step) in [(200, 1), (200, 3), (150, 5), (120, 7), (100, 150)] {
+                let cfg = DavarConfig {
+                    taus: TauGrid::All,
+                    estimator,
+                    gaps: GapPolicy::Omit,
+                    min_coverage: 0.0,
+                    ..DavarConfig::new(0.01, window, step)
+                };
+                let plan = Plan::new(&cfg).unwrap();
+                let classical = windows(&mut ClassicalDavar::new(&plan), &plan, &rate, 3000);
+                for mode in [Mode::Ring, Mode::Running, Mode::Segmented] {
+                    let fast = windows(&mut FastDavar::in_mode(&plan, mode), &plan, &rate, 333);
+                    let whole = windows(&mut FastDavar::in_mode(&plan, mode), &plan, &rate, 3000);
+                    let what = format!("{estimator:?} W {window} step {step} {mode:?}");
+                    assert!(
+                        fast.terms_valid == classical.terms_valid,
+                        "{what}: valid terms"
+                    );
+                    assert!(
+                        fast.avar
+                            .iter()
+                            .zip(&whole.avar)
+                            .all(|(a, b)| a.to_bits() == b.to_bits()),
+                        "{what}"
+                    );
+                    for (a, b) in fast.avar.iter().zip(&classical.avar) {
+                        assert!(
+                            a.is_nan() && b.is_nan() || (a - b).abs() <= 1e-9 * b.abs(),
+                            "{what}: {a} vs {b}"
+                        );
+                    }
+                }
             }
         }
     }

@@ -264,14 +264,17 @@ impl Plan {
     }
 
     /// Appends window `k` given, for each m, `Σ D_m²` and the valid-term count.
-    pub fn emit(&self, k: u64, sums: impl Iterator<Item = (f64, u64)>, out: &mut DavarWindows) {
+    pub fn emit(&self, k: u64, sums: &[(f64, u64)], out: &mut DavarWindows) {
         out.k.push(k as u32);
         out.t_centre
             .push((self.start(k) as f64 + self.window as f64 / 2.0) * self.tau0);
-        for (&(scale, coverage), (sum_d2, valid)) in self.cells.iter().zip(sums) {
-            out.avar.push(coverage.avar(sum_d2 * scale, valid));
-            out.terms_valid.push(valid as u32);
-        }
+        // Whole rows at a time, so that each column is one loop of known length.
+        let cells = self.cells.iter().zip(sums);
+        (out.avar)
+            .extend(cells.map(|(&(scale, coverage), &(sum_d2, valid))| {
+                coverage.avar(sum_d2 * scale, valid)
+            }));
+        (out.terms_valid).extend(sums.iter().map(|&(_, valid)| valid as u32));
     }
 }
 
