@@ -104,14 +104,11 @@ impl AnalysisJs {
         band: usize,
         #[wasm_bindgen(unchecked_param_type = "AnalysisWindows")] windows: JsValue,
     ) -> Result<(), JsError> {
-        let field = |key: &str| {
-            js_sys::Reflect::get(&windows, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
-        };
         let batch = DavarWindows {
-            k: js_sys::Uint32Array::new(&field("k")).to_vec(),
-            t_centre: js_sys::Float64Array::new(&field("tCentre")).to_vec(),
-            avar: js_sys::Float64Array::new(&field("avar")).to_vec(),
-            terms_valid: js_sys::Uint32Array::new(&field("termsValid")).to_vec(),
+            k: js_sys::Uint32Array::new(&field(&windows, "k")).to_vec(),
+            t_centre: js_sys::Float64Array::new(&field(&windows, "tCentre")).to_vec(),
+            avar: js_sys::Float64Array::new(&field(&windows, "avar")).to_vec(),
+            terms_valid: js_sys::Uint32Array::new(&field(&windows, "termsValid")).to_vec(),
         };
         self.inner.join_band(channel, band, batch).map_err(error)
     }
@@ -138,12 +135,9 @@ impl AnalysisJs {
         band: usize,
         #[wasm_bindgen(unchecked_param_type = "RecordSums")] record: JsValue,
     ) -> Result<(), JsError> {
-        let field = |key: &str| {
-            js_sys::Reflect::get(&record, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
-        };
-        let m = js_sys::Uint32Array::new(&field("m")).to_vec();
-        let [sum, valid, samples] =
-            ["sum", "valid", "samples"].map(|key| js_sys::Float64Array::new(&field(key)).to_vec());
+        let m = js_sys::Uint32Array::new(&field(&record, "m")).to_vec();
+        let [sum, valid, samples] = ["sum", "valid", "samples"]
+            .map(|key| js_sys::Float64Array::new(&field(&record, key)).to_vec());
         if [sum.len(), valid.len(), samples.len()] != [m.len(); 3] {
             return Err(JsError::new(
                 "giveRecord: m, sum, valid and samples must be arrays of one length",

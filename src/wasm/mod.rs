@@ -47,6 +47,11 @@ fn object(entries: Vec<(&str, JsValue)>) -> JsValue {
     obj.into()
 }
 
+/// `obj[key]`, undefined where it has none.
+fn field(obj: &JsValue, key: &str) -> JsValue {
+    Reflect::get(obj, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
+}
+
 fn f64s(v: &[f64]) -> JsValue {
     Float64Array::from(v).into()
 }

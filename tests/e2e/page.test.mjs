@@ -140,6 +140,23 @@ test('bad options and a malformed file give a clear error and the page keeps wor
   assert.equal(await analyse(page, file, { window: 100, step: 10, column: '0', format: 'auto', channels: 1 }), 'done');
 });
 
+/** `file` analysed with `options` on each number of workers of `workerCounts`: per run, the status line and the
+ * exports `ids`. */
+async function exportsOnWorkers(workerCounts, file, options, ids) {
+  const runs = [];
+  for (const cores of workerCounts) {
+    const { page, problems } = await openPage(browser, { cores });
+    assert.equal(await analyse(page, file, options), 'done', await page.textContent('[data-testid=error]'));
+    const status = await page.textContent('[data-testid=status]');
+    const texts = [];
+    for (const id of ids) texts.push((await download(page, id)).text);
+    runs.push({ status, texts });
+    assert.deepEqual(problems, []);
+    await page.context().close();
+  }
+  return runs;
+}
+
 test('three workers share one read of a file of many pieces: the exports of one worker, and the classical DAVAR', async () => {
   // 5 M samples as f32 (20 MB: five of the pieces a file is read in), 10 s of them lost.
   const next = gaussian(23);
@@ -148,17 +165,9 @@ test('three workers share one read of a file of many pieces: the exports of one 
   const file = join(dir, 'pieces.f32');
   writeFileSync(file, new Uint8Array(w.buffer));
   const options = { format: 'f32le', channels: '1', column: '0', tau0: 0.01, window: 200, step: 50_000, taus: 'all', gaps: 'omit' };
-  const exported = [];
-  for (const cores of [1, 3]) {
-    const { page, problems } = await openPage(browser, { cores });
-    assert.equal(await analyse(page, file, options), 'done', await page.textContent('[data-testid=error]'));
-    assert.match(await page.textContent('[data-testid=status]'), /5,000,000 samples/);
-    const texts = [];
-    for (const id of ['export-csv', 'export-overall', 'export-coeffs', 'export-events']) texts.push((await download(page, id)).text);
-    exported.push(texts);
-    assert.deepEqual(problems, []);
-    await page.context().close();
-  }
+  const runs = await exportsOnWorkers([1, 3], file, options, ['export-csv', 'export-overall', 'export-coeffs', 'export-events']);
+  for (const { status } of runs) assert.match(status, /5,000,000 samples/);
+  const exported = runs.map((r) => r.texts);
   assert.deepEqual(exported[1], exported[0], 'the same exports, byte for byte');
   assert.match(exported[0][3], /\n0,lost data,30000,30010,1000\n/);
   const all = (maxM) => Array.from({ length: maxM }, (_, i) => i + 1);
@@ -174,14 +183,7 @@ test('the whole-record curve takes its short τ from the DAVAR of whichever work
   const file = join(dir, 'shared-sums.f32');
   writeFileSync(file, new Uint8Array(w.buffer));
   const options = { format: 'f32le', channels: '1', column: '0', tau0: 0.01, window: 4000, step: 1000, taus: 'octave', gaps: 'omit' };
-  const exported = [];
-  for (const cores of [1, 2, 3]) {
-    const { page, problems } = await openPage(browser, { cores });
-    assert.equal(await analyse(page, file, options), 'done', await page.textContent('[data-testid=error]'));
-    exported.push((await download(page, 'export-overall')).text);
-    assert.deepEqual(problems, []);
-    await page.context().close();
-  }
+  const exported = (await exportsOnWorkers([1, 2, 3], file, options, ['export-overall'])).map((r) => r.texts[0]);
   assert.equal(exported[1], exported[0], '2 workers: the same curve, byte for byte');
   assert.equal(exported[2], exported[0], '3 workers: the same curve, byte for byte');
   // The record as one window is the classical whole-record OADEV (at the m the DAVAR gives).
