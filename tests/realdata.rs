@@ -166,9 +166,10 @@ fn worst_relative(a: &[f64], b: &[f64]) -> f64 {
     })
 }
 
-/// The streaming engines on measured gyros: the fast DAVAR against the classical recomputation (segmented steps,
-/// a running sum with a small step), and the whole-record stream against `allan()`, fed in uneven chunks, with
-/// the record whole and with 5 s of telemetry lost (NaN) partway, where the missing-sample counts begin.
+/// The streaming engines on measured gyros: the fast DAVAR against the classical recomputation (segment sums,
+/// and a ring at a small step), and the whole-record curve against `allan()`, streamed alone and with its short τ
+/// taken from the DAVAR's segment sums, fed in uneven chunks, with the record whole and with 5 s of telemetry lost
+/// (NaN) partway, where the missing-sample counts begin.
 #[test]
 fn streaming_engines_equal_their_references_on_measured_gyros() {
     let Some(adis) = shared_file("realdata/adis16405_calgary/adis_16405_imu1.csv.gz") else {
@@ -210,7 +211,7 @@ fn streaming_engines_equal_their_references_on_measured_gyros() {
                 out.avar.extend(d.finish().avar);
                 out
             };
-            // 10-minute windows every minute (segments), and 20 s windows every 20 ms (a running sum).
+            // 10-minute windows every minute (segments), and 20 s windows every 20 ms (a ring).
             for (window, step, samples) in [(60_000, 6_000, rate.len()), (2_000, 2, 120_000)] {
                 let fast = davar(window, step, samples, Algorithm::Fast);
                 let classical = davar(window, step, samples, Algorithm::Classical);
@@ -242,6 +243,30 @@ fn streaming_engines_equal_their_references_on_measured_gyros() {
                 "{name}, {record}: whole-record stream vs allan(), {} τ up to m = {}: worst {worst:.1e}",
                 streamed.m.len(),
                 streamed.m.last().unwrap()
+            );
+            assert!(worst <= 1e-9);
+            // The curve as an analysis computes it beside 10-minute windows every minute: every m up to 16384 from
+            // the DAVAR's segment sums.
+            let cfg = DavarConfig {
+                taus: TauGrid::Octave,
+                ..DavarConfig::new(0.01, 60_000, 6_000)
+            };
+            let mut d = Davar::new(&cfg).unwrap();
+            let mut left =
+                AllanStream::new(0.01, &TauGrid::Octave, GapPolicy::Omit, 0.0, 1 << 20).unwrap();
+            left.leave(&d.record_m());
+            for chunk in rate.chunks(65_537) {
+                d.push(chunk).unwrap();
+                d.take();
+                left.push(chunk).unwrap();
+            }
+            assert_eq!(d.record_m().len(), 15);
+            let shared = left.result_with(false, &d.whole_record());
+            assert_eq!((&shared.m, &shared.terms), (&streamed.m, &reference.terms));
+            let worst = worst_relative(&shared.avar, &reference.avar);
+            eprintln!(
+                "{name}, {record}: whole-record curve beside the DAVAR vs allan(), {} of its τ from the DAVAR: worst {worst:.1e}",
+                d.record_m().len()
             );
             assert!(worst <= 1e-9);
         }
