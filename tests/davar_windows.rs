@@ -130,6 +130,12 @@ fn impossible_configurations_name_the_option() {
     assert_eq!(bad(DavarConfig::new(f64::NAN, 100, 1)), "tau0");
     assert_eq!(bad(DavarConfig::new(1.0, 3, 1)), "window");
     assert_eq!(bad(DavarConfig::new(1.0, 100, 0)), "step");
+    if let Ok(beyond) = usize::try_from(davar::stats::davar::MAX_STEP + 1) {
+        assert_eq!(bad(DavarConfig::new(1.0, 100, beyond)), "step");
+        // The longest step accepted runs: one window, then nothing until a step later.
+        let longest = DavarConfig::new(1.0, 100, beyond - 1);
+        assert_eq!(Davar::run(&longest, &[1.0; 300]).unwrap().count(), 1);
+    }
     assert_eq!(
         bad(DavarConfig {
             min_coverage: -0.1,

@@ -129,21 +129,21 @@ struct TauSums {
 }
 
 impl TauSums {
-    fn new(mode: Mode, step: u64, ring_len: u64) -> Self {
+    fn new(mode: Mode, plan: &Plan, m: u32) -> Self {
         Self {
             mode,
             segments: VecDeque::new(),
             filling: BlockedSum::default(),
             filling_valid: 0,
             front: 0,
-            filling_end: step,
+            filling_end: plan.step as u64,
             complete: LaneSum::default(),
             complete_valid: 0,
             record: CompensatedSum::default(),
             record_valid: 0,
             recorded: 0,
             ring: if mode == Mode::Ring {
-                vec![f64::NAN; ring_len as usize]
+                vec![f64::NAN; ring_len(plan, m) as usize]
             } else {
                 Vec::new()
             },
@@ -410,7 +410,7 @@ impl FastDavar {
             prefix: plan.estimator.buffer(),
             mode,
             sums: (plan.m.iter())
-                .map(|&m| TauSums::new(mode, plan.step as u64, ring_len(plan, m)))
+                .map(|&m| TauSums::new(mode, plan, m))
                 .collect(),
             k: 0,
             start: 0,

@@ -196,6 +196,10 @@ impl DavarConfig {
 /// The largest window accepted: its state is about 12 bytes a sample, and wasm32 has 4 GiB in all.
 pub const MAX_WINDOW: usize = 1 << 26;
 
+/// The longest step accepted (about 87 years at 400 Hz): a batch's span in samples, windows × step, stays far
+/// inside 64 bits.
+pub const MAX_STEP: u64 = 1 << 40;
+
 /// A validated configuration with its resolved τ grid.
 #[derive(Debug, Clone)]
 pub(crate) struct Plan {
@@ -220,10 +224,13 @@ impl Plan {
                 ),
             ));
         }
-        if cfg.step == 0 {
+        if cfg.step == 0 || cfg.step as u64 > MAX_STEP {
             return Err(OptionError::new(
                 "step",
-                "must be at least 1 sample (got 0)",
+                format!(
+                    "must be between 1 and {MAX_STEP} samples (got {})",
+                    cfg.step
+                ),
             ));
         }
         let coverage = Coverage::new(cfg.gaps, cfg.min_coverage)?;
