@@ -224,13 +224,16 @@ impl Plan {
                 ),
             ));
         }
-        if cfg.step == 0 || cfg.step as u64 > MAX_STEP {
+        if cfg.step == 0 {
             return Err(OptionError::new(
                 "step",
-                format!(
-                    "must be between 1 and {MAX_STEP} samples (got {})",
-                    cfg.step
-                ),
+                "must be at least 1 sample (got 0)",
+            ));
+        }
+        if cfg.step as u64 > MAX_STEP {
+            return Err(OptionError::new(
+                "step",
+                format!("must be at most {MAX_STEP} samples (got {})", cfg.step),
             ));
         }
         let coverage = Coverage::new(cfg.gaps, cfg.min_coverage)?;
