@@ -82,11 +82,6 @@ impl AllanStream {
         })
     }
 
-    /// The stream's m (those a record long enough would have).
-    pub fn m(&self) -> &[u32] {
-        &self.m
-    }
-
     /// Leaves the m of `m` to another engine of the same record: their terms are not evaluated here, and
     /// [`result_with`](Self::result_with) is to be given their sums.
     pub fn leave(&mut self, m: &[u32]) {

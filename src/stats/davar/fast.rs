@@ -369,14 +369,24 @@ impl TauSums {
     }
 }
 
-/// Whether the engine keeps the whole record's sums at m: a ring always, segments where windows overlap at m (so
-/// that every term enters one).
-pub(super) fn keeps_record(plan: &Plan, m: u32) -> bool {
-    match Mode::of(plan) {
-        Mode::Segmented => (plan.step as u64) < plan.total_terms(m),
-        Mode::Ring => true,
-        Mode::Running => false,
+impl Mode {
+    /// Whether the engine keeps the whole record's sums at m: a ring always, segments where windows overlap at m
+    /// (so that every term enters one).
+    fn keeps_record(self, plan: &Plan, m: u32) -> bool {
+        match self {
+            Mode::Segmented => (plan.step as u64) < plan.total_terms(m),
+            Mode::Ring => true,
+            Mode::Running => false,
+        }
     }
+}
+
+/// The indices of the m whose whole-record sums the engine keeps.
+pub(super) fn record_taus(plan: &Plan) -> Vec<usize> {
+    let mode = Mode::of(plan);
+    (0..plan.m.len())
+        .filter(|&mi| mode.keeps_record(plan, plan.m[mi]))
+        .collect()
 }
 
 pub(super) struct FastDavar {
@@ -516,7 +526,7 @@ impl FastDavar {
 
 impl WindowEngine for FastDavar {
     fn whole_record(&self, plan: &Plan, mi: usize) -> Option<(f64, u64)> {
-        keeps_record(plan, plan.m[mi]).then(|| self.sums[mi].whole_record())
+        (self.mode.keeps_record(plan, plan.m[mi])).then(|| self.sums[mi].whole_record())
     }
 
     fn push(&mut self, plan: &Plan, rate: &[f64], out: &mut DavarWindows) {

@@ -395,9 +395,7 @@ impl Davar {
         };
         let record_taus = match cfg.algorithm {
             Algorithm::Classical => Vec::new(),
-            Algorithm::Fast => (0..plan.m.len())
-                .filter(|&mi| fast::keeps_record(&plan, plan.m[mi]))
-                .collect(),
+            Algorithm::Fast => fast::record_taus(&plan),
         };
         Ok(Self {
             record_taus,
