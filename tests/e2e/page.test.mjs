@@ -140,6 +140,17 @@ test('bad options and a malformed file give a clear error and the page keeps wor
   assert.equal(await analyse(page, file, { window: 100, step: 10, column: '0', format: 'auto', channels: 1 }), 'done');
 });
 
+/** A white f32 record of `length` samples about `bias` (seed `seed`), NaN over samples `lost` = [from, to),
+ * written to `name` in the test directory. */
+function lossyF32Record(name, length, bias, seed, [from, to]) {
+  const next = gaussian(seed);
+  const w = Float32Array.from({ length }, () => bias + next());
+  w.fill(NaN, from, to);
+  const file = join(dir, name);
+  writeFileSync(file, new Uint8Array(w.buffer));
+  return { w, file };
+}
+
 /** `file` analysed with `options` on each number of workers of `workerCounts`: per run, the status line and the
  * exports `ids`. */
 async function exportsOnWorkers(workerCounts, file, options, ids) {
@@ -159,11 +170,7 @@ async function exportsOnWorkers(workerCounts, file, options, ids) {
 
 test('three workers share one read of a file of many pieces: the exports of one worker, and the classical DAVAR', async () => {
   // 5 M samples as f32 (20 MB: five of the pieces a file is read in), 10 s of them lost.
-  const next = gaussian(23);
-  const w = Float32Array.from({ length: 5_000_000 }, () => 15 + next());
-  w.fill(NaN, 3_000_000, 3_001_000);
-  const file = join(dir, 'pieces.f32');
-  writeFileSync(file, new Uint8Array(w.buffer));
+  const { w, file } = lossyF32Record('pieces.f32', 5_000_000, 15, 23, [3_000_000, 3_001_000]);
   const options = { format: 'f32le', channels: '1', column: '0', tau0: 0.01, window: 200, step: 50_000, taus: 'all', gaps: 'omit' };
   const runs = await exportsOnWorkers([1, 3], file, options, ['export-csv', 'export-overall', 'export-coeffs', 'export-events']);
   for (const { status } of runs) assert.match(status, /5,000,000 samples/);
@@ -177,11 +184,7 @@ test('three workers share one read of a file of many pieces: the exports of one 
 test('the whole-record curve takes its short τ from the DAVAR of whichever worker has them: the same bytes on 1, 2 and 3 workers, and the classical whole-record OADEV', async () => {
   // Overlapping windows (4000 samples, step 1000): every octave m up to 1024 on the curve is summed from the
   // DAVAR's segments, in band 0, a middle band or the curves' own; 2 s of the record lost.
-  const next = gaussian(31);
-  const w = Float32Array.from({ length: 300_000 }, () => 3 + next());
-  w.fill(NaN, 100_000, 100_200);
-  const file = join(dir, 'shared-sums.f32');
-  writeFileSync(file, new Uint8Array(w.buffer));
+  const { w, file } = lossyF32Record('shared-sums.f32', 300_000, 3, 31, [100_000, 100_200]);
   const options = { format: 'f32le', channels: '1', column: '0', tau0: 0.01, window: 4000, step: 1000, taus: 'octave', gaps: 'omit' };
   const exported = (await exportsOnWorkers([1, 2, 3], file, options, ['export-overall'])).map((r) => r.texts[0]);
   assert.equal(exported[1], exported[0], '2 workers: the same curve, byte for byte');
