@@ -172,7 +172,7 @@ for (const [name, engine] of Object.entries(ENGINES)) {
         assert.ok(view.adev > 0.02 && view.surface > 0.02, JSON.stringify(view));
         // The example is the bundled FOG file's bytes, made in the page.
         await page.click('export-csv');
-        const [inMemory] = await page.evaluate(takeDownloads);
+        const [inMemory] = await page.evaluate(takeDownloads, 1);
         assert.equal(inMemory.text, fogByEngine[name].text);
       });
     } finally {
