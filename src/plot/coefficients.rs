@@ -6,7 +6,7 @@ use plotters::prelude::*;
 
 use super::{log_range, placeholder, plot_error, PlotResult};
 use crate::stats::noise_fit::TERMS;
-use crate::stats::units::{datasheet_labels, datasheet_values, RateUnit};
+use crate::stats::units::{datasheet_labels, datasheet_values, ChannelUnit};
 
 pub struct CoefficientTraces<'a> {
     /// Window centre times (s).
@@ -16,8 +16,8 @@ pub struct CoefficientTraces<'a> {
     pub errors: &'a [f64],
     /// Episodes to mark, as (start, end) in seconds.
     pub events: &'a [(f64, f64)],
-    /// The rate's unit; None for a dimensionless rate (fractional frequency).
-    pub unit: Option<RateUnit>,
+    /// The channel's unit (a rate, dimensionless, or an acceleration).
+    pub unit: ChannelUnit,
 }
 
 const LINE: RGBColor = RGBColor(44, 110, 73);
@@ -82,7 +82,7 @@ pub fn draw_coefficients<DB: DrawingBackend>(
         );
     }
     let (title, rest) = area.split_vertically(24);
-    let unit_name = traces.unit.map_or("dimensionless", |u| u.label());
+    let unit_name = traces.unit.label();
     title
         .draw(&Text::new(
             format!(

@@ -9,6 +9,7 @@ pub mod events;
 pub mod input;
 mod integrated;
 pub mod noise_fit;
+pub mod noise_parameters;
 mod prefix;
 pub mod readings;
 pub mod stability;

@@ -28,7 +28,8 @@ pub struct NoiseFit {
     pub coefficients: [f64; 5],
     /// One-sigma uncertainty of each coefficient.
     pub errors: [f64; 5],
-    /// The model's AVAR at each τ of the input.
+    /// The τ of the input, and the model's AVAR at each.
+    pub tau: Vec<f64>,
     pub fitted: Vec<f64>,
     /// The τ span the model describes (every point within [`SPAN_TOLERANCE`]); NaN where it describes none.
     pub tau_lo: f64,
@@ -508,6 +509,7 @@ impl Candidate {
         let mut fit = NoiseFit {
             coefficients: [0.0; 5],
             errors: [0.0; 5],
+            tau: tau.to_vec(),
             fitted: tau.iter().map(|&t| model(&solution.p, t)).collect(),
             tau_lo,
             tau_hi,

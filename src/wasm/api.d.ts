@@ -147,7 +147,8 @@ export interface NoiseCoefficients {
 export interface NoiseFit extends NoiseCoefficients {
   /** One-sigma uncertainty of each coefficient. */
   err: NoiseCoefficients;
-  /** The model's AVAR at each τ. */
+  /** The τ fitted (the input's), and the model's AVAR at each. */
+  tau: Float64Array;
   fitted: Float64Array;
   /** The τ span (inside tauRange) the model describes, within ±10 % of the measured ADEV; NaN where none. */
   tauLo: number;
@@ -213,12 +214,18 @@ export interface GyroUnits {
   R_deg_per_h2: number;
 }
 
-/** Coefficients as a datasheet prints them (datasheetTerms), Q…R, with their units. */
+/** Coefficients as a datasheet prints them (datasheetTerms), Q…R, with their units: a gyro's arcsec, °/√h, °/h,
+ *  °/h/√h, °/h²; an accelerometer's (IEEE Std 1293) m/s, m/s/√h, µg, m/s/h^3/2, m/s/h². */
 export interface DatasheetTerms {
   values: Float64Array;
   units: string[];
-  /** The rate's unit as printed ("°/h", …), or "dimensionless". */
+  /** The samples' unit as printed ("°/h", "g", …), or "dimensionless". */
   rateUnit: string;
+  /** "gyro" (a rate unit or "none") or "accel". */
+  kind: "gyro" | "accel";
+  /** N as a white-noise density: °/h/√Hz for a gyro, µg/√Hz for an accelerometer. */
+  density: number;
+  densityUnit: string;
 }
 
 /** One channel's curve for drawAdev; `fit` may be fitNoise's result as it is. */
@@ -350,4 +357,35 @@ export interface AnalysisFit {
 export interface PlotLimits {
   surface3d: number;
   coefficients: number;
+}
+
+/** noiseParameters(): the fits of an IMU's axes (fitNoise's results as they are) and the sensor's rate. */
+export interface NoiseParametersOptions {
+  gyro?: NoiseFit[];
+  accel?: NoiseFit[];
+  /** The gyro fits' rate unit (default "rad/s") and the accelerometer fits' unit (default "m/s2"). */
+  gyroUnit?: "deg/h" | "deg/s" | "rad/s" | "mrad/s" | "urad/s";
+  accelUnit?: "g" | "mg" | "ug" | "m/s2";
+  /** The sampling rate, Hz (Kalibr's update_rate). */
+  rateHz: number;
+  /** Factor on every value (default 1). */
+  inflate?: number;
+  /** The IMU's ROS topic, written as Kalibr's rostopic. */
+  topic?: string;
+}
+
+type NoiseParameterKey = "gyroscope_noise_density" | "gyroscope_random_walk" | "accelerometer_noise_density" |
+  "accelerometer_random_walk";
+
+/** Continuous-time noise densities as Kalibr defines them (noise density = N, random walk = K), in SI units: the
+ *  worst axis × inflate, every axis', and which are upper bounds (the term is not identifiable in the record). */
+export interface NoiseParameters extends Record<NoiseParameterKey, number> {
+  update_rate: number;
+  perAxis: Record<NoiseParameterKey, Float64Array>;
+  bounded: Record<NoiseParameterKey, boolean>;
+  perAxisBounded: Record<NoiseParameterKey, boolean[]>;
+  /** Kalibr's imu.yaml, with the discrete-time values at the rate in comments. */
+  kalibr: string;
+  /** VINS-Mono / VINS-Fusion: acc_n, gyr_n, acc_w, gyr_w. */
+  vins: string;
 }

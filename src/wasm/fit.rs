@@ -37,6 +37,7 @@ pub(super) fn noise_fit_object(fit: &stats::noise_fit::NoiseFit) -> JsValue {
         .collect();
     entries.push(("err", per_term(fit.errors)));
     entries.push(("fitted", f64s(&fit.fitted)));
+    entries.push(("tau", f64s(&fit.tau)));
     entries.push(("tauLo", fit.tau_lo.into()));
     entries.push(("tauHi", fit.tau_hi.into()));
     entries.push(("reducedChi2", fit.reduced_chi2.into()));
@@ -178,18 +179,20 @@ pub fn gyro_units(
     ]))
 }
 
-/// A rate unit by name ("none": dimensionless); absent means °/h.
+/// A channel's unit by name, for showing its coefficients (a rate, "none" for dimensionless, or an acceleration;
+/// not a temperature); absent means °/h.
 pub(super) fn display_unit(
     what: &str,
     unit: Option<String>,
-) -> Result<Option<stats::units::RateUnit>, JsError> {
-    unit.map_or(Ok(Some(stats::units::RateUnit::DegPerHour)), |u| {
-        stats::units::display_unit(&u).map_err(|e| error(format!("{what}: {e}")))
+) -> Result<stats::units::ChannelUnit, JsError> {
+    unit.map_or(Ok(stats::units::ChannelUnit::default()), |u| {
+        stats::units::ChannelUnit::analysed(&u).map_err(|e| error(format!("{what}: {e}")))
     })
 }
 
-/// Q…R fitted to a rate in `unit` as a datasheet prints them, with their units: gyroUnits' for a rate unit, the
-/// fit's own (s, √s, 1, 1/√s, 1/s) for "none" (fractional frequency).
+/// Q…R fitted to samples in `unit` as a datasheet prints them, with their units: gyroUnits' for a rate unit,
+/// IEEE Std 1293's (m/s, m/s/√h, µg, m/s/h^3/2, m/s/h²) for an acceleration unit, the fit's own (s, √s, 1, 1/√s,
+/// 1/s) for "none" (fractional frequency); and N as a noise density (°/h/√Hz, µg/√Hz).
 #[wasm_bindgen(js_name = datasheetTerms, unchecked_return_type = "DatasheetTerms")]
 pub fn datasheet_terms(
     q: f64,
@@ -201,24 +204,64 @@ pub fn datasheet_terms(
 ) -> Result<JsValue, JsError> {
     let unit = display_unit("datasheetTerms", unit)?;
     let values = stats::units::datasheet_values([q, n, b, k, r], unit);
-    let mut entries = vec![("values", f64s(&values))];
+    let (density, density_unit) = stats::units::noise_density(n, unit);
+    let mut entries = vec![
+        ("values", f64s(&values)),
+        ("density", density.into()),
+        ("densityUnit", density_unit.into()),
+    ];
     entries.extend(datasheet_units(unit));
     Ok(object(entries))
 }
 
-/// `units` (Q…R's datasheet units) and `rateUnit` (the rate's, or "dimensionless") of a display unit.
-pub(super) fn datasheet_units(
-    unit: Option<stats::units::RateUnit>,
-) -> [(&'static str, JsValue); 2] {
+/// `units` (Q…R's datasheet units), `rateUnit` (the samples' unit as printed, or "dimensionless") and `kind`
+/// ("gyro" or "accel") of a display unit.
+pub(super) fn datasheet_units(unit: stats::units::ChannelUnit) -> [(&'static str, JsValue); 3] {
     let units = js_sys::Array::new();
     for label in stats::units::datasheet_labels(unit) {
         units.push(&label.into());
     }
     [
         ("units", units.into()),
-        (
-            "rateUnit",
-            unit.map_or("dimensionless", |u| u.label()).into(),
-        ),
+        ("rateUnit", unit.label().into()),
+        ("kind", unit.kind().name().into()),
     ]
+}
+
+/// Kalibr's `imu.yaml` and the VINS keys from the fits of an IMU's axes (shared/DESIGN.md §2c): the worst axis'
+/// continuous-time noise densities and bias random walks in SI units, every axis', and which are upper bounds.
+#[wasm_bindgen(js_name = noiseParameters, unchecked_return_type = "NoiseParameters")]
+pub fn noise_parameters(
+    #[wasm_bindgen(unchecked_param_type = "NoiseParametersOptions")] opts: JsValue,
+) -> Result<JsValue, JsError> {
+    let (gyro, accel, o) = options::noise_parameter_options(opts).map_err(error)?;
+    let gyro: Vec<_> = gyro.iter().map(options::AxisFitJs::axis).collect();
+    let accel: Vec<_> = accel.iter().map(options::AxisFitJs::axis).collect();
+    let p = stats::noise_parameters::noise_parameters(&gyro, &accel, &o).map_err(error)?;
+    let keys = [
+        ("gyroscope_noise_density", &p.gyroscope_noise_density),
+        ("gyroscope_random_walk", &p.gyroscope_random_walk),
+        ("accelerometer_noise_density", &p.accelerometer_noise_density),
+        ("accelerometer_random_walk", &p.accelerometer_random_walk),
+    ];
+    let per_axis = keys
+        .iter()
+        .map(|&(k, q)| (k, f64s(&q.per_axis.iter().map(|v| v.value).collect::<Vec<_>>())))
+        .collect();
+    let per_axis_bounded = keys
+        .iter()
+        .map(|&(k, q)| {
+            let flags: js_sys::Array = q.per_axis.iter().map(|v| JsValue::from(v.bounded)).collect();
+            (k, flags.into())
+        })
+        .collect();
+    let bounded = keys.iter().map(|&(k, q)| (k, JsValue::from(q.bounded))).collect();
+    let mut entries: Vec<(&str, JsValue)> = keys.iter().map(|&(k, q)| (k, q.value.into())).collect();
+    entries.push(("update_rate", p.update_rate.into()));
+    entries.push(("perAxis", object(per_axis)));
+    entries.push(("bounded", object(bounded)));
+    entries.push(("perAxisBounded", object(per_axis_bounded)));
+    entries.push(("kalibr", p.kalibr.as_str().into()));
+    entries.push(("vins", p.vins.as_str().into()));
+    Ok(object(entries))
 }

@@ -624,3 +624,120 @@ pub fn adev_curves(value: JsValue) -> Result<Vec<AdevCurveJs>, String> {
     }
     Ok(curves)
 }
+
+/// One axis' fit as `fitNoise` returns it (other keys, such as `reducedChi2`, are ignored).
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct AxisFitJs {
+    #[serde(rename = "Q")]
+    q: f64,
+    #[serde(rename = "N")]
+    n: f64,
+    #[serde(rename = "B")]
+    b: f64,
+    #[serde(rename = "K")]
+    k: f64,
+    #[serde(rename = "R")]
+    r: f64,
+    err: TermsJs,
+    #[serde(default)]
+    pub tau: Vec<f64>,
+    #[serde(default)]
+    pub fitted: Vec<f64>,
+    tau_lo: Option<f64>,
+    tau_hi: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct TermsJs {
+    #[serde(rename = "Q")]
+    q: f64,
+    #[serde(rename = "N")]
+    n: f64,
+    #[serde(rename = "B")]
+    b: f64,
+    #[serde(rename = "K")]
+    k: f64,
+    #[serde(rename = "R")]
+    r: f64,
+}
+
+impl AxisFitJs {
+    pub fn axis(&self) -> crate::stats::noise_parameters::AxisFit<'_> {
+        let e = &self.err;
+        crate::stats::noise_parameters::AxisFit {
+            coefficients: [self.q, self.n, self.b, self.k, self.r],
+            errors: [e.q, e.n, e.b, e.k, e.r],
+            tau: &self.tau,
+            fitted: &self.fitted,
+            tau_lo: self.tau_lo.unwrap_or(f64::NAN),
+            tau_hi: self.tau_hi.unwrap_or(f64::NAN),
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct NoiseParametersJs {
+    #[serde(default)]
+    gyro: Vec<AxisFitJs>,
+    #[serde(default)]
+    accel: Vec<AxisFitJs>,
+    gyro_unit: Option<String>,
+    accel_unit: Option<String>,
+    rate_hz: f64,
+    inflate: Option<f64>,
+    topic: Option<String>,
+}
+
+/// `noiseParameters`' argument: the axes' fits and the options.
+pub fn noise_parameter_options(
+    value: JsValue,
+) -> Result<
+    (
+        Vec<AxisFitJs>,
+        Vec<AxisFitJs>,
+        crate::stats::noise_parameters::NoiseParameterOptions,
+    ),
+    String,
+> {
+    use crate::stats::units::{AccelUnit, ChannelUnit, RateUnit};
+    let o: NoiseParametersJs = parse(
+        value,
+        "noiseParameters options",
+        &["gyro", "accel", "gyroUnit", "accelUnit", "rateHz", "inflate", "topic"],
+    )?;
+    let gyro_unit = match o.gyro_unit.as_deref() {
+        None => RateUnit::RadPerSecond,
+        Some(name) => match ChannelUnit::from_name(name) {
+            Ok(ChannelUnit::Rate(u)) => u,
+            _ => {
+                return Err(format!(
+                    "option `gyroUnit`: \"{name}\" is not a rate unit; expected deg/h, deg/s, rad/s, mrad/s or urad/s"
+                ))
+            }
+        },
+    };
+    let accel_unit = match o.accel_unit.as_deref() {
+        None => AccelUnit::MeterPerSecond2,
+        Some(name) => match ChannelUnit::from_name(name) {
+            Ok(ChannelUnit::Accel(u)) => u,
+            _ => {
+                return Err(format!(
+                    "option `accelUnit`: \"{name}\" is not an acceleration unit; expected g, mg, ug or m/s2"
+                ))
+            }
+        },
+    };
+    Ok((
+        o.gyro,
+        o.accel,
+        crate::stats::noise_parameters::NoiseParameterOptions {
+            gyro_unit,
+            accel_unit,
+            rate_hz: o.rate_hz,
+            inflate: o.inflate.unwrap_or(1.0),
+            topic: o.topic,
+        },
+    ))
+}
