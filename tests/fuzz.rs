@@ -4,6 +4,7 @@
 
 mod common;
 use common::archives::{gzip, zip, DEFLATE};
+use common::ros_files::{cdr_imu, ros1_imu, Bag, Mcap};
 use davar::ingest::{BinaryFormat, ColumnSelector, Format, Reader, ReaderOptions};
 use davar::stats::{allan, Algorithm, AllanOptions, Davar, DavarConfig, GapPolicy, TauGrid};
 use proptest::prelude::*;
@@ -13,6 +14,8 @@ fn format() -> impl Strategy<Value = Format> {
         Just(Format::Auto),
         Just(Format::Text),
         Just(Format::Las),
+        Just(Format::from_name("rosbag").unwrap()),
+        Just(Format::from_name("mcap").unwrap()),
         Just(Format::Binary(BinaryFormat::F32Le)),
         Just(Format::Binary(BinaryFormat::F64Le)),
         Just(Format::Binary(BinaryFormat::I16Le)),
@@ -80,7 +83,46 @@ fn bytes() -> impl Strategy<Value = Vec<u8>> {
         0..40,
     )
     .prop_map(|lines| lines.concat().into_bytes());
-    prop_oneof![3 => textish, 2 => raw, 2 => packed, 1 => behind_magic, 2 => las_like]
+    // Bags and MCAP files of every chunk compression, cut, bit-flipped, with lengths made wrong or huge.
+    let robotics = (
+        any::<bool>(),
+        prop::sample::select(vec!["none", "bz2", "lz4", "zstd"]),
+        1usize..30,
+        0usize..100_000,
+        prop::collection::vec((any::<usize>(), any::<u8>()), 0..4),
+    )
+        .prop_map(|(as_bag, compression, n, cut, flips)| {
+            let mut file = if as_bag {
+                Bag {
+                    connections: vec![(0, "/imu".into(), "sensor_msgs/Imu".into()), (1, "/odom".into(), "nav_msgs/Odometry".into())],
+                    messages: (0..n as i64)
+                        .map(|i| ((i % 3 == 2) as u32, 1 + i as u64, ros1_imu(1_000_000_000 + i * 10_000_000, [i as f64; 6])))
+                        .collect(),
+                    compression: if compression == "zstd" { "lz4" } else { compression },
+                    messages_per_chunk: 7,
+                }
+                .bytes()
+            } else {
+                Mcap {
+                    schemas: vec![(1, "sensor_msgs/msg/Imu".into())],
+                    channels: vec![(1, 1, "/imu".into(), "cdr".into())],
+                    messages: (0..n as i64).map(|i| (1, 1 + i as u64, cdr_imu(1_000_000_000 + i * 10_000_000, [i as f64; 6]))).collect(),
+                    compression: if compression == "bz2" { "none" } else { compression },
+                    crc: cut % 2 == 0,
+                    messages_per_chunk: 7,
+                }
+                .bytes()
+            };
+            for (at, f) in flips {
+                let len = file.len();
+                file[at % len] ^= f | 1;
+            }
+            if cut % 3 == 0 {
+                file.truncate(cut % (file.len() + 1));
+            }
+            file
+        });
+    prop_oneof![3 => textish, 2 => raw, 2 => packed, 1 => behind_magic, 2 => las_like, 2 => robotics]
 }
 
 fn read(

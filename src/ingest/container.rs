@@ -833,7 +833,7 @@ pub fn zip_entries(tail: &[u8], tail_start: u64) -> Result<Vec<String>, String> 
 
 /// A known format that is not a recording, by its first bytes: what it is and what to do.
 pub(super) fn known_non_recording(first: &[u8]) -> Option<&'static str> {
-    const KNOWN: [(&[u8], &str); 14] = [
+    const KNOWN: [(&[u8], &str); 12] = [
         (b"\x89PNG\r\n\x1a\n", "a PNG image, not a recording"),
         (b"\xff\xd8\xff", "a JPEG image, not a recording"),
         (b"GIF8", "a GIF image, not a recording"),
@@ -846,13 +846,9 @@ pub(super) fn known_non_recording(first: &[u8]) -> Option<&'static str> {
             "an HDF5 file: export the dataset as CSV or raw binary (h5dump, h5py)",
         ),
         (
-            b"#ROSBAG",
-            "a ROS bag: export the gyro topic as CSV (rostopic echo -b … -p)",
-        ),
-        (b"\x89MCAP", "an MCAP log: export the gyro topic as CSV"),
-        (
             b"SQLite format 3\0",
-            "an SQLite database: export the table as CSV",
+            "an SQLite database; if it is a ROS 2 bag (.db3), convert it to MCAP and read the .mcap: \
+             ros2 bag convert -i BAG -o out.yaml, out.yaml giving storage_id: mcap",
         ),
         (
             b"7z\xbc\xaf\x27\x1c",

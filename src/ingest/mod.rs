@@ -6,11 +6,13 @@
 mod binary;
 mod container;
 mod las;
+mod ros;
 mod text;
 mod timestamps;
 
 pub use binary::BinaryFormat;
 pub use container::{plain_head, zip_entries};
+pub use ros::{topics as recording_topics, Topic, IMU_COLUMNS, TEMPERATURE_COLUMN};
 
 use crate::OptionError;
 
@@ -42,6 +44,8 @@ pub enum Format {
     Text,
     /// LAS 2.0 well-log text.
     Las,
+    /// A ROS 1 bag (format 2.0) or an MCAP file: an IMU topic's channels.
+    Ros(ros::Container),
     Binary(BinaryFormat),
 }
 
@@ -51,6 +55,8 @@ impl Format {
             "auto" => Self::Auto,
             "text" => Self::Text,
             "las" => Self::Las,
+            "rosbag" => Self::Ros(ros::Container::RosBag),
+            "mcap" => Self::Ros(ros::Container::Mcap),
             "f32le" => Self::Binary(BinaryFormat::F32Le),
             "f64le" => Self::Binary(BinaryFormat::F64Le),
             "i16le" => Self::Binary(BinaryFormat::I16Le),
@@ -59,7 +65,7 @@ impl Format {
                 return Err(OptionError::new(
                     "format",
                     format!(
-                    "unknown format \"{other}\"; expected auto, text, las, f32le, f64le, i16le or i32le"
+                    "unknown format \"{other}\"; expected auto, text, las, rosbag, mcap, f32le, f64le, i16le or i32le"
                 ),
                 ))
             }
@@ -79,6 +85,10 @@ pub struct ReaderOptions {
     pub header_bytes: usize,
     /// The entry of a zip to read (by its name in the archive); needed when it holds several files.
     pub entry: Option<String>,
+    /// Bag / MCAP: the sensor_msgs/Imu topic (needed when the file has several), and a sensor_msgs/Temperature
+    /// topic joined as the column `temperature`.
+    pub topic: Option<String>,
+    pub temperature_topic: Option<String>,
 }
 
 impl Default for ReaderOptions {
@@ -91,6 +101,8 @@ impl Default for ReaderOptions {
             scale: 1.0,
             header_bytes: 0,
             entry: None,
+            topic: None,
+            temperature_topic: None,
         }
     }
 }
@@ -118,6 +130,8 @@ pub struct ReadReport {
     pub units: Option<Vec<String>>,
     /// "gzip" or "zip" when the recording came in one, and a zip's file entries.
     pub container: Option<String>,
+    /// A bag's or MCAP file's topics, with the messages read of each.
+    pub topics: Option<Vec<Topic>>,
     pub entries: Option<Vec<String>>,
     /// The first few findings, each with its line or byte.
     pub warnings: Vec<String>,
@@ -161,6 +175,7 @@ enum Decoder {
     Undecided(Vec<u8>),
     Text(text::TextDecoder),
     Las(Box<las::LasDecoder>),
+    Ros(Box<ros::RosDecoder>),
     Binary(binary::BinaryDecoder),
 }
 
@@ -193,19 +208,24 @@ impl Reader {
             ));
         }
         let mut report = ReadReport::default();
-        let decoder = match options.format {
-            Format::Auto => Decoder::Undecided(Vec::new()),
-            Format::Text => Decoder::Text(text::TextDecoder::new(&options)),
-            Format::Las => Decoder::Las(Box::new(las::LasDecoder::new(&options))),
-            Format::Binary(format) => {
-                Decoder::Binary(binary::BinaryDecoder::new(format, &options)?)
-            }
-        };
         report.format = match options.format {
             Format::Auto => String::new(),
             Format::Text => "text".into(),
             Format::Las => "las".into(),
+            Format::Ros(container) => container.name().into(),
             Format::Binary(format) => format.name().into(),
+        };
+        let decoder = match options.format {
+            Format::Auto => Decoder::Undecided(Vec::new()),
+            Format::Text => Decoder::Text(text::TextDecoder::new(&options)),
+            Format::Las => Decoder::Las(Box::new(las::LasDecoder::new(&options))),
+            Format::Ros(container) => Decoder::Ros(Box::new(
+                ros::RosDecoder::new(container, &options, &mut report)
+                    .map_err(|e| OptionError::new("column", e.0))?,
+            )),
+            Format::Binary(format) => {
+                Decoder::Binary(binary::BinaryDecoder::new(format, &options)?)
+            }
         };
         Ok(Self {
             options,
@@ -289,6 +309,7 @@ impl Reader {
         match &mut self.decoder {
             Decoder::Text(d) => d.push(bytes, out, &mut self.report),
             Decoder::Las(d) => d.push(bytes, out, &mut self.report),
+            Decoder::Ros(d) => d.push(bytes, out, &mut self.report),
             Decoder::Binary(d) => {
                 d.push(bytes, out, &mut self.report);
                 Ok(())
@@ -316,6 +337,16 @@ impl Reader {
                 "the file is UTF-16 text (byte 0 onwards); save it as UTF-8 and read it again"
                     .into(),
             ));
+        }
+        if let Some(container) = ros::Container::detect(first) {
+            return ros::RosDecoder::new(container, &self.options, &mut self.report)
+                .map(|d| Decoder::Ros(Box::new(d)));
+        }
+        if first.starts_with(b"#ROSBAG V") {
+            return Err(ReadError(format!(
+                "the file is a ROS bag of format {}: only format 2.0 is read; migrate it with `rosbag fix` (ROS 1)",
+                String::from_utf8_lossy(&first[9..first.len().min(12)])
+            )));
         }
         if looks_las(first) {
             self.report.format = "las".into();
@@ -369,6 +400,7 @@ impl Reader {
         match &mut self.decoder {
             Decoder::Text(d) => d.finish(&mut out, &mut self.report)?,
             Decoder::Las(d) => d.finish(&mut out, &mut self.report)?,
+            Decoder::Ros(d) => d.finish(&mut out, &mut self.report)?,
             Decoder::Binary(d) => d.finish(&mut self.report),
             Decoder::Undecided(_) => {}
         }

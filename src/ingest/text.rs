@@ -114,7 +114,7 @@ impl TextDecoder {
             timeline: options
                 .time_column
                 .as_ref()
-                .map(|_| Timeline::new(options.columns.len())),
+                .map(|_| Timeline::new(options.columns.len(), "line")),
             scratch: String::new(),
             record: Vec::new(),
             column_slots: Vec::new(),

@@ -11,6 +11,8 @@ const MAX_DROPOUT_SAMPLES: f64 = 5e7;
 pub(super) struct Timeline {
     /// Values per record (the selected columns).
     width: usize,
+    /// What a record is called in the findings ("line", "message"), before its number.
+    place: &'static str,
     /// Records held until τ0 is known: (time, first value's index in `held`, line).
     pending: Vec<(Option<f64>, usize, u64)>,
     held: Vec<f64>,
@@ -23,9 +25,10 @@ pub(super) struct Timeline {
 }
 
 impl Timeline {
-    pub fn new(width: usize) -> Self {
+    pub fn new(width: usize, place: &'static str) -> Self {
         Self {
             width,
+            place,
             pending: Vec::new(),
             held: Vec::new(),
             tau0: None,
@@ -56,7 +59,10 @@ impl Timeline {
         let Some(time) = time else {
             warn(
                 report,
-                format!("line {line}: unreadable timestamp; the sample is taken as the next tick"),
+                format!(
+                    "{} {line}: unreadable timestamp; the sample is taken as the next tick",
+                    self.place
+                ),
             );
             self.last = self.last.map(|t| t + tau0);
             out.extend_from_slice(record);
@@ -77,7 +83,10 @@ impl Timeline {
             };
             warn(
                 report,
-                format!("line {line}: timestamp {time} {what} ({last}); the sample is dropped"),
+                format!(
+                    "{} {line}: timestamp {time} {what} ({last}); the sample is dropped",
+                    self.place
+                ),
             );
             return;
         }
@@ -86,11 +95,11 @@ impl Timeline {
             let missing = ticks as u64 - 1;
             report.dropouts += 1;
             report.inserted += missing;
-            warn(report, format!("line {line}: dropout of {missing} sample(s) between t = {last} and t = {time}; filled with NaN"));
+            warn(report, format!("{} {line}: dropout of {missing} sample(s) between t = {last} and t = {time}; filled with NaN", self.place));
             out.extend(std::iter::repeat_n(f64::NAN, missing as usize * self.width));
         } else if dt > 1.5 * tau0 {
             report.time_errors += 1;
-            warn(report, format!("line {line}: a jump of {dt} s is not a plausible dropout; time re-synchronised there"));
+            warn(report, format!("{} {line}: a jump of {dt} s is not a plausible dropout; time re-synchronised there", self.place));
         } else {
             self.intervals += 1;
             self.interval_sum += dt;

@@ -2,4 +2,5 @@
 #![allow(dead_code)]
 
 pub mod archives;
+pub mod ros_files;
 pub mod shared;
