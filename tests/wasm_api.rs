@@ -795,3 +795,71 @@ fn f32_records_decode_to_the_same_bits_four_at_a_time_and_one_by_one() {
         }
     }
 }
+
+#[path = "common/ros_files.rs"]
+#[allow(dead_code)]
+mod ros_files;
+
+#[wasm_bindgen_test]
+fn accelerometer_units_noise_parameters_and_imu_topics_through_the_api() {
+    use davar::wasm::{datasheet_terms, fit_noise, noise_parameters, recording_topics};
+    // An accelerometer in g: N = 1e-4 g·√s is 5.88399e-2 m/s/√h and 100 µg/√Hz; B = 2e-5 g is 20 µg.
+    let d = datasheet_terms(0.0, 1e-4, 2e-5, 0.0, 0.0, Some("g".into())).unwrap();
+    let v = f64s(&d, "values");
+    assert!((v[1] - 1e-4 * 9.80665 * 60.0).abs() < 1e-12 && (v[2] - 20.0).abs() < 1e-9, "{v:?}");
+    assert!((get(&d, "density").as_f64().unwrap() - 100.0).abs() < 1e-9);
+    assert_eq!(get(&d, "densityUnit").as_string().unwrap(), "µg/√Hz");
+    assert_eq!(get(&d, "kind").as_string().unwrap(), "accel");
+    assert!(message(datasheet_terms(0.0, 1.0, 0.0, 0.0, 0.0, Some("degC".into()))).contains("temperature"));
+
+    // The fits of a gyro (rad/s) and an accelerometer (m/s²) with N and K: Kalibr's values are N and K themselves.
+    let tau: Vec<f64> = (0..24).map(|i| 0.01 * 1.6f64.powi(i)).collect();
+    let curve = |n: f64, k: f64| -> Vec<f64> { tau.iter().map(|t| n * n / t + k * k * t / 3.0).collect() };
+    let gyro = fit_noise(&tau, &curve(2e-3, 3e-5), opts(r#"{"terms": ["N", "K"]}"#)).unwrap();
+    let accel = fit_noise(&tau, &curve(4e-2, 6e-4), opts(r#"{"terms": ["N", "K"]}"#)).unwrap();
+    let o = opts(r#"{"rateHz": 200, "inflate": 2, "topic": "/imu0"}"#);
+    Reflect::set(&o, &"gyro".into(), &js_sys::Array::of1(&gyro)).unwrap();
+    Reflect::set(&o, &"accel".into(), &js_sys::Array::of1(&accel)).unwrap();
+    let p = noise_parameters(o.clone()).unwrap();
+    let key = |k: &str| get(&p, k).as_f64().unwrap();
+    assert!((key("gyroscope_noise_density") / 4e-3 - 1.0).abs() < 1e-6);
+    assert!((key("gyroscope_random_walk") / 6e-5 - 1.0).abs() < 1e-6);
+    assert!((key("accelerometer_noise_density") / 8e-2 - 1.0).abs() < 1e-6);
+    assert!((key("accelerometer_random_walk") / 1.2e-3 - 1.0).abs() < 1e-6);
+    assert_eq!(key("update_rate"), 200.0);
+    assert_eq!(get(&get(&p, "bounded"), "gyroscope_random_walk").as_bool(), Some(false));
+    let yaml = get(&p, "kalibr").as_string().unwrap();
+    assert!(yaml.contains("rostopic: /imu0") && yaml.contains("update_rate: 200.0"), "{yaml}");
+    assert!(get(&p, "vins").as_string().unwrap().contains("gyr_w: "));
+    Reflect::set(&o, &"rateHz".into(), &JsValue::from(-1.0)).unwrap();
+    assert!(message(noise_parameters(o)).contains("rateHz"));
+    assert!(message(noise_parameters(opts(r#"{"rateHz": 100, "gyroUnit": "g"}"#))).contains("gyroUnit"));
+
+    // An MCAP file's IMU: six columns with their units, the topics listed from its summary.
+    let stamps = 1_700_000_000_000_000_000i64;
+    let file = ros_files::Mcap {
+        schemas: vec![(1, "sensor_msgs/msg/Imu".into())],
+        channels: vec![(1, 1, "/imu".into(), "cdr".into())],
+        messages: (0..50).map(|i| (1, i as u64, ros_files::cdr_imu(stamps + i * 5_000_000, [i as f64; 6]))).collect(),
+        compression: "zstd",
+        crc: true,
+        messages_per_chunk: 16,
+    }
+    .bytes();
+    let mut reader = ReaderJs::new(opts(r#"{"column": ["gyro_x", "accel_z"]}"#)).unwrap();
+    let mut frames = reader.push(&file[..1000]).unwrap();
+    frames.extend(reader.push(&file[1000..]).unwrap());
+    frames.extend(reader.finish().unwrap());
+    assert_eq!(frames.len(), 100);
+    assert_eq!((frames[2], frames[3]), (1.0, 1.0));
+    let report = reader.report();
+    assert_eq!(get(&report, "format").as_string().unwrap(), "mcap");
+    assert_eq!(get(&report, "tau0").as_f64(), Some(0.005));
+    let units: js_sys::Array = get(&report, "channelUnits").dyn_into().unwrap();
+    assert_eq!((units.get(0).as_string().unwrap(), units.get(1).as_string().unwrap()), ("rad/s".into(), "m/s2".into()));
+    let topics: js_sys::Array = recording_topics(&file[..4096.min(file.len())], &file, 0.0).unwrap().dyn_into().unwrap();
+    assert_eq!(get(&topics.get(0), "type").as_string().unwrap(), "sensor_msgs/msg/Imu");
+    assert_eq!(get(&topics.get(0), "messages").as_f64(), Some(50.0));
+    assert!(message(ReaderJs::new(opts(r#"{"units": ["g", "g"], "column": 0}"#))).contains("units"));
+    assert!(message(ReaderJs::new(opts(r#"{"units": "furlong"}"#))).contains("units"));
+}

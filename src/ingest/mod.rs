@@ -14,6 +14,7 @@ pub use binary::BinaryFormat;
 pub use container::{plain_head, zip_entries};
 pub use ros::{topics as recording_topics, Topic, IMU_COLUMNS, TEMPERATURE_COLUMN};
 
+use crate::stats::units::{guess_from_name, ChannelUnit};
 use crate::OptionError;
 
 /// A column (text) or channel (binary) to read: a 0-based index or a header name.
@@ -89,6 +90,8 @@ pub struct ReaderOptions {
     /// topic joined as the column `temperature`.
     pub topic: Option<String>,
     pub temperature_topic: Option<String>,
+    /// The unit of each chosen column (or one for all); empty: named by the file or guessed from the header.
+    pub units: Vec<ChannelUnit>,
 }
 
 impl Default for ReaderOptions {
@@ -103,6 +106,7 @@ impl Default for ReaderOptions {
             entry: None,
             topic: None,
             temperature_topic: None,
+            units: Vec::new(),
         }
     }
 }
@@ -132,6 +136,8 @@ pub struct ReadReport {
     pub container: Option<String>,
     /// A bag's or MCAP file's topics, with the messages read of each.
     pub topics: Option<Vec<Topic>>,
+    /// The unit of each chosen column, where the options, the file or its header name say.
+    pub channel_units: Vec<Option<ChannelUnit>>,
     pub entries: Option<Vec<String>>,
     /// The first few findings, each with its line or byte.
     pub warnings: Vec<String>,
@@ -201,6 +207,16 @@ impl Reader {
                 format!("choose between 1 and {} columns", text::MAX_COLUMNS),
             ));
         }
+        if options.units.len() > 1 && options.units.len() != options.columns.len() {
+            return Err(OptionError::new(
+                "units",
+                format!(
+                    "give one unit, or one per chosen column ({}); got {}",
+                    options.columns.len(),
+                    options.units.len()
+                ),
+            ));
+        }
         if !(options.scale.is_finite() && options.scale != 0.0) {
             return Err(OptionError::new(
                 "scale",
@@ -227,14 +243,16 @@ impl Reader {
                 Decoder::Binary(binary::BinaryDecoder::new(format, &options)?)
             }
         };
-        Ok(Self {
+        let mut reader = Self {
             options,
             container: None,
             head: Vec::new(),
             plain: Vec::new(),
             decoder,
             report,
-        })
+        };
+        reader.note_units();
+        Ok(reader)
     }
 
     /// Decodes a chunk; returns the samples it completed.
@@ -251,6 +269,7 @@ impl Reader {
             }
         }
         self.report.samples += (out.len() / self.options.columns.len()) as u64;
+        self.note_units();
         Ok(out)
     }
 
@@ -405,11 +424,44 @@ impl Reader {
             Decoder::Undecided(_) => {}
         }
         self.report.samples += (out.len() / self.options.columns.len()) as u64;
+        self.note_units();
         Ok(out)
     }
 
     pub fn report(&self) -> &ReadReport {
         &self.report
+    }
+
+    /// The unit of each chosen column (see `channel_units`), kept in the report.
+    fn note_units(&mut self) {
+        self.report.channel_units = self.channel_units();
+    }
+
+    /// The unit of each chosen column: the option's; else the file's (a bag's or MCAP's IMU, a LAS curve's unit
+    /// where it is one of ours); else a guess from the column's header name; None where nothing says.
+    pub fn channel_units(&self) -> Vec<Option<ChannelUnit>> {
+        let r = &self.report;
+        let index = |c: &ColumnSelector| match c {
+            ColumnSelector::Index(i) => Some(*i),
+            ColumnSelector::Name(n) => r.columns.as_ref()?.iter().position(|h| h == n),
+        };
+        self.options
+            .columns
+            .iter()
+            .enumerate()
+            .map(|(j, c)| {
+                let units = &self.options.units;
+                let given = if units.len() == 1 { units.first() } else { units.get(j) };
+                if let Some(u) = given {
+                    return Some(*u);
+                }
+                let i = index(c)?;
+                let named = r.units.as_ref().and_then(|u| u.get(i));
+                named
+                    .and_then(|u| ChannelUnit::from_name(u).ok().or_else(|| guess_from_name(&format!("_{u}"))))
+                    .or_else(|| r.columns.as_ref().and_then(|h| h.get(i)).and_then(|h| guess_from_name(h)))
+            })
+            .collect()
     }
 }
 

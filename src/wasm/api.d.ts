@@ -81,7 +81,12 @@ export interface AllanStreamOptions {
 }
 
 export type ColumnRef = number | string;
-export type ReaderFormat = "auto" | "text" | "las" | "f32le" | "f64le" | "i16le" | "i32le";
+export type ReaderFormat = "auto" | "text" | "las" | "rosbag" | "mcap" | "f32le" | "f64le" | "i16le" | "i32le";
+
+/** A channel's unit: a rate (gyro; "none" for a dimensionless rate such as fractional frequency), an acceleration
+ *  (accelerometer) or a temperature (carried, averaged per window, not analysed). */
+export type ChannelUnitName = "deg/h" | "deg/s" | "rad/s" | "mrad/s" | "urad/s" | "none" | "g" | "mg" | "ug" | "m/s2" |
+  "degC";
 
 export interface ReaderOptions {
   format?: ReaderFormat;
@@ -97,6 +102,22 @@ export interface ReaderOptions {
   headerBytes?: number;
   /** Zip: the entry to read, by its name in the archive (needed when it holds several files). */
   entry?: string;
+  /** Bag / MCAP: the sensor_msgs/Imu topic (needed where the file has several; the error lists them). Its columns
+   *  are gyro_x, gyro_y, gyro_z (rad/s), accel_x, accel_y, accel_z (m/s2). */
+  topic?: string;
+  /** Bag / MCAP: a sensor_msgs/Temperature topic, joined as the column `temperature` (degC): each IMU sample
+   *  takes the latest temperature at or before its stamp. */
+  temperatureTopic?: string;
+  /** The unit of each chosen column, or one for all (files that name units need none). */
+  units?: ChannelUnitName | ChannelUnitName[];
+}
+
+/** A topic of a bag or MCAP file. */
+export interface RecordingTopic {
+  topic: string;
+  /** The message type ("sensor_msgs/Imu", "sensor_msgs/msg/Imu", …). */
+  type: string;
+  messages: number;
 }
 
 export interface ReadReport {
@@ -124,6 +145,12 @@ export interface ReadReport {
   /** The container the recording came in, and a zip's file entries. */
   container?: "gzip" | "zip";
   entries?: string[];
+  /** A bag's or MCAP file's topics, with the messages read of each so far. */
+  topics?: RecordingTopic[];
+  /** Per chosen column: its unit (the option's, the file's, or guessed from its header name), null where none
+   *  says; and its kind. */
+  channelUnits: (ChannelUnitName | null)[];
+  kinds: ("gyro" | "accel" | "temperature" | null)[];
 }
 
 export interface FitOptions {

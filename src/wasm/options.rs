@@ -373,9 +373,32 @@ struct ReaderJs {
     scale: Option<f64>,
     header_bytes: Option<usize>,
     entry: Option<String>,
+    topic: Option<String>,
+    temperature_topic: Option<String>,
+    units: Option<Units>,
 }
 
-const READER_KEYS: [&str; 7] = [
+/// `units`: one unit name, or one per chosen column.
+struct Units(Vec<String>);
+
+impl<'de> Deserialize<'de> for Units {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum OneOrMany {
+            One(String),
+            Many(Vec<String>),
+        }
+        match OneOrMany::deserialize(d)
+            .map_err(|_| de::Error::custom("give a unit name or an array of them, one per column"))?
+        {
+            OneOrMany::One(u) => Ok(Units(vec![u])),
+            OneOrMany::Many(u) => Ok(Units(u)),
+        }
+    }
+}
+
+const READER_KEYS: [&str; 10] = [
     "format",
     "column",
     "timeColumn",
@@ -383,6 +406,9 @@ const READER_KEYS: [&str; 7] = [
     "scale",
     "headerBytes",
     "entry",
+    "topic",
+    "temperatureTopic",
+    "units",
 ];
 
 pub fn reader_options(value: JsValue) -> Result<ReaderOptions, String> {
@@ -402,6 +428,16 @@ fn reader_fields(o: ReaderJs) -> Result<ReaderOptions, String> {
         scale: o.scale.unwrap_or(defaults.scale),
         header_bytes: o.header_bytes.unwrap_or(defaults.header_bytes),
         entry: o.entry,
+        topic: o.topic,
+        temperature_topic: o.temperature_topic,
+        units: o
+            .units
+            .map_or(Ok(Vec::new()), |u| {
+                u.0.iter()
+                    .map(|name| crate::stats::units::ChannelUnit::from_name(name))
+                    .collect()
+            })
+            .map_err(|e| format!("option `units`: {}", e.reason))?,
     })
 }
 

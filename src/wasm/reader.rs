@@ -116,5 +116,45 @@ pub(super) fn report_object(r: &ingest::ReadReport) -> JsValue {
     if let Some(container) = &r.container {
         entries.push(("container", JsValue::from_str(container)));
     }
+    if let Some(topics) = &r.topics {
+        entries.push(("topics", topics_array(topics)));
+    }
+    let units: js_sys::Array = (r.channel_units.iter())
+        .map(|u| u.map_or(JsValue::NULL, |u| u.name().into()))
+        .collect();
+    let kinds: js_sys::Array = (r.channel_units.iter())
+        .map(|u| u.map_or(JsValue::NULL, |u| u.kind().name().into()))
+        .collect();
+    entries.push(("channelUnits", units.into()));
+    entries.push(("kinds", kinds.into()));
     object(entries)
+}
+
+/// Topics as `{ topic, type, messages }` objects.
+fn topics_array(topics: &[ingest::Topic]) -> JsValue {
+    topics
+        .iter()
+        .map(|t| {
+            object(vec![
+                ("topic", t.topic.as_str().into()),
+                ("type", t.message_type.as_str().into()),
+                ("messages", JsValue::from(t.messages as f64)),
+            ])
+        })
+        .collect::<js_sys::Array>()
+        .into()
+}
+
+/// The topics of a ROS 1 bag (from its index) or an MCAP file (from its summary), read from the file's two ends:
+/// `head` its first bytes (4 KiB suffice), `tail` its last bytes (the last 4 MiB suit any recording) from byte
+/// `tailStart`. `{ topic, type, messages }[]`; the page offers the sensor_msgs/Imu ones.
+#[wasm_bindgen(js_name = recordingTopics, unchecked_return_type = "RecordingTopic[]")]
+pub fn recording_topics(
+    head: &[u8],
+    tail: &[u8],
+    #[wasm_bindgen(js_name = tailStart)] tail_start: f64,
+) -> Result<JsValue, JsError> {
+    ingest::recording_topics(head, tail, tail_start as u64)
+        .map(|t| topics_array(&t))
+        .map_err(error)
 }
