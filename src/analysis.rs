@@ -26,7 +26,7 @@ mod bands;
 pub use bands::Band;
 use bands::Join;
 
-use crate::ingest::{ReadError, ReadReport, Reader, ReaderOptions};
+use crate::ingest::{ColumnSelector, ReadError, ReadReport, Reader, ReaderOptions};
 use crate::stats::coefficients::WindowFitter;
 use crate::stats::davar::RecordSums;
 use crate::stats::events::{column_events, drift_column, Column, Event, GapFinder};
@@ -34,7 +34,10 @@ use crate::stats::input::ToRate;
 use crate::stats::noise_fit::{fit_noise, FitSettings, NoiseFit};
 use crate::stats::readings::{annex_c_readings, line_readings, LineReadings, Reading};
 use crate::stats::{AllanResult, AllanStream, Davar, DavarConfig, DavarEstimator, DavarWindows};
+use crate::stats::temperature::WindowMeans;
+use crate::stats::units::ChannelUnit;
 use crate::stats::{InputKind, TauGrid};
+use std::collections::VecDeque;
 use crate::OptionError;
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -57,6 +60,9 @@ pub struct AnalysisConfig {
     pub size_bytes: Option<u64>,
     /// The DAVAR's τ band this analysis computes when the work is split across workers (see [`bands`]).
     pub band: Band,
+    /// A column carried beside the analysed ones and averaged per window (a temperature): one of the reader's
+    /// columns, or another column of the file, read besides. Without it, a column whose unit is degC is taken.
+    pub temperature: Option<ColumnSelector>,
 }
 
 impl AnalysisConfig {
@@ -70,6 +76,7 @@ impl AnalysisConfig {
             overall: true,
             size_bytes: None,
             band: Band::ALONE,
+            temperature: None,
         }
     }
 }
@@ -107,6 +114,8 @@ pub struct Meta {
     pub tau0: f64,
     /// τ0 came from the recording's time column rather than from the options.
     pub tau0_from_time: bool,
+    /// The carried temperature column's name, when there is one.
+    pub temperature: Option<String>,
 }
 
 /// Windows not yet taken, with their fits (rows of Q, N, B, K, R; NaN for a surface that is not the Allan
@@ -116,6 +125,17 @@ pub struct WindowBatch {
     pub windows: DavarWindows,
     pub coefficients: Vec<f64>,
     pub errors: Vec<f64>,
+    /// The temperature column's mean over each window (empty without one; NaN where a window has none).
+    pub temperature: Vec<f64>,
+}
+
+/// The carried temperature column: its place in the records and its per-window means not yet given to every
+/// channel (from window `first` on).
+struct Temperature {
+    column: usize,
+    means: WindowMeans,
+    pending: VecDeque<f64>,
+    first: u64,
 }
 
 /// The whole-record fit and the readings off the curve.
@@ -148,15 +168,26 @@ struct Channel {
     /// The curve of the DAVAR's estimator leaves the m they keep to them (and to this band's own DAVAR).
     given: Vec<Vec<RecordSums>>,
     gaps: GapFinder,
+    /// The next window this channel absorbs (the temperature means before it are no longer needed by it).
+    next_window: u64,
 }
 
 impl Channel {
-    /// Whole rows of windows: their fits and episode columns, then queued to be taken.
-    fn absorb(&mut self, batch: DavarWindows) {
+    /// Whole rows of windows: their fits, temperatures and episode columns, then queued to be taken.
+    fn absorb(&mut self, batch: DavarWindows, temperature: Option<&Temperature>) {
         if batch.count() == 0 {
             return;
         }
         let pending = &mut self.pending;
+        if let Some(t) = temperature {
+            let mean = |k: u32| {
+                (k as u64).checked_sub(t.first).and_then(|i| t.pending.get(i as usize)).copied()
+            };
+            pending
+                .temperature
+                .extend(batch.k.iter().map(|&k| mean(k).unwrap_or(f64::NAN)));
+        }
+        self.next_window = batch.k.last().map_or(self.next_window, |&k| k as u64 + 1);
         if let Some(fitter) = &self.fitter {
             let fits = fitter.fit_rows(&batch.avar, &batch.terms_valid);
             pending.coefficients.extend(fits.coefficients);
@@ -202,6 +233,9 @@ pub struct Analysis {
     config: AnalysisConfig,
     reader: Reader,
     width: usize,
+    /// The record positions of the analysed channels (all but the temperature's).
+    analysed: Vec<usize>,
+    temperature: Option<Temperature>,
     /// Decoded records (interleaved, `width` values each) not yet through the engines.
     queue: Vec<f64>,
     queued_from: usize,
@@ -224,11 +258,42 @@ impl Analysis {
             );
         }
         config.band.check(config.windows)?;
+        let mut config = config;
+        let columns = &mut config.reader.columns;
+        let celsius = |j: usize| {
+            let units = &config.reader.units;
+            units.get(j).or(units.first().filter(|_| units.len() == 1)) == Some(&ChannelUnit::Celsius)
+        };
+        let temperature_column = match &config.temperature {
+            Some(t) => Some(columns.iter().position(|c| c == t).unwrap_or_else(|| {
+                columns.push(t.clone());
+                columns.len() - 1
+            })),
+            None => (0..columns.len()).find(|&j| celsius(j)),
+        };
+        if temperature_column.is_some() && config.reader.columns.len() < 2 {
+            return Err(OptionError::new(
+                "temperature",
+                "the temperature is carried beside analysed columns: choose at least one other column",
+            )
+            .into());
+        }
+        if config.reader.units.len() > 1 && config.reader.units.len() < config.reader.columns.len() {
+            // The temperature column added here has the unit degC.
+            config.reader.units.push(ChannelUnit::Celsius);
+        }
         let reader = Reader::new(config.reader.clone())?;
         let width = config.reader.columns.len();
         let analysis = Self {
             reader,
             width,
+            analysed: (0..width).filter(|&j| Some(j) != temperature_column).collect(),
+            temperature: temperature_column.map(|column| Temperature {
+                column,
+                means: WindowMeans::new(config.davar.window as u64, config.davar.step as u64),
+                pending: VecDeque::new(),
+                first: 0,
+            }),
             queue: Vec::new(),
             queued_from: 0,
             channels: Vec::new(),
@@ -320,6 +385,7 @@ impl Analysis {
             },
             given: vec![Vec::new(); c.band.count],
             gaps: GapFinder::default(),
+            next_window: 0,
         })
     }
 
@@ -360,7 +426,14 @@ impl Analysis {
             self.start()?;
         }
         let slice = self.queued_from..self.queued_from + count * width;
-        for (c, channel) in self.channels.iter_mut().enumerate() {
+        if let Some(t) = &mut self.temperature {
+            self.scratch.clear();
+            (self.scratch).extend(self.queue[slice.clone()].iter().skip(t.column).step_by(width));
+            t.means.push(&self.scratch);
+            t.pending.extend(t.means.take());
+        }
+        let temperature = self.temperature.as_ref();
+        for (&c, channel) in self.analysed.iter().zip(self.channels.iter_mut()) {
             self.scratch.clear();
             self.scratch
                 .extend(self.queue[slice.clone()].iter().skip(c).step_by(width));
@@ -374,13 +447,13 @@ impl Analysis {
                     Some(join) => {
                         join.add(0, batch).map_err(AnalysisError)?;
                         let rows = join.whole_rows();
-                        channel.absorb(rows);
+                        channel.absorb(rows, temperature);
                     }
                     // Another band's columns, for band 0 to join.
                     None if !self.config.band.is_lead() => {
                         append(&mut channel.pending.windows, batch)
                     }
-                    None => channel.absorb(batch),
+                    None => channel.absorb(batch, temperature),
                 }
             }
             if let Some(overall) = &mut channel.overall {
@@ -393,7 +466,19 @@ impl Analysis {
         }
         self.queued_from = slice.end;
         self.records += count as u64;
+        self.forget_temperatures();
         Ok(self.queued_from < self.queue.len())
+    }
+
+    /// Drops the temperature means every channel has absorbed.
+    fn forget_temperatures(&mut self) {
+        let Some(t) = &mut self.temperature else {
+            return;
+        };
+        let used = self.channels.iter().map(|c| c.next_window).min().unwrap_or(0);
+        while t.first < used && t.pending.pop_front().is_some() {
+            t.first += 1;
+        }
     }
 
     /// τ whose terms the whole-record curves evaluate (octaves up to `max_m`, for each curve, but those the curve
@@ -432,7 +517,8 @@ impl Analysis {
         }
         join.add(band, batch).map_err(AnalysisError)?;
         let rows = join.whole_rows();
-        c.absorb(rows);
+        c.absorb(rows, self.temperature.as_ref());
+        self.forget_temperatures();
         Ok(())
     }
 
@@ -476,14 +562,10 @@ impl Analysis {
         let report = self.reader.report();
         let from_time = report.tau0;
         let tau0 = from_time.unwrap_or(self.config.davar.tau0);
-        let names: Vec<String> = self
-            .config
-            .reader
-            .columns
-            .iter()
-            .map(|c| c.label(report.columns.as_deref()))
-            .collect();
-        self.channels = (0..self.width)
+        let label = |j: usize| self.config.reader.columns[j].label(report.columns.as_deref());
+        let names: Vec<String> = self.analysed.iter().map(|&j| label(j)).collect();
+        let temperature = self.temperature.as_ref().map(|t| label(t.column));
+        self.channels = (0..self.analysed.len())
             .map(|_| self.channel(tau0))
             .collect::<Result<_, _>>()?;
         let davar = Davar::new(&DavarConfig {
@@ -496,6 +578,7 @@ impl Analysis {
             tau: davar.tau(),
             tau0,
             tau0_from_time: from_time.is_some(),
+            temperature,
         });
         Ok(())
     }

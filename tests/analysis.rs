@@ -423,3 +423,48 @@ fn bands_refuse_what_does_not_fit_them() {
     assert!(curves.give_record(0, 1, Vec::new()).is_err());
     assert!(curves.give_record(2, 0, Vec::new()).is_err());
 }
+
+#[test]
+fn a_temperature_column_is_carried_and_averaged_per_window() {
+    use davar::stats::units::ChannelUnit;
+    // t, gx, temp: the temperature climbs 0.01 °C a sample, with an unreadable word now and then.
+    let samples = 6000;
+    let gx = simulate::white(samples, 1.0, 11);
+    let temp = |j: usize| 20.0 + 0.01 * j as f64;
+    let mut text = String::from("t,gx,temp\n");
+    for (j, g) in gx.iter().enumerate() {
+        let t = if j % 501 == 7 { "ERR".to_string() } else { format!("{}", temp(j)) };
+        text.push_str(&format!("{},{g},{t}\n", j as f64 * 0.01));
+    }
+    let (window, step) = (1000, 250);
+    let config = |temperature: Option<ColumnSelector>, units: Vec<ChannelUnit>, columns: &[&str]| {
+        let mut c = AnalysisConfig::new(DavarConfig::new(0.01, window, step));
+        c.reader.columns = columns.iter().map(|n| ColumnSelector::Name(n.to_string())).collect();
+        c.reader.units = units;
+        c.temperature = temperature;
+        c
+    };
+    let by_name = config(Some(ColumnSelector::Name("temp".into())), vec![], &["gx"]);
+    let by_unit = config(None, vec![ChannelUnit::from_name("deg/h").unwrap(), ChannelUnit::Celsius], &["gx", "temp"]);
+    let alone = config(None, vec![], &["gx"]);
+    let mut reference = analyse(alone, text.as_bytes(), 4096, 1000);
+    let expected = reference.take_windows(0);
+    for (name, c) in [("by name", by_name), ("by unit", by_unit)] {
+        for (chunk, budget) in [(4096, 1000), (333, 77)] {
+            let mut a = analyse(c.clone(), text.as_bytes(), chunk, budget);
+            assert_eq!(a.channels(), 1, "{name}");
+            assert_eq!(a.meta().unwrap().temperature.as_deref(), Some("temp"), "{name}");
+            let w = a.take_windows(0);
+            assert!(same_windows(&w.windows, &expected.windows), "{name}: the gyro's windows are unchanged");
+            assert_eq!(w.temperature.len(), w.windows.count());
+            for (i, &k) in w.windows.k.iter().enumerate() {
+                let s = k as usize * step;
+                let valid: Vec<f64> = (s..s + window).filter(|j| j % 501 != 7).map(temp).collect();
+                let mean = valid.iter().sum::<f64>() / valid.len() as f64;
+                assert!((w.temperature[i] - mean).abs() < 1e-9, "{name}: window {k}");
+            }
+        }
+    }
+    let only = config(Some(ColumnSelector::Name("gx".into())), vec![], &["gx"]);
+    assert!(Analysis::new(only).err().unwrap().to_string().contains("temperature"));
+}

@@ -16,6 +16,7 @@ pub mod stability;
 pub mod stream;
 mod summation;
 pub mod taus;
+pub mod temperature;
 pub mod units;
 
 pub use avar::{allan, AllanOptions, AllanResult, CiModel, GapPolicy};

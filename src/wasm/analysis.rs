@@ -66,6 +66,10 @@ impl AnalysisJs {
             ("tau", f64s(&meta.tau)),
             ("tau0", meta.tau0.into()),
             (
+                "temperature",
+                meta.temperature.as_deref().map_or(JsValue::NULL, JsValue::from_str),
+            ),
+            (
                 "tau0Source",
                 if meta.tau0_from_time {
                     "time column"
@@ -92,6 +96,7 @@ impl AnalysisJs {
             ("termsValid", u32s(&w.terms_valid)),
             ("coefficients", f64s(&batch.coefficients)),
             ("errors", f64s(&batch.errors)),
+            ("temperature", f64s(&batch.temperature)),
         ])
     }
 

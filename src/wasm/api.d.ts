@@ -341,6 +341,9 @@ export interface AnalysisOptions extends DavarOptions, ReaderOptions {
    *  band with the overall part takes every other band's `recordSums` (`giveRecord`) for the curves' τ whose
    *  terms the DAVAR evaluates. */
   band?: [number, number];
+  /** A temperature column (name or index; one of `column`'s, or read besides; default: a column whose unit is
+   *  degC): carried, averaged per window (takeWindows' `temperature`), not analysed. */
+  temperature?: ColumnRef;
 }
 
 /** recordSums(): per m, the whole record's Σ (term/τ0)² the DAVAR keeps, its valid terms and the samples so far. */
@@ -358,11 +361,28 @@ export interface AnalysisMeta {
   tau: Float64Array;
   tau0: number;
   tau0Source: "option" | "time column";
+  /** The temperature column's name, null without one. */
+  temperature: string | null;
 }
 
 /** DAVAR windows with their ADEV and IEEE-952 fits (NaN rows for a surface other than the Allan variance's). */
 export interface AnalysisWindows extends DavarWindows, WindowFits {
   adev: Float64Array;
+  /** The temperature column's mean over each window (empty without one; NaN where a window has none). */
+  temperature: Float64Array;
+}
+
+/** temperatureEffect(): how a per-window value follows the temperature. */
+export interface TemperatureEffect {
+  /** Least-squares slope in the value's unit per °C, and its σ (inflated for the windows' overlap, ≈ W/step). */
+  slope: number;
+  slopeErr: number;
+  /** Spearman's rank correlation, and its two-sided p-value counting only the independent windows. */
+  rho: number;
+  p: number;
+  independent: number;
+  /** Windows with both a temperature and a value. */
+  windows: number;
 }
 
 export interface AnalysisOverall {

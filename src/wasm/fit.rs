@@ -265,3 +265,26 @@ pub fn noise_parameters(
     entries.push(("vins", p.vins.as_str().into()));
     Ok(object(entries))
 }
+
+/// How a per-window value (N, B, an ADEV at one τ) follows the per-window temperature (`takeWindows`'
+/// `temperature`), for windows of `window` samples every `step` (shared/DESIGN.md §2c): `{ slope, slopeErr, rho,
+/// p, independent, windows }`, the slope per °C with its σ allowing for the windows' overlap, Spearman's ρ and
+/// its p-value from the independent windows.
+#[wasm_bindgen(js_name = temperatureEffect, unchecked_return_type = "TemperatureEffect")]
+pub fn temperature_effect(
+    temperature: &[f64],
+    values: &[f64],
+    #[wasm_bindgen(unchecked_param_type = "{ window: number; step: number }")] opts: JsValue,
+) -> Result<JsValue, JsError> {
+    let (window, step) = options::window_step(opts).map_err(error)?;
+    let e = stats::temperature::temperature_effect(temperature, values, window, step)
+        .map_err(|e| error(format!("temperatureEffect: {e}")))?;
+    Ok(object(vec![
+        ("slope", e.slope.into()),
+        ("slopeErr", e.slope_err.into()),
+        ("rho", e.rho.into()),
+        ("p", e.p.into()),
+        ("independent", e.independent.into()),
+        ("windows", JsValue::from(e.windows as f64)),
+    ]))
+}

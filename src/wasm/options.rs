@@ -448,11 +448,12 @@ struct AnalysisJs {
     parts: Option<Vec<String>>,
     size_bytes: Option<f64>,
     band: Option<(u32, u32)>,
+    temperature: Option<Column>,
 }
 
 /// `new Analysis(options)`: the Davar's and the Reader's options, and what to compute besides.
 pub fn analysis_config(value: JsValue) -> Result<AnalysisConfig, String> {
-    const OWN: [&str; 4] = ["curves", "parts", "sizeBytes", "band"];
+    const OWN: [&str; 5] = ["curves", "parts", "sizeBytes", "band", "temperature"];
     let known: Vec<&str> = DAVAR_KEYS
         .iter()
         .chain(&READER_KEYS)
@@ -499,6 +500,7 @@ pub fn analysis_config(value: JsValue) -> Result<AnalysisConfig, String> {
         overall: parts.iter().any(|p| p == "overall"),
         size_bytes,
         band,
+        temperature: o.temperature.map(|c| c.0),
     })
 }
 
@@ -776,4 +778,21 @@ pub fn noise_parameter_options(
             topic: o.topic,
         },
     ))
+}
+
+#[derive(Deserialize)]
+struct WindowStepJs {
+    window: f64,
+    step: f64,
+}
+
+/// `{ window, step }` in samples, each a positive integer.
+pub fn window_step(value: JsValue) -> Result<(u64, u64), String> {
+    let o: WindowStepJs = parse(value, "temperatureEffect options", &["window", "step"])?;
+    for (name, v) in [("window", o.window), ("step", o.step)] {
+        if !(v >= 1.0 && v.fract() == 0.0 && v < 2f64.powi(53)) {
+            return Err(format!("option `{name}`: must be a positive whole number of samples (got {v})"));
+        }
+    }
+    Ok((o.window as u64, o.step as u64))
 }
