@@ -8,7 +8,7 @@ use common::shared::{csv_columns, read_text, shared_file};
 use davar::ingest::{ColumnSelector, Reader, ReaderOptions};
 use davar::stats::noise_fit::{fit_noise, FitSettings, NoiseFit};
 use davar::stats::readings::{annex_c_readings, Reading};
-use davar::stats::units::{datasheet_values, RateUnit};
+use davar::stats::units::{datasheet_labels, datasheet_values, noise_density, ChannelUnit, RateUnit};
 use davar::stats::{
     allan, Algorithm, AllanOptions, AllanResult, AllanStream, Davar, DavarConfig, DavarWindows,
     GapPolicy, InputKind, TauGrid,
@@ -38,22 +38,36 @@ fn worst_inside(a: &AllanResult, fit: &NoiseFit) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// One line of what the page shows for a channel.
-fn report(name: &str, a: &AllanResult, fit: &NoiseFit, readings: &[Reading; 5], unit: RateUnit) {
-    let fitted = datasheet_values(fit.coefficients, Some(unit));
-    let read = datasheet_values(readings.clone().map(|r| r.value), Some(unit));
+/// One line of what the page shows for a channel: each term fitted where the record determines it (more than
+/// 2σ), else "not identifiable", beside its Annex C reading or the reason there is none.
+fn report(name: &str, a: &AllanResult, fit: &NoiseFit, readings: &[Reading; 5], unit: ChannelUnit) {
+    let fitted = datasheet_values(fit.coefficients, unit);
+    let errors = datasheet_values(fit.errors, unit);
+    let labels = datasheet_labels(unit);
+    let term = |j: usize| {
+        let fit = if fitted[j] > 2.0 * errors[j] {
+            format!("{:.4} ± {:.4}", fitted[j], errors[j])
+        } else {
+            "not identifiable".into()
+        };
+        let read = match &readings[j].reason {
+            None => format!("{:.4}", datasheet_values(readings.clone().map(|r| r.value), unit)[j]),
+            Some(reason) => format!("none ({reason})"),
+        };
+        format!("{} fit {fit} {}, read {read}", ["Q", "N", "B", "K", "R"][j], labels[j])
+    };
+    let (density, density_unit) = noise_density(fit.coefficients[1], unit);
     eprintln!(
-        "{name}: span {:.3}–{:.1} s ({:.1} decades), worst |fitted/measured − 1| {:.3}, χ²/dof {:.1}; \
-         N fit {:.3} vs −½ reading {:.3} °/√h; B fit {:.2} vs flat bottom / 0.664 {:.2} °/h",
+        "{name}: span {:.3}–{:.1} s ({:.1} decades), worst |fitted/measured − 1| {:.3}, χ²/dof {:.1}; {}; {}; {} \
+         (density {density:.4} {density_unit})",
         fit.tau_lo,
         fit.tau_hi,
         (fit.tau_hi / fit.tau_lo).log10(),
         worst_inside(a, fit),
         fit.reduced_chi2,
-        fitted[1],
-        read[1],
-        fitted[2],
-        read[2]
+        term(1),
+        term(2),
+        term(3),
     );
 }
 
@@ -66,6 +80,7 @@ fn adis16405_whole_record_fit() {
             return;
         };
         let (header, columns) = csv_columns(&read_text(&path));
+        imu_yaml(run, &columns);
         for axis in 0..3 {
             // The gyros log °/s: the fit's terms are in (°/s)·s^k, printed in datasheet units.
             let (a, fit, readings) = analyse(&columns[axis], 0.01, InputKind::Rate);
@@ -74,7 +89,7 @@ fn adis16405_whole_record_fit() {
                 &a,
                 &fit,
                 &readings,
-                RateUnit::DegPerSecond,
+                ChannelUnit::Rate(RateUnit::DegPerSecond),
             );
             let decades = (fit.tau_hi / fit.tau_lo).log10();
             assert!(decades >= 3.0, "span {} .. {}", fit.tau_lo, fit.tau_hi);
@@ -82,10 +97,63 @@ fn adis16405_whole_record_fit() {
             assert!(worst <= 0.15, "fit misses the data by {worst}");
             assert!((fit.coefficients[1] / readings[1].value - 1.0).abs() <= 0.10);
             // The datasheet's ARW is 3 °/√h (noise density 0.05 °/s/√Hz); units must land near it, not 3600× off.
-            let n = datasheet_values(fit.coefficients, Some(RateUnit::DegPerSecond))[1];
+            let n = datasheet_values(fit.coefficients, ChannelUnit::Rate(RateUnit::DegPerSecond))[1];
             assert!((1.0..6.0).contains(&n), "N = {n} °/√h");
         }
+        // The accelerometers log g (LSB 0.00333 g): quantisation shapes their short τ. Every term is either
+        // determined (more than 2σ) or said not to be, and every reading has a value or a reason.
+        for axis in 3..6 {
+            let (a, fit, readings) = analyse(&columns[axis], 0.01, InputKind::Rate);
+            let g = ChannelUnit::from_name("g").unwrap();
+            report(&format!("ADIS16405 run {run} {}", header[axis]), &a, &fit, &readings, g);
+            assert!(fit.tau_lo.is_finite() && fit.tau_hi > fit.tau_lo, "{}: a span", header[axis]);
+            assert!(worst_inside(&a, &fit) <= 0.15, "{}", header[axis]);
+            for r in &readings {
+                assert!(r.value.is_finite() != r.reason.is_some(), "{r:?}");
+            }
+            // The velocity random walk, where determined, in the ADIS16405's range (datasheet 0.2 m/s/√h).
+            let [_, vrw, ..] = datasheet_values(fit.coefficients, g);
+            if fit.coefficients[1] > 2.0 * fit.errors[1] {
+                assert!((0.01..2.0).contains(&vrw), "{}: VRW {vrw} m/s/√h", header[axis]);
+            }
+        }
     }
+}
+
+/// Kalibr's imu.yaml for all six axes of a run (gyros in °/s, accelerometers in g), printed; the random walks,
+/// which no ADIS16405 gyro record determines, are bounds and never its bias instability.
+fn imu_yaml(run: u32, columns: &[Vec<f64>]) {
+    use davar::stats::noise_parameters::{noise_parameters, AxisFit, NoiseParameterOptions};
+    use davar::stats::units::AccelUnit;
+    let fits: Vec<NoiseFit> = columns[..6]
+        .iter()
+        .map(|c| analyse(c, 0.01, InputKind::Rate).1)
+        .collect();
+    let axes: Vec<AxisFit> = fits
+        .iter()
+        .map(|f| AxisFit {
+            coefficients: f.coefficients,
+            errors: f.errors,
+            tau: &f.tau,
+            fitted: &f.fitted,
+            tau_lo: f.tau_lo,
+            tau_hi: f.tau_hi,
+        })
+        .collect();
+    let options = NoiseParameterOptions {
+        gyro_unit: RateUnit::DegPerSecond,
+        accel_unit: AccelUnit::G,
+        rate_hz: 100.0,
+        inflate: 1.0,
+        topic: None,
+    };
+    let p = noise_parameters(&axes[..3], &axes[3..], &options).unwrap();
+    eprintln!("ADIS16405 run {run} imu.yaml:\n{}", p.kalibr);
+    assert!(p.gyroscope_random_walk.bounded, "no gyro of these runs shows a +½ stretch");
+    let b_max = fits[..3].iter().map(|f| f.coefficients[2]).fold(0.0, f64::max) * std::f64::consts::PI / 180.0;
+    assert!((p.gyroscope_random_walk.value - b_max).abs() > 1e-3 * b_max, "the bound is not B");
+    // The gyro noise density is N in rad/s/√Hz: 2.2–2.6 °/√h is 6.4e-4–7.6e-4.
+    assert!((5e-4..9e-4).contains(&p.gyroscope_noise_density.value), "{}", p.gyroscope_noise_density.value);
 }
 
 /// An outlier-contaminated record (XSens MTi-G): the fit still describes a span of the curve, and every number a
@@ -97,7 +165,7 @@ fn mtig_contaminated_record_is_fitted_or_explained() {
     };
     let (_, columns) = csv_columns(&read_text(&path));
     let (a, fit, readings) = analyse(&columns[0], 0.01, InputKind::Rate);
-    report("MTi-G gyro X", &a, &fit, &readings, RateUnit::RadPerSecond);
+    report("MTi-G gyro X", &a, &fit, &readings, ChannelUnit::Rate(RateUnit::RadPerSecond));
     assert!(fit.tau_lo.is_finite() && fit.tau_hi > fit.tau_lo);
     assert!(worst_inside(&a, &fit) <= 0.10 + 1e-12);
     for r in &readings {
