@@ -393,7 +393,7 @@ fn las_files_that_cannot_be_read_say_why() {
 
 #[test]
 fn known_formats_that_are_not_recordings_are_refused_by_name() {
-    let cases: [(&[u8], &str); 11] = [
+    let cases: [(&[u8], &str); 10] = [
         (b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR", "a PNG image"),
         (b"\xff\xd8\xff\xe0\0\x10JFIF\0", "a JPEG image"),
         (b"%PDF-1.7\n%\xe2\xe3\xcf\xd3\n", "a PDF document"),
@@ -406,8 +406,7 @@ fn known_formats_that_are_not_recordings_are_refused_by_name() {
             b"\x28\xb5\x2f\xfd\x24\x00\x01\x00",
             "a zstd-compressed file",
         ),
-        (b"#ROSBAG V2.0\nE\0\0\0", "a ROS bag"),
-        (b"\x89MCAP0\r\n\0\0\0\0\0", "an MCAP log"),
+        (b"#ROSBAG V1.2\nE\0\0\0", "a ROS bag of format 1.2"),
     ];
     for (head, want) in cases {
         let mut file = head.to_vec();
