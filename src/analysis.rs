@@ -116,6 +116,8 @@ pub struct Meta {
     pub tau0_from_time: bool,
     /// The carried temperature column's name, when there is one.
     pub temperature: Option<String>,
+    /// Each analysed channel's unit, where the options, the file or its header name say.
+    pub units: Vec<Option<ChannelUnit>>,
 }
 
 /// Windows not yet taken, with their fits (rows of Q, N, B, K, R; NaN for a surface that is not the Allan
@@ -565,6 +567,8 @@ impl Analysis {
         let label = |j: usize| self.config.reader.columns[j].label(report.columns.as_deref());
         let names: Vec<String> = self.analysed.iter().map(|&j| label(j)).collect();
         let temperature = self.temperature.as_ref().map(|t| label(t.column));
+        let units = self.reader.channel_units();
+        let units = self.analysed.iter().map(|&j| units.get(j).copied().flatten()).collect();
         self.channels = (0..self.analysed.len())
             .map(|_| self.channel(tau0))
             .collect::<Result<_, _>>()?;
@@ -579,6 +583,7 @@ impl Analysis {
             tau0,
             tau0_from_time: from_time.is_some(),
             temperature,
+            units,
         });
         Ok(())
     }

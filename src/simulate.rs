@@ -164,7 +164,8 @@ pub fn gyro(samples: usize, tau0: f64, terms: NoiseTerms, seed: u64) -> Vec<f64>
 
 /// The bundled FOG example, after the paper's experiment: 400 Hz, three gyros (°/h), static 0–330 s, vibration
 /// 330–630 s (white noise ×6 plus a 37 Hz line), static again to 930 s, and the telemetry words of 432–450 s
-/// unreadable (`####`). Text with a time column: `t_s,gx,gy,gz`.
+/// unreadable (`####`). The tool warms from 40 to 90 °C as it goes down, and each gyro's white noise (its N) rises
+/// with it, by 0.5 % a °C. Text with a time column: `t_s,gx,gy,gz,temp_c`.
 pub fn fog_example_csv(seed: u64) -> Vec<u8> {
     use std::io::Write;
     const RATE_HZ: f64 = 400.0;
@@ -174,15 +175,18 @@ pub fn fog_example_csv(seed: u64) -> Vec<u8> {
     let mut g = Gaussian::new(seed);
     let mut drift = [0.0f64; 3];
     let mut out = Vec::with_capacity(20 << 20);
-    out.extend_from_slice(b"# davar example: FOG at a wellsite, 400 Hz, rates in deg/h; vibration 330-630 s; telemetry lost 432-450 s\n");
-    out.extend_from_slice(b"t_s,gx,gy,gz\n");
+    out.extend_from_slice(b"# davar example: FOG at a wellsite, 400 Hz, rates in deg/h; vibration 330-630 s; telemetry lost 432-450 s; warming 40-90 degC\n");
+    out.extend_from_slice(b"t_s,gx,gy,gz,temp_c\n");
     let samples = (SECONDS * RATE_HZ) as usize;
     for j in 0..samples {
         let t = j as f64 / RATE_HZ;
         let vibrating = (330.0..630.0).contains(&t);
         let lost = (432.0..450.0).contains(&t);
         write!(out, "{t:.4}").expect("writing to memory");
+        let celsius = 40.0 + 50.0 * t / SECONDS;
+        let warming = 1.0 + 0.005 * (celsius - 40.0);
         for (c, &(bias, sigma)) in channels.iter().enumerate() {
+            let sigma = sigma * warming;
             // A slow bias wander (rate random walk), the same in both regimes.
             drift[c] += 2e-4 * g.next();
             let noise = if vibrating {
@@ -196,7 +200,8 @@ pub fn fog_example_csv(seed: u64) -> Vec<u8> {
                 write!(out, ",{:.5}", bias + drift[c] + noise).expect("writing to memory");
             }
         }
-        out.push(b'\n');
+        // The thermometer reads to 0.01 °C with a little noise of its own.
+        write!(out, ",{:.2}\n", celsius + 0.02 * g.next()).expect("writing to memory");
     }
     out
 }
@@ -228,8 +233,8 @@ mod tests {
         let csv = String::from_utf8(fog_example_csv(1)).unwrap();
         let lines: Vec<&str> = csv.lines().collect();
         assert_eq!(lines.len(), 2 + 372_000);
-        assert_eq!(lines[1], "t_s,gx,gy,gz");
-        assert!(lines[2 + 432 * 400].ends_with(",####,####,####"));
+        assert_eq!(lines[1], "t_s,gx,gy,gz,temp_c");
+        assert!(lines[2 + 432 * 400].contains(",####,####,####,"));
         assert!(!lines[2 + 450 * 400].contains('#'));
         let spread = |from: usize| {
             let v: Vec<f64> = (from..from + 4000)

@@ -570,7 +570,7 @@ fn window_fits_intervals_signals_and_housekeeping_through_the_api() {
     assert!(fog.starts_with(b"# davar example: FOG"));
     assert!(std::str::from_utf8(&fog[..200])
         .unwrap()
-        .contains("\nt_s,gx,gy,gz\n"));
+        .contains("\nt_s,gx,gy,gz,temp_c\n"));
     assert!(wasm_memory_bytes() >= fog.len() as f64);
     assert_eq!(last_panic(), "");
 }

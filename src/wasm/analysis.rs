@@ -60,8 +60,12 @@ impl AnalysisJs {
             return JsValue::NULL;
         };
         let channels: js_sys::Array = meta.channels.iter().map(|c| JsValue::from_str(c)).collect();
+        let units: js_sys::Array = (meta.units.iter())
+            .map(|u| u.map_or(JsValue::NULL, |u| u.name().into()))
+            .collect();
         object(vec![
             ("channels", channels.into()),
+            ("units", units.into()),
             ("m", u32s(&meta.m)),
             ("tau", f64s(&meta.tau)),
             ("tau0", meta.tau0.into()),

@@ -357,6 +357,8 @@ export interface RecordSums {
 export interface AnalysisMeta {
   /** Channel names: the header's where the file has one. */
   channels: string[];
+  /** Each channel's unit, where the options, the file or its header name say (null where none does). */
+  units: (ChannelUnitName | null)[];
   m: Uint32Array;
   tau: Float64Array;
   tau0: number;

@@ -158,3 +158,14 @@ pub fn recording_topics(
         .map(|t| topics_array(&t))
         .map_err(error)
 }
+
+/// The unit each header name suggests (`_dps` °/s, `_g` g, `angular_velocity` rad/s, `linear_acceleration` m/s²,
+/// `temp` degC, …), null where a name says nothing: the page's guess, which the user may change.
+#[wasm_bindgen(js_name = guessUnits, unchecked_return_type = "(ChannelUnitName | null)[]")]
+pub fn guess_units(names: Vec<String>) -> JsValue {
+    names
+        .iter()
+        .map(|n| stats::units::guess_from_name(n).map_or(JsValue::NULL, |u| u.name().into()))
+        .collect::<js_sys::Array>()
+        .into()
+}

@@ -32,7 +32,7 @@ class GrowingArray {
 // The per-window arrays of a WINDOWS message, and their element types.
 /** @type {[string, Float64ArrayConstructor | Uint32ArrayConstructor][]} */
 const WINDOW_ARRAYS = [['k', Uint32Array], ['tCentre', Float64Array], ['avar', Float64Array], ['adev', Float64Array],
-  ['termsValid', Uint32Array], ['coefficients', Float64Array], ['errors', Float64Array]];
+  ['termsValid', Uint32Array], ['coefficients', Float64Array], ['errors', Float64Array], ['temperature', Float64Array]];
 
 /**
  * One channel's windows as they arrive: `add(message)`, `view()` → the arrays so far with each window's smallest and
@@ -47,7 +47,8 @@ class WindowStore {
   }
 
   add(windows) {
-    for (const [key] of WINDOW_ARRAYS) this.arrays[key].push(windows[key]);
+    // A run without a temperature column (or a caller of an older engine) has no temperatures.
+    for (const [key] of WINDOW_ARRAYS) if (windows[key]) this.arrays[key].push(windows[key]);
     const count = windows.k.length;
     const [low, high] = extremesPerRow(windows.adev, count);
     this.arrays.adevMin.push(low);
@@ -149,6 +150,8 @@ class RunResults {
     /** @type {Float64Array | null} */
     this.tau = null;
     this.tau0 = null;
+    /** Each channel's unit where the options or the file say (null elsewhere). @type {(string | null)[]} */
+    this.units = [];
     /** @type {ChannelResults[]} */
     this.channels = [];
     /** Curves that arrived before the META (the overall worker may be ahead of the windows worker). */
@@ -162,7 +165,7 @@ class RunResults {
   apply(msg) {
     switch (msg.type) {
       case MSG.META:
-        Object.assign(this, { m: msg.m, tau: msg.tau, tau0: msg.tau0 });
+        Object.assign(this, { m: msg.m, tau: msg.tau, tau0: msg.tau0, units: msg.units || [] });
         this.channels = msg.channels.map((name) => new ChannelResults(name));
         this.early.forEach((curves, i) => this.channels[i] && Object.assign(this.channels[i], curves));
         return false;

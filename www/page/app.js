@@ -8,9 +8,11 @@ ui.run.addEventListener('click', () => engine.ready.then(() => previewing).then(
 ui.file.addEventListener('change', () => {
   if (ui.file.files[0]) previewing = engine.ready.then(() => preview(ui.file.files[0])).catch(() => {});
 });
-ui.entry.addEventListener('change', () => {
-  if (ui.file.files[0]) previewing = preview(ui.file.files[0]).catch(() => {});
-});
+for (const field of [ui.entry, ui.topic]) {
+  field.addEventListener('change', () => {
+    if (ui.file.files[0]) previewing = preview(ui.file.files[0]).catch(() => {});
+  });
+}
 ui.example.addEventListener('click', () => engine.ready.then(runExample));
 ui.simulate.addEventListener('click', () => engine.ready.then(runSimulation));
 ui.cancel.addEventListener('click', cancel);
@@ -65,9 +67,12 @@ document.addEventListener('drop', (e) => {
     });
   }
 });
-ui.surface.addEventListener('change', () => {
-  if (run) drawAll(run);
-});
+for (const field of [ui.surface, ui.temperatureValue]) {
+  field.addEventListener('change', () => {
+    if (run) drawAll(run);
+  });
+}
+ui.exportNoise.addEventListener('click', exportNoise);
 ui.channel.addEventListener('change', () => {
   if (run) drawAll(run);
   setState(ui.status.dataset.state, ui.status.textContent);

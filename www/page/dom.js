@@ -11,6 +11,8 @@ const ui = {
   events: $('events'),
   progress: $('progress'), status: $('status'), error: $('error'), memory: $('memory'),
   adev: $('plot-adev'), plotSurface: $('plot-surface'), coeffs: $('plot-coeffs'), fitTable: $('fit-table'),
+  units: $('opt-units'), temperature: $('opt-temperature'), topic: $('opt-topic'), topicBox: $('topic-box'), inflate: $('opt-inflate'), exportNoise: $('export-noise'),
+  adevAccel: $('plot-adev-accel'), adevAccelBox: $('adev-accel-box'), temperaturePlot: $('plot-temperature'), temperatureBox: $('temperature-box'), temperatureValue: $('opt-temperature-value'), temperatureEffect: $('temperature-effect'),
   readings: $('line-readings'), preview: $('preview'), surface3d: $('plot-surface-3d'), readout: $('readout'), zoomReset: $('zoom-reset'), applyDetected: $('apply-detected'), previewBox: $('preview-box'), detected: $('detected'), exportJson: $('export-json'), exportSettings: $('export-settings'), settingsInput: $('settings-input'),
 };
 
@@ -29,6 +31,7 @@ function setState(state, text) {
   ui.exportEvents.disabled = !(run && state === 'done');
   ui.exportJson.disabled = ui.exportEvents.disabled;
   ui.exportOverall.disabled = ui.exportEvents.disabled;
+  ui.exportNoise.disabled = ui.exportEvents.disabled;
   for (const b of document.querySelectorAll('button.example, button.png[data-canvas]')) b.disabled = b.classList.contains('example') ? running : !run;
 }
 
@@ -43,7 +46,8 @@ function fail(message) {
 const FIELD_OF_OPTION = {
   'τ0': 'tau0', tau0: 'tau0', window: 'window', step: 'step', taus: 'mList', 'm list': 'mList', gaps: 'gaps',
   column: 'column', timeColumn: 'timeColumn', format: 'format', channels: 'channels', scale: 'channels',
-  input: 'input', unit: 'unit', tauRange: 'fitLo', 'fit τ range': 'fitLo',
+  input: 'input', unit: 'unit', tauRange: 'fitLo', 'fit τ range': 'fitLo', units: 'units', temperature: 'temperature',
+  topic: 'topic', temperatureTopic: 'temperature', inflate: 'inflate', rateHz: 'tau0',
 };
 
 function markField(message) {

@@ -8,7 +8,7 @@ let exampleFile = null;
 const SIMULATED = { samples: 720_000, tau0: 0.01, Q: 0.01, N: 0.3, B: 0.05, K: 0.002, R: 0, seed: 7 };
 
 // The bundled and simulated recordings: rates in °/h, fitted over every τ.
-const GYRO_IN_DEG_H = { input: 'rate', unit: 'deg/h', estimator: 'avar', fitLo: '', fitHi: '' };
+const GYRO_IN_DEG_H = { input: 'rate', unit: 'deg/h', units: '', temperature: '', estimator: 'avar', fitLo: '', fitHi: '' };
 
 async function runSimulation() {
   const rate = await engine.tools.call('simulateGyro', SIMULATED);
@@ -34,10 +34,16 @@ async function preview(file) {
   } catch (e) {
     notes.push(`its zip directory is unreadable: ${e.message}`);
   }
+  try {
+    await listTopics(file, bytes);
+  } catch (e) {
+    notes.push(`its topics could not be listed from its index: ${e.message}`);
+  }
   const entry = ui.entryBox.hidden ? undefined : ui.entry.value;
+  const topic = ui.topicBox.hidden || !ui.topic.value ? undefined : ui.topic.value;
   let seen = null;
   try {
-    seen = await engine.tools.call('preview', bytes, { format: ui.format.value, channels: Number(ui.channels.value) || 1, ...(entry ? { entry } : {}) }, PREVIEW_BYTES);
+    seen = await engine.tools.call('preview', bytes, { format: ui.format.value, channels: Number(ui.channels.value) || 1, ...(entry ? { entry } : {}), ...(topic ? { topic } : {}) }, PREVIEW_BYTES);
   } catch (e) {
     notes.push(`not readable with these options: ${e.message}`);
   }
@@ -65,9 +71,10 @@ async function preview(file) {
       preview(file);
     };
   }
+  if (names && !['rosbag', 'mcap'].includes(report.format)) await guessUnits(names);
   const header = names && names.map((n, i) => (report.units && report.units[i] ? `${n} (${report.units[i]})` : n));
   const inside = report.container ? ` in a ${report.container}${entry ? ` (${entry})` : ''}` : '';
-  const kind = las ? 'LAS 2.0 log' : report.format || 'unknown format';
+  const kind = las ? 'LAS 2.0 log' : { rosbag: 'ROS 1 bag', mcap: 'MCAP file' }[report.format] || report.format || 'unknown format';
   notes.unshift(`${kind}${inside}${header ? `, ${las ? 'curves' : 'header'}: ${header.join(', ')}` : ''}`);
   if (seen && seen.lines) lines = seen.lines.map((l) => (l.length > 200 ? `${l.slice(0, 200)}…` : l));
   else if (seen) lines = Array.from(seen.samples, (v) => String(v));
@@ -100,6 +107,47 @@ async function listZipEntries(file, head) {
   ui.entryBox.hidden = entries.length === 0;
 }
 
+/**
+ * The units the chosen columns' header names suggest (`_dps`, `_g`, `temp`, …), written into the units field as a
+ * guess; a unit the user typed stays.
+ */
+async function guessUnits(names) {
+  if (ui.units.value.trim() !== '' && ui.units.value !== ui.units.dataset.guess) return;
+  const chosen = (ui.column.value.trim() || '0').split(',').map(columnRef).map((c) => (typeof c === 'number' ? names[c] : c));
+  const guesses = await engine.tools.call('guessUnits', chosen.map((c) => c || ''));
+  const guess = guesses.some((g) => g) ? guesses.map((g) => g || ui.unit.value).join(',') : '';
+  ui.units.value = guess;
+  ui.units.dataset.guess = guess;
+}
+
+/**
+ * A ROS 1 bag's or MCAP file's topics, listed from its index (a bag's) or summary (an MCAP's) at the file's end:
+ * its sensor_msgs/Imu topics are offered, the first chosen, and its six channels proposed; a sensor_msgs/Temperature
+ * topic is joined as the column "temperature".
+ */
+async function listTopics(file, head) {
+  const magic = (text) => text.split('').every((ch, i) => head[i] === ch.charCodeAt(0));
+  if (!magic('#ROSBAG V2.0') && !magic('\x89MCAP0')) {
+    ui.topicBox.hidden = true;
+    return;
+  }
+  const start = Math.max(0, file.size - ZIP_TAIL_BYTES);
+  const tail = new Uint8Array(await file.slice(start).arrayBuffer());
+  const topics = await engine.tools.call('recordingTopics', head.subarray(0, 4096), tail, start);
+  const imus = topics.filter((t) => /^sensor_msgs\/(msg\/)?Imu$/.test(t.type));
+  const thermometer = topics.find((t) => /^sensor_msgs\/(msg\/)?Temperature$/.test(t.type));
+  const previous = ui.topic.value;
+  ui.topic.replaceChildren(...imus.map((t) => new Option(`${t.topic} (${t.messages.toLocaleString()} messages)`, t.topic)));
+  if (imus.some((t) => t.topic === previous)) ui.topic.value = previous;
+  ui.topic.dataset.temperatureTopic = thermometer ? thermometer.topic : '';
+  ui.topicBox.hidden = imus.length === 0;
+  // The file names its units: the six IMU channels, and the thermometer beside them.
+  if (!ui.column.value.includes('gyro_') && !ui.column.value.includes('accel_')) ui.column.value = IMU_COLUMNS;
+  ui.units.value = '';
+  ui.timeColumn.value = '';
+  if (thermometer && ui.temperature.value.trim() === '') ui.temperature.value = TEMPERATURE_COLUMN;
+}
+
 /** The paper's signals (°/h at 100 Hz, simulated by the engine) with the windows the paper uses. */
 const PAPER = { x1: { window: 1000, step: 30 }, x2: { window: 2000, step: 300 }, x3: { window: 1000, step: 100 } };
 
@@ -112,6 +160,6 @@ async function runPaperExample(signal) {
 
 async function runExample() {
   if (!exampleFile) exampleFile = new File([await engine.tools.call('fogExample', 1)], 'fog-example-400hz.csv', { type: 'text/csv' });
-  applySettings({ ...GYRO_IN_DEG_H, format: 'auto', column: 'gx,gy,gz', timeColumn: 't_s', window: '40000', step: '4000' });
+  applySettings({ ...GYRO_IN_DEG_H, format: 'auto', column: 'gx,gy,gz', temperature: 'temp_c', timeColumn: 't_s', window: '40000', step: '4000' });
   start(exampleFile);
 }

@@ -95,7 +95,8 @@ async function exportJson() {
   const channels = [];
   for (const c of run.channels) {
     const { adev, ...w } = windowsOf(c);
-    channels.push({ name: c.name, windows: plain(w), overall: plain(c.overall), extras: plain(c.extras), fit: await exportedFit(c), events: c.events });
+    const unit = unitOf(run, c);
+    channels.push({ name: c.name, unit, kind: kindOfUnit(unit), windows: plain(w), overall: plain(c.overall), extras: plain(c.extras), fit: await exportedFit(c), events: c.events });
   }
   const array = (a) => (a ? Array.from(a) : null);
   const result = { file: run.file.name, estimator: run.options.estimator, settings: currentSettings(), tau0: run.tau0, m: array(run.m), tau: array(run.tau), terms: ['Q', 'N', 'B', 'K', 'R'], channels, report: run.report };
@@ -179,4 +180,39 @@ async function exportCsv() {
   if (!channel || channel.count === 0) return;
   const name = exportName(run.options.estimator === 'avar' ? 'davar' : `davar-${run.options.estimator}`);
   download(name, await davarCsv(run, channel));
+}
+
+/**
+ * The filter noise parameters of the run's gyro and accelerometer channels (`noiseParameters`, from their
+ * whole-record fits over the fit's τ range): Kalibr's imu.yaml, with the VINS keys after it as comments.
+ */
+async function exportNoise() {
+  if (!run) return;
+  const range = safeFitRange();
+  const axes = { gyro: [], accel: [] };
+  const units = { gyro: new Set(), accel: new Set() };
+  for (const c of run.channels) {
+    const unit = unitOf(run, c);
+    // A dimensionless rate (a clock's fractional frequency) has no filter parameters.
+    if (unit === 'none') continue;
+    const f = await noiseFit(run, c, range);
+    if (!f || !f.fit) continue;
+    const kind = kindOfUnit(unit);
+    axes[kind].push(f.fit);
+    units[kind].add(unit);
+  }
+  for (const kind of ['gyro', 'accel']) {
+    if (units[kind].size > 1) return fail(`option units: the ${kind} channels have different units (${[...units[kind]].join(', ')}); give them one`);
+  }
+  if (axes.gyro.length + axes.accel.length === 0) return fail('option units: no gyro or accelerometer channel has a whole-record fit to take noise parameters from');
+  try {
+    const p = await engine.tools.call('noiseParameters', {
+      gyro: axes.gyro, accel: axes.accel, gyroUnit: [...units.gyro][0], accelUnit: [...units.accel][0],
+      rateHz: 1 / run.tau0, inflate: Number(ui.inflate.value), ...(run.options.topic ? { topic: run.options.topic } : {}),
+    });
+    const vins = p.vins.split('\n').map((line) => (line ? `# ${line}` : line)).join('\n');
+    download(exportName('imu', 'yaml', true), `${p.kalibr}\n# VINS-Mono / VINS-Fusion keys (the same continuous-time values):\n${vins}`, 'text/yaml');
+  } catch (e) {
+    fail(e.message);
+  }
 }

@@ -29,6 +29,9 @@ function readOptions() {
   };
   const columns = (ui.column.value.trim() || '0').split(',').map(columnRef);
   if (columns.some((c) => c === '')) throw new Error(`option column: "${ui.column.value}" has an empty entry`);
+  const units = ui.units.value.trim() === '' ? null : ui.units.value.split(',').map((u) => u.trim());
+  const temperature = ui.temperature.value.trim() === '' ? null : columnRef(ui.temperature.value);
+  const bag = !ui.topicBox.hidden;
   return {
     tau0: number(ui.tau0, 'τ0', false),
     window: number(ui.window, 'window', true),
@@ -43,8 +46,21 @@ function readOptions() {
     estimator: ui.estimator.value,
     curves: [ui.curveHvar, ui.curveMvar].filter((b) => b.checked).map((b) => b.value),
     entry: ui.entryBox.hidden ? null : ui.entry.value,
+    units: units && (units.length === 1 ? units[0] : units),
+    temperature,
+    topic: bag && ui.topic.value ? ui.topic.value : null,
+    // A bag's or MCAP file's thermometer joins as its column "temperature".
+    temperatureTopic: bag && temperature === TEMPERATURE_COLUMN && ui.topic.dataset.temperatureTopic ? ui.topic.dataset.temperatureTopic : null,
   };
 }
+
+// The column a bag's or MCAP file's sensor_msgs/Temperature topic becomes, and the six of its sensor_msgs/Imu.
+const TEMPERATURE_COLUMN = 'temperature';
+const IMU_COLUMNS = 'gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z';
+
+const ACCEL_UNITS = ['g', 'mg', 'ug', 'm/s2'];
+/** What a unit says a channel is: an accelerometer, or a gyro (any rate, dimensionless included). */
+const kindOfUnit = (unit) => (ACCEL_UNITS.includes(unit) ? 'accel' : 'gyro');
 
 /** The fit's τ range from its two fields: null for every τ; an empty field leaves that end open. */
 function fitRange() {
@@ -62,7 +78,7 @@ function fitRange() {
 }
 
 // The option controls, as "Export settings" saves them and "Load settings" restores them.
-const SETTINGS = ['format', 'column', 'timeColumn', 'channels', 'input', 'unit', 'tau0', 'window', 'step', 'taus', 'mList', 'gaps', 'estimator', 'fitLo', 'fitHi'];
+const SETTINGS = ['format', 'column', 'units', 'temperature', 'timeColumn', 'channels', 'input', 'unit', 'tau0', 'window', 'step', 'taus', 'mList', 'gaps', 'estimator', 'fitLo', 'fitHi'];
 const SETTINGS_VERSION = 1;
 
 /** The option controls' values, by setting name. */

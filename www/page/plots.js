@@ -37,6 +37,9 @@ function scheduleDraw(current) {
 }
 
 const FIT_TERMS = [['Q', 'quantization'], ['N', 'angle random walk'], ['B', 'bias instability'], ['K', 'rate random walk'], ['R', 'rate ramp']];
+// An accelerometer's terms as IEEE Std 1293 names them.
+const ACCEL_TERM_NAMES = { Q: 'velocity quantization', N: 'velocity random walk', B: 'bias instability', K: 'acceleration random walk', R: 'acceleration ramp' };
+const termName = (term, name, kind) => (kind === 'accel' ? ACCEL_TERM_NAMES[term] : name);
 
 /**
  * The fit table: per channel side by side the fitted value, its ±1σ and the Annex C reading off the curve; a term
@@ -44,7 +47,8 @@ const FIT_TERMS = [['Q', 'quantization'], ['N', 'angle random walk'], ['B', 'bia
  */
 function showFit(channels, fits, units) {
   const table = ui.fitTable;
-  ui.fitUnits.textContent = `(rate in ${units.rateUnit}, τ in s; ±1σ; “read” = IEEE-952 Annex C reading off the curve)`;
+  const accel = units.kind === 'accel';
+  ui.fitUnits.textContent = `(${accel ? 'acceleration' : 'rate'} in ${units.rateUnit}, τ in s; ±1σ; “read” = ${accel ? 'IEEE-1293' : 'IEEE-952'} Annex C reading off the curve)`;
   const cell = (tag, text, attrs = {}) => Object.assign(document.createElement(tag), { textContent: text }, attrs);
   const shownChannels = channels.map((c, i) => ({ c, f: fits[i] })).filter((x) => x.f);
   if (shownChannels.length === 0) {
@@ -77,7 +81,7 @@ function showFit(channels, fits, units) {
   table.tBodies[0].replaceChildren(...FIT_TERMS.map(([term, name], j) => {
     const row = document.createElement('tr');
     row.dataset.term = term;
-    row.append(cell('td', `${term} (${name})`));
+    row.append(cell('td', `${term} (${termName(term, name, units.kind)})`));
     for (const p of per) {
       const present = p.fit && p.value[j] > 2 * p.error[j];
       const absent = { className: present ? '' : 'absent', title: present ? '' : 'not more than 2σ above zero: not present in this record' };
@@ -106,13 +110,14 @@ const ANNEX_C_TAU = { Q: '√3', N: '1', K: '3', R: '√2' };
 const ANNEX_C_LINE = { Q: '−1', N: '−½', K: '+½', R: '+1' };
 
 /** The Annex C readings in words: where each term was read, or why it could not be. */
-function showReadings(channels, fits, { units }) {
+function showReadings(channels, fits, { units, kind }) {
   const lines = channels.map((c, i) => {
     const f = fits[i];
     if (!f) return null;
     const r = f.readings;
     const values = f.datasheet.read;
-    const parts = FIT_TERMS.map(([t, name], j) => {
+    const parts = FIT_TERMS.map(([t, generic], j) => {
+      const name = termName(t, generic, kind);
       if (r[t].reason) return `${name} ${r[t].reason}`;
       const at = (tau) => `τ = ${Number(tau.toPrecision(3))} s`;
       if (t === 'B') return `${name} (flat bottom / 0.664) at ${at(r.B.tau)} ${values[j].toPrecision(3)} ${units[j]}`;
@@ -142,7 +147,7 @@ function inView(current, w) {
   const rows = (a, width) => a.subarray(start * width, end * width);
   return {
     k: rows(w.k, 1), tCentre: rows(w.tCentre, 1), avar: rows(w.avar, taus), adev: rows(w.adev, taus), termsValid: rows(w.termsValid, taus),
-    coefficients: rows(w.coefficients, 5), errors: rows(w.errors, 5), adevMin: rows(w.adevMin, 1), adevMax: rows(w.adevMax, 1), start, end, taus,
+    coefficients: rows(w.coefficients, 5), errors: rows(w.errors, 5), temperature: rows(w.temperature, 1), adevMin: rows(w.adevMin, 1), adevMax: rows(w.adevMax, 1), start, end, taus,
   };
 }
 
@@ -153,7 +158,7 @@ let adevShown = null;
 
 // Plots draw in CSS pixels on a backing store of devicePixelRatio device pixels each, so they stay sharp on
 // high-DPI screens; the canvases' width and height attributes give their CSS size.
-const PLOTS = ['plot-adev', 'plot-surface', 'plot-surface-3d', 'plot-coeffs'].map((id) => $(id));
+const PLOTS = ['plot-adev', 'plot-adev-accel', 'plot-surface', 'plot-surface-3d', 'plot-coeffs', 'plot-temperature'].map((id) => $(id));
 
 function sizeForDevice() {
   const ratio = window.devicePixelRatio || 1;
@@ -204,23 +209,39 @@ async function drawAll(current) {
       ui.error.textContent = e.message;
       markField(e.message);
     }
-    // Every channel's curve and fit on one plot; the table side by side. Each channel's fit in a task of its
-    // own: while the workers keep both cores busy, no main-thread task should approach 50 ms.
-    const labels = await awaitFree(labelsOf(ui.unit.value));
+    // Gyros and accelerometers each on a plot of their own (their units differ), every channel's curve and fit;
+    // the table shows the channels of the kind on display side by side. Each channel's fit in a task of its own:
+    // while the workers keep both cores busy, no main-thread task should approach 50 ms.
     const fits = await awaitFree(Promise.all(current.channels.map((ch) => noiseFit(current, ch, range))));
     if (superseded()) return busy;
-    showFit(current.channels, fits, labels);
-    showReadings(current.channels, fits, labels);
-    const curves = adevCurves(current.channels, fits);
-    await awaitFree(nextTask());
-    if (superseded()) return busy;
-    const { rateUnit } = labels;
-    const yLabel = `σ(τ)${rateUnit === 'dimensionless' ? '' : ` (${rateUnit})`}`;
-    // Redrawn only when something on it changed: the curves arrive less often than the windows.
-    const drawnFrom = [...current.channels.flatMap((ch) => [ch.overall, ...Object.values(ch.extras || {}), ch.fit && ch.fit.value]), yLabel, String(range), ui.adev.width];
-    if (!current.adevFrom || drawnFrom.length !== current.adevFrom.length || drawnFrom.some((v, i) => v !== current.adevFrom[i])) {
-      adevShown = wasm_bindgen.drawAdev(ui.adev, curves, yLabel, range ? Float64Array.from(range, (v) => Math.min(Math.max(v, 1e-300), 1e300)) : none);
-      current.adevFrom = drawnFrom;
+    const kinds = current.channels.map((ch) => kindOfUnit(unitOf(current, ch)));
+    const shownKind = current.channels.includes(c) ? kinds[current.channels.indexOf(c)] : 'gyro';
+    const ofKind = (kind) => current.channels.map((ch, i) => ({ ch, f: fits[i] })).filter((_, i) => kinds[i] === kind);
+    const table = ofKind(shownKind);
+    const labels = await awaitFree(labelsOf(current.channels.includes(c) ? unitOf(current, c) : ui.unit.value));
+    showFit(table.map((x) => x.ch), table.map((x) => x.f), labels);
+    showReadings(table.map((x) => x.ch), table.map((x) => x.f), labels);
+    // The first plot holds the gyros (every channel when there are none), the second the accelerometers.
+    const mixed = kinds.includes('gyro') && kinds.includes('accel');
+    const plots = mixed ? [[ui.adev, 'gyro'], [ui.adevAccel, 'accel']] : [[ui.adev, kinds[0] || 'gyro']];
+    ui.adevAccelBox.hidden = !mixed;
+    for (const [canvas, kind] of plots) {
+      const group = mixed ? ofKind(kind) : current.channels.map((ch, i) => ({ ch, f: fits[i] }));
+      const first = group.length ? unitOf(current, group[0].ch) : ui.unit.value;
+      const { rateUnit } = await awaitFree(labelsOf(first));
+      if (superseded()) return busy;
+      const curves = adevCurves(group.map((x) => x.ch), group.map((x) => x.f));
+      const yLabel = `σ(τ)${rateUnit === 'dimensionless' ? '' : ` (${rateUnit})`}`;
+      // Redrawn only when something on it changed: the curves arrive less often than the windows.
+      const drawnFrom = [...group.flatMap(({ ch }) => [ch.overall, ...Object.values(ch.extras || {}), ch.fit && ch.fit.value]), yLabel, String(range), canvas.width];
+      const key = `adevFrom ${canvas.id}`;
+      if (!current[key] || drawnFrom.length !== current[key].length || drawnFrom.some((v, i) => v !== current[key][i])) {
+        const frame = wasm_bindgen.drawAdev(canvas, curves, yLabel, range ? Float64Array.from(range, (v) => Math.min(Math.max(v, 1e-300), 1e300)) : none);
+        if (canvas === ui.adev) adevShown = frame;
+        current[key] = drawnFrom;
+      }
+      await awaitFree(nextTask());
+      if (superseded()) return busy;
     }
     await awaitFree(nextTask());
     if (superseded()) return busy;
@@ -262,7 +283,11 @@ async function drawAll(current) {
     }
     const latest = inView(current, windowsOf(c));
     const traces = thinned(latest.tCentre.length, limits.coefficients, [[latest.tCentre, 1], [latest.coefficients, 5], [latest.errors, 5]]);
-    wasm_bindgen.drawCoefficients(ui.coeffs, ...traces, ...bands(current, c), ui.unit.value);
+    const unit = current.channels.includes(c) ? unitOf(current, c) : ui.unit.value;
+    wasm_bindgen.drawCoefficients(ui.coeffs, ...traces, ...bands(current, c), unit);
+    await awaitFree(nextTask());
+    if (superseded()) return busy;
+    await awaitFree(drawTemperature(current, c, latest, unit));
   } catch (e) {
     fail(`Drawing failed: ${e.message}`);
   }
@@ -292,4 +317,92 @@ function warmUpDrawing() {
   wasm_bindgen.drawSurface3d(canvas, t, tau, cells, 'ADEV', 0.6, 0.35);
   const terms = Float64Array.from({ length: 15 }, (_, i) => 0.01 * (1 + (i % 5)));
   wasm_bindgen.drawCoefficients(canvas, t, terms, terms.map((v) => v / 10), none, none, 'deg/h');
+}
+
+/**
+ * The temperature beside the DAVAR: each window's mean temperature over time (above) and the chosen per-window
+ * value against it (below: N or B in datasheet units, or the ADEV at the shortest τ), with the least-squares line,
+ * its slope per °C with σ and the rank correlation with its p-value from the independent windows
+ * (`temperatureEffect`). Hidden without a temperature column.
+ */
+async function drawTemperature(current, c, w, unit) {
+  const temps = w.temperature || new Float64Array(0);
+  const hasTemperature = temps.length > 0 && temps.some(Number.isFinite);
+  ui.temperatureBox.hidden = !hasTemperature;
+  if (!hasTemperature) return;
+  const which = ui.temperatureValue.value;
+  const taus = w.taus || 1;
+  const factors = (await factorsOf(unit)).values;
+  const [labels] = await Promise.all([labelsOf(unit)]);
+  const term = { N: 1, B: 2 }[which];
+  const values = Float64Array.from(temps, (_, i) => (term === undefined ? w.adev[i * taus] : w.coefficients[5 * i + term] * factors[term]));
+  const valueUnit = term === undefined ? labels.rateUnit : labels.units[term];
+  const valueName = term === undefined ? `ADEV at τ = ${current.tau ? Number(current.tau[0].toPrecision(3)) : '?'} s` : `${which} per window`;
+  let effect = null;
+  try {
+    effect = await engine.tools.call('temperatureEffect', temps, values, { window: current.options.window, step: current.options.step });
+  } catch (e) {
+    ui.temperatureEffect.textContent = `No temperature effect: ${e.message}`;
+  }
+  const canvas = ui.temperaturePlot;
+  const ratio = window.devicePixelRatio || 1;
+  const [width, height] = [canvas.width / ratio, canvas.height / ratio];
+  const g = canvas.getContext('2d');
+  g.setTransform(ratio, 0, 0, ratio, 0, 0);
+  const dark = matchMedia('(prefers-color-scheme: dark)').matches;
+  const ink = dark ? '#d8dee4' : '#1d2a36';
+  g.fillStyle = dark ? '#1e242b' : '#fff';
+  g.fillRect(0, 0, width, height);
+  g.font = '12px sans-serif';
+  const finite = (a) => a.filter(Number.isFinite);
+  const extent = (a) => {
+    const f = finite(a);
+    const [lo, hi] = [Math.min(...f), Math.max(...f)];
+    return lo === hi ? [lo - 0.5, hi + 0.5] : [lo, hi];
+  };
+  const tick = (v) => Number(v.toPrecision(3)).toString();
+  /** A panel: frame, axes with end ticks, points (or a line) of x against y. */
+  const panel = (top, h, xs, ys, xLabel, yLabel, line) => {
+    const [left, right] = [64, width - 12];
+    const [x0, x1] = extent(xs);
+    const [y0, y1] = extent(ys);
+    const px = (x) => left + ((x - x0) / (x1 - x0)) * (right - left);
+    const py = (y) => top + h - ((y - y0) / (y1 - y0)) * h;
+    g.strokeStyle = ink;
+    g.fillStyle = ink;
+    g.strokeRect(left, top, right - left, h);
+    g.textAlign = 'center';
+    g.fillText(xLabel, (left + right) / 2, top + h + 28);
+    for (const x of [x0, (x0 + x1) / 2, x1]) g.fillText(tick(x), px(x), top + h + 14);
+    g.textAlign = 'right';
+    for (const y of [y0, (y0 + y1) / 2, y1]) g.fillText(tick(y), left - 4, py(y) + 4);
+    g.save();
+    g.translate(14, top + h / 2);
+    g.rotate(-Math.PI / 2);
+    g.textAlign = 'center';
+    g.fillText(yLabel, 0, 0);
+    g.restore();
+    g.fillStyle = dark ? '#6cb4ee' : '#1f77b4';
+    for (let i = 0; i < xs.length; i++) if (Number.isFinite(xs[i]) && Number.isFinite(ys[i])) g.fillRect(px(xs[i]) - 1.5, py(ys[i]) - 1.5, 3, 3);
+    if (line) {
+      g.strokeStyle = '#d62728';
+      g.beginPath();
+      g.moveTo(px(x0), py(line(x0)));
+      g.lineTo(px(x1), py(line(x1)));
+      g.stroke();
+    }
+  };
+  const split = Math.round(height * 0.38);
+  panel(10, split - 44, w.tCentre, temps, 'window centre (s)', 'temperature (°C)', null);
+  let line = null;
+  if (effect && Number.isFinite(effect.slope)) {
+    const pairs = Array.from(temps, (t, i) => [t, values[i]]).filter(([t, v]) => Number.isFinite(t) && Number.isFinite(v));
+    const [mt, mv] = [0, 1].map((k) => pairs.reduce((s, p) => s + p[k], 0) / pairs.length);
+    line = (t) => mv + effect.slope * (t - mt);
+  }
+  panel(split + 4, height - split - 44, temps, values, 'window mean temperature (°C)', `${valueName} (${valueUnit})`, line);
+  if (effect) {
+    const significant = effect.p < 0.05 ? 'a significant' : 'no significant';
+    ui.temperatureEffect.textContent = `${valueName}: slope ${precise(effect.slope)} ± ${precise(effect.slopeErr)} ${valueUnit}/°C; Spearman ρ = ${precise(effect.rho)}, p = ${precise(effect.p)} from ${effect.independent} independent of ${effect.windows} windows: ${significant} temperature effect at 5 %.`;
+  }
 }

@@ -49,6 +49,19 @@ function labelsOf(unit) {
   return engine.labels.get(unit);
 }
 
+/** A channel's unit: the options' or the file's, else the rate unit chosen for every channel. */
+function unitOf(current, channel) {
+  const i = current.channels.indexOf(channel);
+  return (current.results.units && current.results.units[i]) || ui.unit.value;
+}
+
+/** The datasheet factor of each term for a unit (`datasheetTerms` of unit coefficients), asked once. */
+function factorsOf(unit) {
+  const key = `factors ${unit}`;
+  if (!engine.labels.has(key)) engine.labels.set(key, engine.tools.call('datasheetTerms', 1, 1, 1, 1, 1, unit));
+  return engine.labels.get(key);
+}
+
 /** The channel on display. */
 function shown(current) {
   return current.channels[Number(ui.channel.value) || 0] || null;
@@ -205,7 +218,7 @@ function windowsOf(channel) {
 async function noiseFit(current, channel, range) {
   const o = channel.overall;
   if (!o || o.tau.length === 0) return null;
-  const unit = ui.unit.value;
+  const unit = unitOf(current, channel);
   const key = fitKey(range, unit);
   if (channel.fit && channel.fit.of === o && channel.fit.key === key) return channel.fit.value;
   const worker = current.byPart.overall;
