@@ -6,7 +6,7 @@
 
 use super::chunk::{decompress, MAX_CHUNK_BYTES};
 use super::messages::Encoding;
-use super::{Sink, Topic};
+use super::{Next, Records, Sink, Topic};
 use crate::ingest::{ReadError, ReadReport};
 
 pub(super) const MAGIC: &[u8] = b"#ROSBAG V2.0\n";
@@ -161,124 +161,60 @@ fn chunk_records(
     Ok(())
 }
 
-/// The bag's records as the bytes arrive: a record is decoded once it is complete, records not needed are skipped
-/// without being held.
-pub(super) struct BagParser {
-    pending: Vec<u8>,
-    /// The file offset of `pending[0]`.
-    at: u64,
-    /// Bytes still to skip of a record not needed.
-    skip: u64,
-    opened: bool,
-}
+/// The bag's records as the bytes arrive (`Records`): connection, message and chunk records are decoded once
+/// complete, the others skipped.
+pub(super) struct BagParser(Records);
 
 impl BagParser {
     pub fn new() -> Self {
-        Self {
-            pending: Vec::new(),
-            at: 0,
-            skip: 0,
-            opened: false,
-        }
+        Self(Records::new(MAGIC))
     }
 
     pub fn push(
         &mut self,
-        mut bytes: &[u8],
+        bytes: &[u8],
         sink: &mut Sink,
         out: &mut Vec<f64>,
         report: &mut ReadReport,
     ) -> Result<(), ReadError> {
-        let skipped = self.skip.min(bytes.len() as u64);
-        self.skip -= skipped;
-        self.at += skipped;
-        bytes = &bytes[skipped as usize..];
-        self.pending.extend_from_slice(bytes);
-        let mut pos = 0usize;
-        let result = loop {
-            let rest = &self.pending[pos..];
-            let at = self.at + pos as u64;
-            if !self.opened {
-                if rest.len() < MAGIC.len() {
-                    break Ok(());
-                }
-                if !rest.starts_with(MAGIC) {
-                    break Err(ReadError("the file does not start with #ROSBAG V2.0: it is not a ROS 1 bag of format 2.0".into()));
-                }
-                self.opened = true;
-                pos += MAGIC.len();
-                continue;
-            }
-            let (header_len, data_len) = match lengths(rest) {
-                Ok(Some((h, Some(d)))) => (h, d),
-                Ok(_) => break Ok(()),
-                Err(e) => break Err(ReadError(format!("byte {at}: {e}"))),
+        let not_bag = "the file does not start with #ROSBAG V2.0: it is not a ROS 1 bag of format 2.0";
+        self.0.push(bytes, not_bag, |rest, at| {
+            let at_byte = |e: String| ReadError(format!("byte {at}: {e}"));
+            let (header_len, data_len) = match lengths(rest).map_err(at_byte)? {
+                Some((h, Some(d))) => (h, d),
+                _ => return Ok(Next::More),
             };
-            let fields = match Fields::parse(&rest[4..4 + header_len as usize]) {
-                Ok(f) => f,
-                Err(e) => break Err(ReadError(format!("byte {at}: a bag record's header: {e}"))),
-            };
-            let op = match fields.op() {
-                Ok(op) => op,
-                Err(e) => break Err(ReadError(format!("byte {at}: a bag record: {e}"))),
-            };
+            let fields = Fields::parse(&rest[4..4 + header_len as usize])
+                .map_err(|e| at_byte(format!("a bag record's header: {e}")))?;
+            let op = fields.op().map_err(|e| at_byte(format!("a bag record: {e}")))?;
             let total = 8 + header_len + data_len;
             if !matches!(op, OP_MESSAGE | OP_CHUNK | OP_CONNECTION) {
-                if (rest.len() as u64) < total {
-                    self.skip = total - rest.len() as u64;
-                    pos = self.pending.len();
-                    break Ok(());
-                }
-                pos += total as usize;
-                continue;
+                return Ok(Next::Skip(total));
             }
             if data_len > MAX_CHUNK_BYTES {
-                break Err(ReadError(format!(
-                    "byte {at}: a bag record declares {data_len} bytes of data, more than a chunk holds ({MAX_CHUNK_BYTES}): the file is corrupt"
+                return Err(at_byte(format!(
+                    "a bag record declares {data_len} bytes of data, more than a chunk holds ({MAX_CHUNK_BYTES}): the file is corrupt"
                 )));
             }
             if (rest.len() as u64) < total {
-                break Ok(());
+                return Ok(Next::More);
             }
             let data = &rest[8 + header_len as usize..total as usize];
-            let done = if op == OP_CHUNK {
+            if op == OP_CHUNK {
                 let compression = fields.text("compression").unwrap_or_default();
-                fields
-                    .u32("size")
-                    .map_err(|e| format!("a chunk record: {e}"))
-                    .and_then(|size| {
-                        decompress(&compression, data, size as u64)
-                            .map_err(|e| format!("the {compression} chunk {e}"))
-                    })
-                    .map_err(|e| ReadError(format!("byte {at}: {e}")))
-                    .and_then(|plain| chunk_records(&plain, at, sink, out, report))
+                let size = fields.u32("size").map_err(|e| at_byte(format!("a chunk record: {e}")))?;
+                let plain = decompress(&compression, data, size as u64)
+                    .map_err(|e| at_byte(format!("the {compression} chunk {e}")))?;
+                chunk_records(&plain, at, sink, out, report)?;
             } else {
-                record(&fields, data, &|| format!("byte {at}"), sink, out, report)
-            };
-            if let Err(e) = done {
-                break Err(e);
+                record(&fields, data, &|| format!("byte {at}"), sink, out, report)?;
             }
-            pos += total as usize;
-        };
-        self.pending.drain(..pos);
-        self.at += pos as u64;
-        result
+            Ok(Next::Took(total))
+        })
     }
 
     pub fn finish(&mut self) -> Result<(), ReadError> {
-        if !self.opened {
-            return Err(ReadError(format!(
-                "the file holds {} bytes: too short for a ROS 1 bag",
-                self.pending.len()
-            )));
-        }
-        if !self.pending.is_empty() || self.skip > 0 {
-            return Err(ReadError(format!(
-                "the bag is cut short: its record at byte {} is incomplete",
-                self.at
-            )));
-        }
-        Ok(())
+        self.0.finish("bag", false)
     }
 }
 

@@ -8,7 +8,7 @@ use std::collections::HashMap;
 
 use super::chunk::{decompress, MAX_CHUNK_BYTES};
 use super::messages::Encoding;
-use super::{Sink, Topic};
+use super::{Next, Records, Sink, Topic};
 use crate::ingest::{ReadError, ReadReport};
 
 pub(super) const MAGIC: &[u8] = b"\x89MCAP0\r\n";
@@ -174,122 +174,63 @@ impl Schemas {
     }
 }
 
-/// The MCAP file's records as the bytes arrive (as `BagParser`): the data section is read, the summary skipped.
+/// The MCAP file's records as the bytes arrive (`Records`): the data section is read, the summary after its
+/// data-end record not (it repeats what the data held).
 pub(super) struct McapParser {
-    pending: Vec<u8>,
-    at: u64,
-    skip: u64,
-    opened: bool,
-    /// Past the data-end record: what follows (summary, footer, magic) is not read.
-    data_ended: bool,
+    records: Records,
     schemas: Schemas,
 }
 
 impl McapParser {
     pub fn new() -> Self {
         Self {
-            pending: Vec::new(),
-            at: 0,
-            skip: 0,
-            opened: false,
-            data_ended: false,
+            records: Records::new(MAGIC),
             schemas: Schemas::default(),
         }
     }
 
     pub fn push(
         &mut self,
-        mut bytes: &[u8],
+        bytes: &[u8],
         sink: &mut Sink,
         out: &mut Vec<f64>,
         report: &mut ReadReport,
     ) -> Result<(), ReadError> {
-        if self.data_ended {
-            return Ok(());
-        }
-        let skipped = self.skip.min(bytes.len() as u64);
-        self.skip -= skipped;
-        self.at += skipped;
-        bytes = &bytes[skipped as usize..];
-        self.pending.extend_from_slice(bytes);
-        let mut pos = 0usize;
-        let result = loop {
-            let rest = &self.pending[pos..];
-            let at = self.at + pos as u64;
-            if !self.opened {
-                if rest.len() < MAGIC.len() {
-                    break Ok(());
-                }
-                if !rest.starts_with(MAGIC) {
-                    break Err(ReadError("the file does not start with the MCAP magic (89 4D 43 41 50 30 0D 0A): it is not an MCAP file".into()));
-                }
-                self.opened = true;
-                pos += MAGIC.len();
-                continue;
-            }
+        let not_mcap = "the file does not start with the MCAP magic (89 4D 43 41 50 30 0D 0A): it is not an MCAP file";
+        let schemas = &mut self.schemas;
+        self.records.push(bytes, not_mcap, |rest, at| {
             let Some(prefix) = rest.get(..RECORD_PREFIX) else {
-                break Ok(());
+                return Ok(Next::More);
             };
             let op = prefix[0];
             let len = u64::from_le_bytes(prefix[1..].try_into().unwrap_or_default());
             let total = (RECORD_PREFIX as u64).saturating_add(len);
             if op == OP_DATA_END || op == OP_FOOTER {
-                self.data_ended = true;
-                pos = self.pending.len();
-                break Ok(());
+                return Ok(Next::End);
             }
             if !matches!(op, OP_SCHEMA | OP_CHANNEL | OP_MESSAGE | OP_CHUNK) {
-                if (rest.len() as u64) < total {
-                    self.skip = total - rest.len() as u64;
-                    pos = self.pending.len();
-                    break Ok(());
-                }
-                pos += total as usize;
-                continue;
+                return Ok(Next::Skip(total));
             }
             if len > MAX_CHUNK_BYTES {
-                break Err(ReadError(format!(
+                return Err(ReadError(format!(
                     "byte {at}: an MCAP record (opcode 0x{op:02x}) declares {len} bytes, more than a chunk holds ({MAX_CHUNK_BYTES}): the file is corrupt"
                 )));
             }
             if (rest.len() as u64) < total {
-                break Ok(());
+                return Ok(Next::More);
             }
             let content = &rest[RECORD_PREFIX..total as usize];
-            let done = if op == OP_CHUNK {
-                self.schemas.chunk(content, at, sink, out, report)
+            if op == OP_CHUNK {
+                schemas.chunk(content, at, sink, out, report)?;
             } else {
-                self.schemas
-                    .record(op, content, &|| format!("byte {at}"), sink, out, report)
-            };
-            if let Err(e) = done {
-                break Err(e);
+                schemas.record(op, content, &|| format!("byte {at}"), sink, out, report)?;
             }
-            pos += total as usize;
-        };
-        self.pending.drain(..pos);
-        self.at += pos as u64;
-        result
+            Ok(Next::Took(total))
+        })
     }
 
     pub fn finish(&mut self) -> Result<(), ReadError> {
-        if !self.opened {
-            return Err(ReadError(format!(
-                "the file holds {} bytes: too short for an MCAP file",
-                self.pending.len()
-            )));
-        }
-        if !self.data_ended {
-            return Err(ReadError(format!(
-                "the MCAP file is cut short: {}",
-                if self.pending.is_empty() && self.skip == 0 {
-                    format!("it ends at byte {} without its data-end record and footer", self.at)
-                } else {
-                    format!("its record at byte {} is incomplete", self.at)
-                }
-            )));
-        }
-        Ok(())
+        self.records.finish("MCAP file", true)
     }
 }
 

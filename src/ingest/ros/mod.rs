@@ -71,6 +71,119 @@ pub fn topics(head: &[u8], tail: &[u8], tail_start: u64) -> Result<Vec<Topic>, S
     }
 }
 
+/// What a container's parser makes of the bytes at a record's start.
+pub(super) enum Next {
+    /// The record is not complete yet.
+    More,
+    /// A record of this many bytes was read.
+    Took(u64),
+    /// A record of this many bytes is not needed: it is skipped as it arrives, never held.
+    Skip(u64),
+    /// The data are over (MCAP's data-end record): nothing after is read.
+    End,
+}
+
+/// A file's bytes as they arrive, cut into records after its magic: each record is handed over once complete, so
+/// the bytes held are at most one record.
+pub(super) struct Records {
+    magic: &'static [u8],
+    pending: Vec<u8>,
+    /// The file offset of `pending[0]`.
+    at: u64,
+    /// Bytes still to skip of a record not needed.
+    skip: u64,
+    opened: bool,
+    ended: bool,
+}
+
+impl Records {
+    pub fn new(magic: &'static [u8]) -> Self {
+        Self {
+            magic,
+            pending: Vec::new(),
+            at: 0,
+            skip: 0,
+            opened: false,
+            ended: false,
+        }
+    }
+
+    /// Appends `bytes` and hands each record start to `next(bytes from it, its file offset)`; `not_this` is the
+    /// message for a file without the magic.
+    pub fn push(
+        &mut self,
+        bytes: &[u8],
+        not_this: &str,
+        mut next: impl FnMut(&[u8], u64) -> Result<Next, ReadError>,
+    ) -> Result<(), ReadError> {
+        if self.ended {
+            return Ok(());
+        }
+        let skipped = self.skip.min(bytes.len() as u64);
+        self.skip -= skipped;
+        self.at += skipped;
+        self.pending.extend_from_slice(&bytes[skipped as usize..]);
+        let mut pos = 0usize;
+        let result = loop {
+            let rest = &self.pending[pos..];
+            if !self.opened {
+                if rest.len() < self.magic.len() {
+                    break Ok(());
+                }
+                if !rest.starts_with(self.magic) {
+                    break Err(ReadError(not_this.into()));
+                }
+                self.opened = true;
+                pos += self.magic.len();
+                continue;
+            }
+            match next(rest, self.at + pos as u64) {
+                Ok(Next::More) => break Ok(()),
+                Ok(Next::Took(n)) => pos += n as usize,
+                Ok(Next::Skip(n)) if n <= rest.len() as u64 => pos += n as usize,
+                Ok(Next::Skip(n)) => {
+                    self.skip = n - rest.len() as u64;
+                    pos = self.pending.len();
+                    break Ok(());
+                }
+                Ok(Next::End) => {
+                    self.ended = true;
+                    pos = self.pending.len();
+                    break Ok(());
+                }
+                Err(e) => break Err(e),
+            }
+        };
+        self.pending.drain(..pos);
+        self.at += pos as u64;
+        result
+    }
+
+    /// At the file's end: an error where it was too short for its magic, or cut inside a record, or (where
+    /// `must_end`) without the record that ends its data.
+    pub fn finish(&self, what: &str, must_end: bool) -> Result<(), ReadError> {
+        if !self.opened {
+            return Err(ReadError(format!(
+                "the file holds {} bytes: too short for {what}",
+                self.pending.len()
+            )));
+        }
+        if !self.pending.is_empty() || self.skip > 0 {
+            return Err(ReadError(format!(
+                "the {what} is cut short: its record at byte {} is incomplete",
+                self.at
+            )));
+        }
+        if must_end && !self.ended {
+            return Err(ReadError(format!(
+                "the {what} is cut short: it ends at byte {} without the record that ends its data",
+                self.at
+            )));
+        }
+        Ok(())
+    }
+}
+
 enum Parser {
     Bag(bag::BagParser),
     Mcap(mcap::McapParser),

@@ -1,0 +1,85 @@
+// End-to-end: the whole instrument on the page from disk — six axes with their units guessed from the header, a
+// temperature column beside the DAVAR, gyros and accelerometers on ADEV plots of their own, Kalibr's imu.yaml;
+// and a real ROS bag's IMU topic (../shared/realdata, skipped where it is absent).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { existsSync, mkdtempSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { launch, openPage, download, inkedFraction, root } from './browser.mjs';
+import { gaussian } from './reference.mjs';
+
+const dir = mkdtempSync(join(tmpdir(), 'davar-imu-'));
+let browser;
+before(async () => { browser = await launch(); });
+after(async () => { await browser.close(); });
+
+const finished = (page) => page.waitForFunction(
+  () => ['done', 'error', 'cancelled'].includes(document.querySelector('[data-testid=status]').dataset.state),
+  null, { timeout: 120_000 },
+).then(() => page.getAttribute('[data-testid=status]', 'data-state'));
+
+test('six axes in °/s and g with a temperature: units guessed, two ADEV plots, the temperature view, imu.yaml', async () => {
+  const { page, problems } = await openPage(browser);
+  // 100 Hz for 200 s: gyros of N = 0.01 (°/s)·√s, accelerometers of N = 1e-4 g·√s, warming 20 → 60 °C.
+  const next = gaussian(11);
+  const names = ['gyro_x_dps', 'gyro_y_dps', 'gyro_z_dps', 'accel_x_g', 'accel_y_g', 'accel_z_g', 'temp_c'];
+  const lines = [`time_s,${names.join(',')}`];
+  for (let j = 0; j < 20_000; j++) {
+    const gyros = [0, 1, 2].map(() => (0.1 * next()).toFixed(6));
+    const accels = [0, 1, 2].map(() => (0.001 * next()).toFixed(7));
+    lines.push([(j * 0.01).toFixed(2), ...gyros, ...accels, (20 + 40 * j / 20_000).toFixed(3)].join(','));
+  }
+  const file = join(dir, 'imu.csv');
+  writeFileSync(file, `${lines.join('\n')}\n`);
+  await page.fill('[data-testid=opt-column]', names.join(','));
+  await page.setInputFiles('[data-testid=file-input]', file);
+  await page.waitForFunction(() => document.querySelector('[data-testid=opt-units]').value !== '');
+  assert.equal(await page.inputValue('[data-testid=opt-units]'), 'deg/s,deg/s,deg/s,g,g,g,degC');
+  await page.fill('[data-testid=opt-time-column]', 'time_s');
+  await page.fill('[data-testid=opt-window]', '2000');
+  await page.fill('[data-testid=opt-step]', '500');
+  await page.click('[data-testid=run]');
+  assert.equal(await finished(page), 'done', await page.textContent('[data-testid=error]'));
+  // The temperature is carried, not analysed: six channels.
+  assert.equal(await page.locator('[data-testid=opt-channel] option').count(), 6);
+  assert.ok(await page.isVisible('[data-testid=plot-adev-accel]'));
+  assert.ok(await inkedFraction(page, 'plot-adev-accel') > 0.02);
+  await page.waitForFunction(() => document.querySelector('[data-testid=temperature-effect]').textContent.includes('per window'));
+  assert.ok(await inkedFraction(page, 'plot-temperature') > 0.01);
+  assert.match(await page.textContent('[data-testid=temperature-effect]'), /slope .* °\/√h\/°C; Spearman ρ = .*independent of \d+ windows/);
+  // An accelerometer on display: the fit table in IEEE-1293 terms and units.
+  await page.selectOption('[data-testid=opt-channel]', '3');
+  await page.waitForFunction(() => document.querySelector('[data-testid=fit-table]').textContent.includes('velocity random walk'));
+  assert.match(await page.textContent('[data-testid=fit-table]'), /m\/s\/√h/);
+  const yaml = await download(page, 'export-noise');
+  assert.equal(yaml.name, 'imu-imu.yaml');
+  const value = (key) => Number(yaml.text.match(new RegExp(`^${key}: (\\S+)`, 'm'))[1]);
+  // Gyro N = 0.1 °/s · √0.01 s = 0.01 (°/s)·√s = 1.745e-4 rad/s/√Hz; accel N = 1e-4 g·√s = 9.81e-4 m/s²/√Hz.
+  assert.ok(Math.abs(value('gyroscope_noise_density') / 1.745e-4 - 1) < 0.15, yaml.text);
+  assert.ok(Math.abs(value('accelerometer_noise_density') / 9.807e-4 - 1) < 0.15, yaml.text);
+  assert.ok(value('gyroscope_random_walk') > 0 && /update_rate: 100\.0/.test(yaml.text), yaml.text);
+  assert.match(yaml.text, /# acc_n: /);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+const bag = join(root, '..', 'shared', 'realdata', 'ros1_robot_localization', 'test1.bag');
+
+test('a real ROS bag: its IMU topic listed from the index, six channels in SI units, imu.yaml with its rostopic', { skip: !existsSync(bag) && 'realdata is absent' }, async () => {
+  const { page, problems } = await openPage(browser);
+  await page.setInputFiles('[data-testid=file-input]', bag);
+  await page.waitForFunction(() => document.querySelector('[data-testid=opt-topic]').options.length > 0);
+  assert.equal(await page.inputValue('[data-testid=opt-topic]'), '/imu/data');
+  assert.equal(await page.inputValue('[data-testid=opt-column]'), 'gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z');
+  await page.fill('[data-testid=opt-window]', '1200');
+  await page.fill('[data-testid=opt-step]', '300');
+  await page.click('[data-testid=run]');
+  assert.equal(await finished(page), 'done', await page.textContent('[data-testid=error]'));
+  assert.match(await page.textContent('[data-testid=status]'), /τ0 = 0\.0333/);
+  const yaml = await download(page, 'export-noise');
+  assert.match(yaml.text, /^rostopic: \/imu\/data/m);
+  assert.match(yaml.text, /^update_rate: 30\.0/m);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
