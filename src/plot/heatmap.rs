@@ -11,8 +11,10 @@ use plotters::style::colors::colormaps::{ColorMap, ViridisRGB};
 use super::{framed, placeholder, plot_error, PlotFrame, PlotResult};
 
 pub struct Heatmap<'a> {
-    /// Window centre times (s), one per row of `adev`.
+    /// Window centre times (s), one per row of `adev` (or, with `across`, another evenly spaced quantity).
     pub t_centre: &'a [f64],
+    /// What runs across: None for the windows' centre time; else its axis label (e.g. temperature bins).
+    pub across: Option<&'a str>,
     pub tau: &'a [f64],
     /// Row-major `[window][tau]`.
     pub adev: &'a [f64],
@@ -88,7 +90,7 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc("window centre (s)")
+        .x_desc(map.across.unwrap_or("window centre (s)"))
         .y_desc("τ (s)")
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .draw()
@@ -246,6 +248,7 @@ mod tests {
         let adev = [1.0; 6];
         let map = Heatmap {
             t_centre: &t_centre,
+            across: None,
             tau: &tau,
             adev: &adev,
             events: &[],

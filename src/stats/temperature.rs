@@ -176,6 +176,55 @@ mod tests {
         assert_eq!(temperature_effect(&t, &v[1..], 10, 10).unwrap_err().option, "values");
         assert!(temperature_effect(&t[..2], &v[..2], 10, 10).unwrap().slope.is_nan());
     }
+
+    #[test]
+    fn windows_binned_by_temperature_average_their_variance() {
+        // Two τ; windows at 20, 21, 29 and 30 °C in two bins of 5 °C.
+        let t = [20.0, 21.0, f64::NAN, 29.0, 30.0];
+        let avar = [1.0, 4.0, 9.0, 16.0, 7.0, 7.0, 4.0, f64::NAN, 16.0, 1.0];
+        let (centres, adev) = by_temperature(&t, &avar, 2, 2);
+        assert_eq!(centres, [22.5, 27.5]);
+        assert_eq!(adev[0], 5f64.sqrt()); // (1 + 9) / 2
+        assert_eq!(adev[1], 10f64.sqrt()); // (4 + 16) / 2
+        assert_eq!(adev[2], 10f64.sqrt()); // (4 + 16) / 2
+        assert_eq!(adev[3], 1.0); // the NaN left out
+        assert!(by_temperature(&[f64::NAN], &[1.0], 1, 4).0.is_empty());
+    }
+}
+
+/// The DAVAR by temperature instead of time: the windows (`avar` rows of `taus`, one `temperature` each) put in
+/// `bins` equal temperature bins over the range they span, each bin's AVAR the mean of its windows' at each τ
+/// (NaN where a bin has none at a τ). Returns the bins' centres and their ADEV, row-major `[bin][tau]`.
+pub fn by_temperature(temperature: &[f64], avar: &[f64], taus: usize, bins: usize) -> (Vec<f64>, Vec<f64>) {
+    let finite: Vec<f64> = temperature.iter().copied().filter(|t| t.is_finite()).collect();
+    if finite.is_empty() || taus == 0 || bins == 0 || avar.len() != temperature.len() * taus {
+        return (Vec::new(), Vec::new());
+    }
+    let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let bins = if hi > lo { bins } else { 1 };
+    let width = if hi > lo { (hi - lo) / bins as f64 } else { 1.0 };
+    let mut sum = vec![0.0; bins * taus];
+    let mut count = vec![0u32; bins * taus];
+    for (row, &t) in avar.chunks_exact(taus).zip(temperature) {
+        if !t.is_finite() {
+            continue;
+        }
+        let bin = (((t - lo) / width) as usize).min(bins - 1);
+        for (j, &v) in row.iter().enumerate() {
+            if v.is_finite() {
+                sum[bin * taus + j] += v;
+                count[bin * taus + j] += 1;
+            }
+        }
+    }
+    let centres = (0..bins).map(|b| lo + (b as f64 + 0.5) * width).collect();
+    let adev = sum
+        .iter()
+        .zip(&count)
+        .map(|(s, &n)| if n > 0 { (s / n as f64).sqrt() } else { f64::NAN })
+        .collect();
+    (centres, adev)
 }
 
 /// The mean of a carried channel (a temperature) over each DAVAR window, as its samples stream: windows of

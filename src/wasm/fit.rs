@@ -288,3 +288,15 @@ pub fn temperature_effect(
         ("windows", JsValue::from(e.windows as f64)),
     ]))
 }
+
+/// The DAVAR by temperature: the windows (`avar` rows of the τ grid, `temperature` one mean each, as `takeWindows`
+/// gives them) in `bins` equal temperature bins, each bin's ADEV from the mean AVAR of its windows:
+/// `{ centres, adev }` (°C; row-major `[bin][tau]`, NaN where a bin holds no window).
+#[wasm_bindgen(js_name = temperatureBins, unchecked_return_type = "{ centres: Float64Array; adev: Float64Array }")]
+pub fn temperature_bins(temperature: &[f64], avar: &[f64], taus: usize, bins: usize) -> Result<JsValue, JsError> {
+    if taus == 0 || avar.len() != temperature.len() * taus {
+        return Err(error("temperatureBins: avar must hold one row of taus values per temperature"));
+    }
+    let (centres, adev) = stats::temperature::by_temperature(temperature, avar, taus, bins.max(1));
+    Ok(object(vec![("centres", f64s(&centres)), ("adev", f64s(&adev))]))
+}

@@ -99,7 +99,8 @@ pub fn draw_adev(
 /// Draws a DAVAR surface (`adev` row-major `[window][tau]`, described by `quantity`) with event bands
 /// `[eventStart, eventEnd]` (s), coloured over `scale` ([lo, hi]: the range of every window's values when only some
 /// are given; empty or omitted: the cells'); returns where its plotting area is on the canvas (pixels) and the
-/// time and τ it spans, or null while there is nothing to draw.
+/// time and τ it spans, or null while there is nothing to draw. `across`, where given, labels the horizontal axis
+/// instead of the windows' centre time (the surface by temperature bins).
 #[wasm_bindgen(js_name = drawHeatmap, unchecked_return_type = "PlotFrame | null")]
 pub fn draw_heatmap(
     canvas: HtmlCanvasElement,
@@ -110,6 +111,7 @@ pub fn draw_heatmap(
     #[wasm_bindgen(js_name = eventEnd)] event_end: &[f64],
     quantity: &str,
     scale: Option<Vec<f64>>,
+    across: Option<String>,
 ) -> Result<JsValue, JsError> {
     let events = spans("drawHeatmap", event_start, event_end)?;
     check_grid("drawHeatmap", t_centre, tau, adev)?;
@@ -146,6 +148,7 @@ pub fn draw_heatmap(
             area,
             &Heatmap {
                 t_centre,
+                across: across.as_deref(),
                 tau,
                 adev,
                 events: &events,

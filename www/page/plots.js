@@ -20,6 +20,8 @@ const REDRAW_EVERY_MS = 150;
 const REDRAW_AT_MOST_MS = 220;
 const REDRAW_SHARE = 0.35;
 const SURFACE_3D_EVERY_MS = 1000;
+// Temperature bins of the surface by temperature.
+const TEMPERATURE_BINS = 24;
 
 function scheduleDraw(current) {
   if (current.drawPending) return;
@@ -255,7 +257,7 @@ async function drawAll(current) {
     const estimator = (current.options && current.options.estimator) || 'avar';
     let quantity = DEVIATION[estimator];
     // The confidence surfaces use the Allan variance's EDF.
-    if (ui.surface.value !== 'adev' && estimator === 'avar' && current.m && w.avar.length > 0) {
+    if (['lo', 'hi'].includes(ui.surface.value) && estimator === 'avar' && current.m && w.avar.length > 0) {
       const ci = await awaitFree(intervalsOf(current, c));
       if (superseded()) return busy;
       const bound = ci && (ui.surface.value === 'lo' ? ci.adevLo : ci.adevHi);
@@ -264,11 +266,19 @@ async function drawAll(current) {
         quantity = `ADEV, ${ui.surface.value === 'lo' ? 'lower' : 'upper'} 68.3 % bound`;
       }
     }
-    const extremes = surface === w.adev ? [w.adevMin, w.adevMax] : null;
-    const heat = heatmapInput({ tCentre: w.tCentre, k: w.k, values: surface, width: w.taus }, ui.plotSurface.width, extremes);
-    const frame = wasm_bindgen.drawHeatmap(ui.plotSurface, heat.tCentre, current.tau || none, heat.values, ...bands(current, c), quantity, heat.scale);
-    // What the hover readout reads from: every window in view (the drawing shows one a pixel column).
-    surfaceShown = frame && { frame, tCentre: w.tCentre, k: w.k, tau: current.tau, values: surface, quantity };
+    if (ui.surface.value === 'temperature' && w.temperature.length > 0) {
+      // τ × temperature: the windows in view binned by their mean temperature.
+      const bins = await awaitFree(engine.tools.call('temperatureBins', w.temperature, w.avar, w.taus, TEMPERATURE_BINS));
+      if (superseded()) return busy;
+      wasm_bindgen.drawHeatmap(ui.plotSurface, bins.centres, current.tau || none, bins.adev, none, none, 'ADEV by temperature', none, 'window mean temperature (°C)');
+      surfaceShown = null;
+    } else {
+      const extremes = surface === w.adev ? [w.adevMin, w.adevMax] : null;
+      const heat = heatmapInput({ tCentre: w.tCentre, k: w.k, values: surface, width: w.taus }, ui.plotSurface.width, extremes);
+      const frame = wasm_bindgen.drawHeatmap(ui.plotSurface, heat.tCentre, current.tau || none, heat.values, ...bands(current, c), quantity, heat.scale);
+      // What the hover readout reads from: every window in view (the drawing shows one a pixel column).
+      surfaceShown = frame && { frame, tCentre: w.tCentre, k: w.k, tau: current.tau, values: surface, quantity };
+    }
     await awaitFree(nextTask());
     if (superseded()) return busy;
     const limits = wasm_bindgen.plotLimits();

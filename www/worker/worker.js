@@ -52,6 +52,7 @@ const CALLS = {
   recordingTopics: (...args) => wasm_bindgen.recordingTopics(...args),
   guessUnits: (...args) => wasm_bindgen.guessUnits(...args),
   temperatureEffect: (...args) => wasm_bindgen.temperatureEffect(...args),
+  temperatureBins: (...args) => wasm_bindgen.temperatureBins(...args),
   noiseParameters: (...args) => wasm_bindgen.noiseParameters(...args),
   datasheetTerms: (...args) => wasm_bindgen.datasheetTerms(...args),
   simulateGyro: (...args) => wasm_bindgen.simulateGyro(...args),
