@@ -83,6 +83,8 @@ const familyAllantools = json(allantoolsPython(), ['benches/allantools_family.py
 
 step('wasm reader under Node');
 const readerWasm = json('node', ['benches/reader-wasm.mjs']);
+step('wasm reader under Node: the real ROS bags and MCAP files of ../shared/realdata');
+const rosWasm = json('node', ['benches/ros-wasm.mjs']);
 step(`writing the ${RECORD.samples.toLocaleString()}-sample record (once)`);
 execFileSync('node', ['benches/make-record.mjs', RECORD_FILE], { stdio: 'inherit' });
 step('288 M samples streamed from disk in Node');
@@ -193,6 +195,11 @@ for (const r of readerWasm.reader) {
   }
   const target = r.name.startsWith('text') ? 100 : 1000;
   row(r.name, fmt(n.mbPerSecond), fmt(r.mbPerSecond), `≥ ${target} MB/s: ${mark(r.mbPerSecond >= target)}`);
+}
+
+table(['ROS bag / MCAP (../shared/realdata), fed 1 MiB at a time', 'bytes', 'IMU messages', 'τ0 s', 'dropouts (inserted)', 'time errors', 'wasm MB/s of the file', 'wasm memory MiB']);
+for (const r of rosWasm.ros) {
+  row(`${r.name} (${r.format}, ${r.topic})`, r.bytes, r.messages, fmt(r.tau0, 4), `${r.dropouts} (${r.inserted})`, r.timeErrors, fmt(r.mbPerSecond), fmt(r.wasmMiB, 3));
 }
 
 table(['stability(), octave τ', 'points', 'AllanTools s', 'wasm s (no intervals)', 'wasm s (with α and intervals)', 'AllanTools / wasm']);
