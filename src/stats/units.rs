@@ -292,7 +292,7 @@ pub fn noise_density(n: f64, unit: ChannelUnit) -> (f64, &'static str) {
 }
 
 /// The unit a header name suggests (`_dps`, `_g`, `angular_velocity`, `linear_acceleration`, `temp`, …), for a
-/// guess the user may change; None where the name says nothing.
+/// guess the user may change; None where the name says nothing (a sensor's name alone, `gyro_x`, says no unit).
 pub fn guess_from_name(name: &str) -> Option<ChannelUnit> {
     let n = name.to_ascii_lowercase();
     let has = |parts: &[&str]| parts.iter().any(|p| n.contains(p));
@@ -309,7 +309,7 @@ pub fn guess_from_name(name: &str) -> Option<ChannelUnit> {
     if has(&["mrad/s", "mrad_s"]) {
         return Some(ChannelUnit::Rate(RateUnit::MilliradPerSecond));
     }
-    if has(&["rad/s", "rad_s", "rads", "angular_velocity", "gyro"]) {
+    if has(&["rad/s", "rad_s", "angular_velocity"]) {
         return Some(ChannelUnit::Rate(RateUnit::RadPerSecond));
     }
     if ends(&["_mg", "(mg)", "[mg]"]) {
@@ -321,7 +321,7 @@ pub fn guess_from_name(name: &str) -> Option<ChannelUnit> {
     if ends(&["_g", "(g)", "[g]"]) {
         return Some(ChannelUnit::Accel(AccelUnit::G));
     }
-    if has(&["m/s2", "m/s^2", "ms2", "mps2", "m_s2", "linear_acceleration", "accel", "acc_"]) {
+    if has(&["m/s2", "m/s^2", "mps2", "m_s2", "linear_acceleration"]) {
         return Some(ChannelUnit::Accel(AccelUnit::MeterPerSecond2));
     }
     None
@@ -406,6 +406,9 @@ mod tests {
         assert_eq!(guess("Temperature"), Some("degC"));
         assert_eq!(guess("accel_y_mg"), Some("mg"));
         assert_eq!(guess("time"), None);
+        // A sensor's name alone says nothing of its unit.
+        assert_eq!(guess("gyro_x"), None);
+        assert_eq!(guess("accel_z"), None);
         for unit in ["none", "deg/h", "deg/s", "rad/s", "mrad/s", "urad/s", "g", "mg", "ug", "m/s2", "degC"] {
             assert_eq!(ChannelUnit::from_name(unit).unwrap().name(), unit);
         }

@@ -86,8 +86,9 @@ function showFit(channels, fits, units) {
     row.append(cell('td', `${term} (${termName(term, name, units.kind)})`));
     for (const p of per) {
       const present = p.fit && p.value[j] > 2 * p.error[j];
-      const absent = { className: present ? '' : 'absent', title: present ? '' : 'not more than 2σ above zero: not present in this record' };
-      row.append(cell('td', p.fit ? precise(p.value[j]) : '—', absent), cell('td', p.fit ? precise(p.error[j]) : '—', absent),
+      // A term the record does not determine gets no number: its ±1σ says how much room the record leaves it.
+      const absent = { className: present ? '' : 'absent', title: present ? '' : `not identifiable: not more than 2σ above zero in this record${p.fit ? ` (fitted ${precise(p.value[j])})` : ''}` };
+      row.append(cell('td', present ? precise(p.value[j]) : p.fit ? 'not identifiable' : '—', absent), cell('td', p.fit ? precise(p.error[j]) : '—', absent),
         cell('td', precise(p.read[j]), p.reasons[j] ? { title: p.reasons[j] } : {}));
     }
     row.append(cell('td', units.units[j]));
