@@ -75,3 +75,42 @@ impl AllanStreamJs {
         allan_result(&self.inner.result(true))
     }
 }
+
+/// The Groslambert codeviation of two phase records measured against a common clock (as AllanTools' `gcodev`):
+/// `{ m, tau, dev, covariance, terms }`, dev = √|covariance|.
+#[wasm_bindgen(unchecked_return_type = "Codeviation")]
+pub fn gcodev(
+    x1: &[f64],
+    x2: &[f64],
+    #[wasm_bindgen(unchecked_param_type = "ComparisonOptions")] opts: JsValue,
+) -> Result<JsValue, JsError> {
+    let opts = options::comparison_options(opts, "gcodev", false).map_err(error)?;
+    let r = stats::stability::gcodev(x1, x2, &opts).map_err(error)?;
+    Ok(object(vec![
+        ("m", u32s(&r.m)),
+        ("tau", f64s(&r.tau)),
+        ("dev", f64s(&r.dev)),
+        ("covariance", f64s(&r.covariance)),
+        ("terms", f64s(&r.terms.iter().map(|&t| t as f64).collect::<Vec<_>>())),
+    ]))
+}
+
+/// The three-cornered hat: each clock's deviation from the phase records A−B, B−C, C−A (`estimator`, default
+/// "oadev"): `{ m, tau, a, b, c }`.
+#[wasm_bindgen(js_name = threeCorneredHat, unchecked_return_type = "ThreeCorneredHat")]
+pub fn three_cornered_hat(
+    xab: &[f64],
+    xbc: &[f64],
+    xca: &[f64],
+    #[wasm_bindgen(unchecked_param_type = "ComparisonOptions")] opts: JsValue,
+) -> Result<JsValue, JsError> {
+    let opts = options::comparison_options(opts, "threeCorneredHat", true).map_err(error)?;
+    let r = stats::stability::three_cornered_hat(xab, xbc, xca, &opts).map_err(error)?;
+    Ok(object(vec![
+        ("m", u32s(&r.m)),
+        ("tau", f64s(&r.tau)),
+        ("a", f64s(&r.a)),
+        ("b", f64s(&r.b)),
+        ("c", f64s(&r.c)),
+    ]))
+}

@@ -298,7 +298,35 @@ export interface PlotFrame {
 
 /** The estimators of stability() (Stable32 / NIST SP 1065 names; m is the averaging factor Stable32 prints as AF). */
 export type Estimator = "adev" | "oadev" | "mdev" | "tdev" | "hdev" | "ohdev" | "totdev" | "mtotdev" | "ttotdev" |
-  "htotdev" | "theo1" | "mtie" | "tierms";
+  "htotdev" | "theo1" | "theoh" | "pdev" | "mtie" | "tierms";
+
+/** gcodev() and threeCorneredHat(): phase records unless `input` says otherwise; the hat's estimator oadev unless
+ *  `estimator` names another. */
+export interface ComparisonOptions {
+  tau0: number;
+  taus?: "octave" | "decade" | "all" | number[];
+  input?: InputKind;
+  gaps?: "omit" | "zero";
+  estimator?: Estimator;
+}
+
+/** The Groslambert codeviation: dev = √|covariance| (as AllanTools), the covariance signed. */
+export interface Codeviation {
+  m: Uint32Array;
+  tau: Float64Array;
+  dev: Float64Array;
+  covariance: Float64Array;
+  terms: Float64Array;
+}
+
+/** Each clock's deviation (0 where its variance came out negative). */
+export interface ThreeCorneredHat {
+  m: Uint32Array;
+  tau: Float64Array;
+  a: Float64Array;
+  b: Float64Array;
+  c: Float64Array;
+}
 
 export interface StabilityOptions {
   tau0: number;

@@ -796,3 +796,33 @@ pub fn window_step(value: JsValue) -> Result<(u64, u64), String> {
     }
     Ok((o.window as u64, o.step as u64))
 }
+
+#[derive(Deserialize)]
+struct ComparisonJs {
+    tau0: f64,
+    taus: Option<Taus>,
+    input: Option<String>,
+    estimator: Option<String>,
+    gaps: Option<String>,
+}
+
+/// `gcodev` and `threeCorneredHat` options: the records are phase unless `input` says otherwise; the hat's
+/// estimator is the overlapping Allan deviation unless `estimator` names another.
+pub fn comparison_options(value: JsValue, what: &str, with_estimator: bool) -> Result<StabilityOptions, String> {
+    let mut known = vec!["tau0", "taus", "input", "gaps"];
+    if with_estimator {
+        known.push("estimator");
+    }
+    let o: ComparisonJs = parse(value, &format!("{what} options"), &known)?;
+    let estimator = o
+        .estimator
+        .map_or(Ok(Estimator::Oadev), |e| Estimator::from_name(&e))
+        .map_err(option_error)?;
+    Ok(StabilityOptions {
+        input: input(Some(o.input.unwrap_or_else(|| "phase".into())))?,
+        taus: o.taus.map_or(TauGrid::Octave, |t| t.0),
+        gaps: gaps(o.gaps)?,
+        ci: false,
+        ..StabilityOptions::new(o.tau0, estimator)
+    })
+}

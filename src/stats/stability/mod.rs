@@ -4,13 +4,17 @@
 //! at each τ and confidence intervals from the estimator's own EDF.
 
 mod allan;
+mod comparison;
 mod folded;
 mod hadamard;
 mod modified;
+mod parabolic;
 mod theo1;
 mod tie;
 mod total;
 mod total_modified;
+
+pub use comparison::{gcodev, three_cornered_hat, Codeviation, ThreeCorneredHat};
 
 use super::edf::{edf_greenhall, identify_noise, CiModel, Variance, CONFIDENCE};
 use super::input::{to_rate, InputKind};
@@ -32,6 +36,10 @@ pub enum Estimator {
     Ttotdev,
     Htotdev,
     Theo1,
+    /// Thêo1's hybrid with the Allan deviation (NIST SP 1065 §5.2.16).
+    Theoh,
+    /// The parabolic deviation.
+    Pdev,
     Mtie,
     Tierms,
 }
@@ -50,12 +58,14 @@ impl Estimator {
             "ttotdev" => Self::Ttotdev,
             "htotdev" => Self::Htotdev,
             "theo1" => Self::Theo1,
+            "theoh" => Self::Theoh,
+            "pdev" => Self::Pdev,
             "mtie" => Self::Mtie,
             "tierms" => Self::Tierms,
             other => {
                 return Err(OptionError::new(
                     "estimator",
-                    format!("unknown estimator \"{other}\"; expected adev, oadev, mdev, tdev, hdev, ohdev, totdev, mtotdev, ttotdev, htotdev, theo1, mtie or tierms"),
+                    format!("unknown estimator \"{other}\"; expected adev, oadev, mdev, tdev, hdev, ohdev, totdev, mtotdev, ttotdev, htotdev, theo1, theoh, pdev, mtie or tierms"),
                 ))
             }
         })
@@ -65,10 +75,10 @@ impl Estimator {
     fn max_m(self, n: usize) -> usize {
         let n = n.max(1);
         match self {
-            Self::Adev | Self::Oadev | Self::Totdev => (n - 1) / 2,
+            Self::Adev | Self::Oadev | Self::Totdev | Self::Pdev => (n - 1) / 2,
             Self::Mdev | Self::Tdev | Self::Mtotdev | Self::Ttotdev => n / 3,
             Self::Hdev | Self::Ohdev | Self::Htotdev => (n - 1) / 3,
-            Self::Mtie | Self::Tierms | Self::Theo1 => n - 1,
+            Self::Mtie | Self::Tierms | Self::Theo1 | Self::Theoh => n - 1,
         }
     }
 
@@ -78,6 +88,7 @@ impl Estimator {
         (match self {
             Self::Adev => decimated.saturating_sub(2),
             Self::Oadev => n.saturating_sub(2 * m),
+            Self::Pdev => n.saturating_sub(2 * m.max(1)),
             Self::Mdev | Self::Tdev | Self::Mtotdev | Self::Ttotdev => {
                 (n + 1).saturating_sub(3 * m)
             }
@@ -88,6 +99,8 @@ impl Estimator {
             Self::Mtie => n,
             Self::Tierms => n.saturating_sub(m),
             Self::Theo1 => n.saturating_sub(m) * (m / 2),
+            // The Allan part's; the Thêo1 part is counted by theo1's own terms where it is used.
+            Self::Theoh => n.saturating_sub(2 * m),
         }) as u64
     }
 
@@ -103,7 +116,9 @@ impl Estimator {
         match self {
             Self::Adev => v(2, false, false),
             Self::Oadev => v(2, true, false),
-            Self::Mdev | Self::Tdev => v(2, true, true),
+            // PVAR is a least-squares (parabolic) weighting of the phase, close to MVAR's triangular one: its
+            // EDF is taken as MVAR's (Vernotte et al. 2016 find the two within a few % for every noise type).
+            Self::Mdev | Self::Tdev | Self::Pdev => v(2, true, true),
             Self::Hdev => v(3, false, false),
             Self::Ohdev => v(3, true, false),
             // The total family and Thêo1 have published EDFs of their own (`interval_edf`).
@@ -212,10 +227,20 @@ fn interval_edf(
         Estimator::Mtotdev | Estimator::Ttotdev => total_modified::mtot_edf(alpha, m, points),
         Estimator::Htotdev => total_modified::htot_edf(alpha, m, points, terms, model),
         Estimator::Theo1 => theo1::edf(alpha, m, points),
+        Estimator::Theoh if m as f64 >= theoh_break(points) => theo1::edf(alpha, m, points),
+        Estimator::Theoh => Estimator::Oadev.variance().map_or(f64::NAN, |v| {
+            edf_greenhall(alpha, v, m as u32, terms, model)
+        }),
         _ => estimator.variance().map_or(f64::NAN, |v| {
             edf_greenhall(alpha, v, m as u32, terms, model)
         }),
     }
+}
+
+/// TheoH's break (NIST SP 1065 §5.2.16): the Allan deviation for τ < k, TheoBR for 0.75·m·τ0 ≥ k, where k is
+/// the largest τ (in τ0) not beyond a tenth of the record; returned in averaging factors of Thêo1 (k / 0.75).
+fn theoh_break(points: usize) -> f64 {
+    (0.1 * points.saturating_sub(1) as f64).floor() / 0.75
 }
 
 /// One estimator's value at averaging factor m: the deviation and the number of terms it used.
@@ -258,9 +283,13 @@ pub fn stability(data: &[f64], opts: &StabilityOptions) -> Result<StabilityResul
     let phase = Phase::from_rate(&rate, opts.tau0, opts.gaps);
     let limit = opts.estimator.max_m(phase.len());
     // Thêo1's bias removal is one factor for the whole record.
-    let theo_bias = (opts.estimator == Estimator::Theo1 && opts.bias_correction)
+    let theo_bias = (matches!(opts.estimator, Estimator::Theo1 | Estimator::Theoh)
+        && opts.bias_correction)
         .then(|| theo1::bias_factor(&phase))
         .flatten();
+    // TheoH: the Allan deviation at the short τ (m below a tenth of the record), TheoBR at the long ones.
+    let k = (0.1 * phase.len().saturating_sub(1) as f64).floor();
+    let allan_part = |m: usize| (m as f64) < k;
     let grid = opts.taus.resolve(limit.max(1) as u32)?;
     let mut out = StabilityResult::default();
     for m in grid.into_iter().filter(|&m| m as usize <= limit) {
@@ -277,6 +306,10 @@ pub fn stability(data: &[f64], opts: &StabilityOptions) -> Result<StabilityResul
             Estimator::Ttotdev => total_modified::ttotdev(&phase, mi),
             Estimator::Htotdev => total_modified::htotdev(&phase, mi),
             Estimator::Theo1 => theo1::theo1(&phase, mi),
+            Estimator::Theoh if allan_part(mi) => allan::oadev(&phase, mi),
+            Estimator::Theoh if mi as f64 >= theoh_break(phase.len()) => theo1::theo1(&phase, mi),
+            Estimator::Theoh => None,
+            Estimator::Pdev => parabolic::pdev(&phase, mi),
             Estimator::Mtie => tie::mtie(&phase, mi),
             Estimator::Tierms => tie::tierms(&phase, mi),
         };
@@ -290,6 +323,9 @@ pub fn stability(data: &[f64], opts: &StabilityOptions) -> Result<StabilityResul
                 dev / (1.0 - total_modified::htot_bias(alpha)).sqrt()
             }
             Estimator::Theo1 if opts.bias_correction => dev * theo_bias.unwrap_or(1.0).sqrt(),
+            Estimator::Theoh if opts.bias_correction && !allan_part(mi) => {
+                dev * theo_bias.unwrap_or(1.0).sqrt()
+            }
             _ => dev,
         };
         let edf = if opts.ci {
@@ -305,11 +341,9 @@ pub fn stability(data: &[f64], opts: &StabilityOptions) -> Result<StabilityResul
         };
         out.m.push(m);
         // Thêo1 at averaging factor m looks at τ = 0.75·m·τ0.
-        let tau_factor = if opts.estimator == Estimator::Theo1 {
-            0.75
-        } else {
-            1.0
-        };
+        let theo = opts.estimator == Estimator::Theo1
+            || (opts.estimator == Estimator::Theoh && !allan_part(mi));
+        let tau_factor = if theo { 0.75 } else { 1.0 };
         out.tau.push(tau_factor * m as f64 * opts.tau0);
         out.dev.push(dev);
         out.terms.push(terms);
