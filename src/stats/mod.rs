@@ -12,6 +12,7 @@ pub mod noise_fit;
 pub mod noise_parameters;
 mod prefix;
 pub mod readings;
+pub mod spectrum;
 pub mod stability;
 pub mod stream;
 mod summation;

@@ -114,3 +114,41 @@ pub fn three_cornered_hat(
         ("c", f64s(&r.c)),
     ]))
 }
+
+/// The one-sided PSD of a rate (or fractional frequency; other input kinds are turned into one) by Welch's method,
+/// Hann windows overlapping by half: `{ f, psd, edf, segments, segmentLength }`, psd in unit²/Hz.
+#[wasm_bindgen(unchecked_return_type = "Psd")]
+pub fn psd(
+    data: &[f64],
+    #[wasm_bindgen(unchecked_param_type = "PsdOptions")] opts: JsValue,
+) -> Result<JsValue, JsError> {
+    let (tau0, input, segments) = options::psd_options(opts).map_err(error)?;
+    if !(tau0.is_finite() && tau0 > 0.0) {
+        return Err(error(format!("option `tau0`: must be a positive number of seconds (got {tau0})")));
+    }
+    let rate = stats::input::to_rate(data, input, tau0);
+    let s = stats::spectrum::psd(&rate, tau0, segments).map_err(error)?;
+    Ok(object(vec![
+        ("f", f64s(&s.f)),
+        ("psd", f64s(&s.psd)),
+        ("edf", f64s(&s.edf)),
+        ("segments", JsValue::from(s.segments as f64)),
+        ("segmentLength", JsValue::from(s.segment_length as f64)),
+    ]))
+}
+
+/// σ(τ) at each τ from a one-sided PSD (NIST SP 1065 eqs. 65–66): `kind` "adev" (default) or "mdev".
+#[wasm_bindgen(js_name = psdToDeviation)]
+pub fn psd_to_deviation(
+    f: &[f64],
+    psd: &[f64],
+    taus: &[f64],
+    kind: Option<String>,
+) -> Result<Vec<f64>, JsError> {
+    let kind = kind
+        .map_or(Ok(stats::spectrum::DeviationKind::Allan), |k| {
+            stats::spectrum::DeviationKind::from_name(&k)
+        })
+        .map_err(error)?;
+    stats::spectrum::psd_to_deviation(f, psd, taus, kind).map_err(error)
+}

@@ -466,3 +466,20 @@ export interface NoiseParameters extends Record<NoiseParameterKey, number> {
   /** VINS-Mono / VINS-Fusion: acc_n, gyr_n, acc_w, gyr_w. */
   vins: string;
 }
+
+export interface PsdOptions {
+  tau0: number;
+  /** What the samples are (default "rate"); the PSD is of the rate (or fractional frequency) they give. */
+  input?: InputKind;
+  /** Welch segments, half-overlapping (default 8). */
+  segments?: number;
+}
+
+/** Welch's one-sided PSD: unit²/Hz at f (Hz), with each value's degrees of freedom. */
+export interface Psd {
+  f: Float64Array;
+  psd: Float64Array;
+  edf: Float64Array;
+  segments: number;
+  segmentLength: number;
+}

@@ -826,3 +826,16 @@ pub fn comparison_options(value: JsValue, what: &str, with_estimator: bool) -> R
         ..StabilityOptions::new(o.tau0, estimator)
     })
 }
+
+#[derive(Deserialize)]
+struct PsdJs {
+    tau0: f64,
+    input: Option<String>,
+    segments: Option<usize>,
+}
+
+/// `psd` options: τ0, the input kind (default rate) and the Welch segments (default 8).
+pub fn psd_options(value: JsValue) -> Result<(f64, InputKind, Option<usize>), String> {
+    let o: PsdJs = parse(value, "psd options", &["tau0", "input", "segments"])?;
+    Ok((o.tau0, input(o.input)?, o.segments))
+}
