@@ -863,3 +863,43 @@ fn accelerometer_units_noise_parameters_and_imu_topics_through_the_api() {
     assert!(message(ReaderJs::new(opts(r#"{"units": ["g", "g"], "column": 0}"#))).contains("units"));
     assert!(message(ReaderJs::new(opts(r#"{"units": "furlong"}"#))).contains("units"));
 }
+
+#[wasm_bindgen_test]
+fn the_frequency_domain_preprocessing_and_clock_comparisons_through_the_api() {
+    use davar::wasm::{gcodev, preprocess, psd, psd_to_deviation, three_cornered_hat};
+    let w = simulate::white(20_000, 1.0, 21);
+    // White noise of σ = 1 at 100 Hz: S = 2σ²τ0 = 0.02; its Allan deviation at τ = 1 s is √(τ0/τ) = 0.1.
+    let s = psd(&w, opts(r#"{"tau0": 0.01, "segments": 15}"#)).unwrap();
+    let level = f64s(&s, "psd")[100..1000].iter().sum::<f64>() / 900.0;
+    assert!((level / 0.02 - 1.0).abs() < 0.05, "{level}");
+    let f = f64s(&s, "f");
+    let flat = vec![0.02; f.len()];
+    let dev = psd_to_deviation(&f, &flat, &[1.0], None).unwrap();
+    assert!((dev[0] / 0.1 - 1.0).abs() < 0.02, "{dev:?}");
+    assert!(message(psd(&w, opts(r#"{"tau0": 0.01, "segments": 0}"#))).contains("segments"));
+    assert!(message(psd_to_deviation(&f, &flat, &[1.0], Some("xdev".into()))).contains("kind"));
+    for estimator in ["pdev", "theoh"] {
+        let r = stability(&w[..4000], opts(&format!(r#"{{"tau0": 0.01, "estimator": "{estimator}"}}"#))).unwrap();
+        assert!(!f64s(&r, "dev").is_empty() && f64s(&r, "dev").iter().all(|d| d.is_finite()), "{estimator}");
+    }
+    // Preprocessing: an offset and a linear drift out, a planted outlier found, averaged by 4.
+    let mut y: Vec<f64> = w.iter().enumerate().map(|(j, v)| v + 5.0 + 0.002 * j as f64 * 0.01).collect();
+    y[123] = 80.0;
+    let out = preprocess(&y, opts(r#"{"tau0": 0.01, "steps": [{"op": "drift", "model": "linear"}, {"op": "outliers"}, {"op": "average", "factor": 4}]}"#)).unwrap();
+    assert_eq!(get(&out, "tau0").as_f64(), Some(0.04));
+    let log: js_sys::Array = get(&out, "log").dyn_into().unwrap();
+    let b = get(&get(&log.get(0), "coefficients"), "b").as_f64().unwrap();
+    assert!((b - 0.002).abs() < 1e-3, "{b}");
+    assert_eq!(f64s(&log.get(1), "indices"), [123.0]);
+    assert_eq!(f64s(&out, "data").len(), 5000);
+    assert!(message(preprocess(&y, opts(r#"{"tau0": 0.01, "steps": [{"op": "smooth"}]}"#))).contains("steps[0]"));
+    // Three clocks compared pairwise (phase records).
+    let phase = |w: &[f64]| -> Vec<f64> { w.iter().scan(0.0, |x, v| { *x += v; Some(*x) }).collect() };
+    let (a, b, c) = (simulate::white(5000, 1.0, 1), simulate::white(5000, 2.0, 2), simulate::white(5000, 3.0, 3));
+    let d = |x: &[f64], y: &[f64]| phase(&x.iter().zip(y).map(|(p, q)| p - q).collect::<Vec<_>>());
+    let hat = three_cornered_hat(&d(&a, &b), &d(&b, &c), &d(&c, &a), opts(r#"{"tau0": 1}"#)).unwrap();
+    assert!((f64s(&hat, "b")[0] / 2.0 - 1.0).abs() < 0.1);
+    let g = gcodev(&d(&a, &b), &d(&c, &b), opts(r#"{"tau0": 1}"#)).unwrap();
+    assert!((f64s(&g, "dev")[0] / 2.0 - 1.0).abs() < 0.1);
+    assert!(message(gcodev(&a, &b[1..], opts(r#"{"tau0": 1}"#))).contains("one length"));
+}

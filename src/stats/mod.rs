@@ -11,6 +11,7 @@ mod integrated;
 pub mod noise_fit;
 pub mod noise_parameters;
 mod prefix;
+pub mod preprocess;
 pub mod readings;
 pub mod spectrum;
 pub mod stability;

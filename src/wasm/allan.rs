@@ -152,3 +152,50 @@ pub fn psd_to_deviation(
         .map_err(error)?;
     stats::spectrum::psd_to_deviation(f, psd, taus, kind).map_err(error)
 }
+
+/// Preprocessing in order (shared/DESIGN.md §2c): frequency offset, drift models, MAD outliers, averaging, each
+/// logged with what it removed: `{ data, tau0, log }`.
+#[wasm_bindgen(unchecked_return_type = "Preprocessed")]
+pub fn preprocess(
+    data: &[f64],
+    #[wasm_bindgen(unchecked_param_type = "PreprocessOptions")] opts: JsValue,
+) -> Result<JsValue, JsError> {
+    use stats::preprocess::Logged;
+    let (tau0, input, steps) = options::preprocess_options(opts).map_err(error)?;
+    let out = stats::preprocess::preprocess(data, tau0, input, &steps).map_err(error)?;
+    let terms = |values: &[f64]| {
+        object(["a", "b", "c"].iter().zip(values).map(|(k, v)| (*k, JsValue::from(*v))).collect())
+    };
+    let log: js_sys::Array = out
+        .log
+        .iter()
+        .map(|entry| match entry {
+            Logged::Offset { mean } => object(vec![("op", "offset".into()), ("mean", (*mean).into())]),
+            Logged::Drift { model, coefficients, sigma } => object(vec![
+                ("op", "drift".into()),
+                ("model", model.name().into()),
+                ("coefficients", terms(coefficients)),
+                ("sigma", terms(sigma)),
+            ]),
+            Logged::Outliers { k, median, mad, threshold, indices } => object(vec![
+                ("op", "outliers".into()),
+                ("k", (*k).into()),
+                ("median", (*median).into()),
+                ("mad", (*mad).into()),
+                ("threshold", (*threshold).into()),
+                ("count", JsValue::from(indices.len() as f64)),
+                ("indices", f64s(&indices.iter().map(|&i| i as f64).collect::<Vec<_>>())),
+            ]),
+            Logged::Average { factor, tau0 } => object(vec![
+                ("op", "average".into()),
+                ("factor", JsValue::from(*factor as f64)),
+                ("tau0", (*tau0).into()),
+            ]),
+        })
+        .collect();
+    Ok(object(vec![
+        ("data", f64s(&out.data)),
+        ("tau0", out.tau0.into()),
+        ("log", log.into()),
+    ]))
+}

@@ -483,3 +483,23 @@ export interface Psd {
   segments: number;
   segmentLength: number;
 }
+
+/** One preprocessing step (preprocess()), applied in order. */
+export type PreprocessStep = { op: "offset" } | { op: "drift"; model: "linear" | "quadratic" | "log" | "diffusion" } |
+  { op: "outliers"; k?: number } | { op: "average"; factor: number };
+
+export interface PreprocessOptions {
+  tau0: number;
+  input?: InputKind;
+  steps: PreprocessStep[];
+}
+
+/** The record after the steps (the same kind as given), its τ0, and what each step removed. */
+export interface Preprocessed {
+  data: Float64Array;
+  tau0: number;
+  log: ({ op: "offset"; mean: number } |
+    { op: "drift"; model: string; coefficients: { a: number; b: number; c?: number }; sigma: { a: number; b: number; c?: number } } |
+    { op: "outliers"; k: number; median: number; mad: number; threshold: number; count: number; indices: Float64Array } |
+    { op: "average"; factor: number; tau0: number })[];
+}

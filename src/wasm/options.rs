@@ -839,3 +839,55 @@ pub fn psd_options(value: JsValue) -> Result<(f64, InputKind, Option<usize>), St
     let o: PsdJs = parse(value, "psd options", &["tau0", "input", "segments"])?;
     Ok((o.tau0, input(o.input)?, o.segments))
 }
+
+#[derive(Deserialize)]
+struct StepJs {
+    op: String,
+    model: Option<String>,
+    k: Option<f64>,
+    factor: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct PreprocessJs {
+    tau0: f64,
+    input: Option<String>,
+    steps: Vec<StepJs>,
+}
+
+/// `preprocess` options: τ0, the input kind (default rate) and the steps in order.
+pub fn preprocess_options(
+    value: JsValue,
+) -> Result<(f64, InputKind, Vec<crate::stats::preprocess::Step>), String> {
+    use crate::stats::preprocess::{DriftModel, Step};
+    let o: PreprocessJs = parse(value, "preprocess options", &["tau0", "input", "steps"])?;
+    let steps = o
+        .steps
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let at = |e: String| format!("option `steps[{i}]`: {e}");
+            Ok(match s.op.as_str() {
+                "offset" => Step::Offset,
+                "drift" => Step::Drift(
+                    DriftModel::from_name(s.model.as_deref().unwrap_or("linear"))
+                        .map_err(|e| at(e.reason))?,
+                ),
+                "outliers" => Step::Outliers { k: s.k.unwrap_or(5.0) },
+                "average" => {
+                    let f = s.factor.ok_or_else(|| at("average needs a factor".into()))?;
+                    if !(f >= 1.0 && f.fract() == 0.0) {
+                        return Err(at(format!("factor must be a whole number ≥ 1 (got {f})")));
+                    }
+                    Step::Average { factor: f as usize }
+                }
+                other => {
+                    return Err(at(format!(
+                        "unknown op \"{other}\"; expected offset, drift, outliers or average"
+                    )))
+                }
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    Ok((o.tau0, input(o.input)?, steps))
+}
