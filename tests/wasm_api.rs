@@ -903,3 +903,13 @@ fn the_frequency_domain_preprocessing_and_clock_comparisons_through_the_api() {
     assert!((f64s(&g, "dev")[0] / 2.0 - 1.0).abs() < 0.1);
     assert!(message(gcodev(&a, &b[1..], opts(r#"{"tau0": 1}"#))).contains("one length"));
 }
+
+#[wasm_bindgen_test]
+fn the_report_hasher_is_sha256_however_it_is_fed() {
+    let mut h = davar::wasm::Sha256::new();
+    h.update(b"a");
+    h.update(b"bc");
+    // FIPS 180-4 Appendix B.1.
+    assert_eq!(h.hex(), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    assert!(!davar::wasm::version().is_empty());
+}

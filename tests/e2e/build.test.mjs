@@ -10,7 +10,7 @@ import { assemble } from '../../scripts/build-dist.mjs';
 import { root } from './browser.mjs';
 
 // The page's scripts, by concern, in the order they load.
-const PAGE_SCRIPTS = ['page/dom.js', 'page/options.js', 'page/bridge.js', 'page/results.js', 'page/plots.js', 'page/interaction.js', 'page/exports.js', 'page/examples.js', 'page/app.js'];
+const PAGE_SCRIPTS = ['page/dom.js', 'page/options.js', 'page/bridge.js', 'page/results.js', 'page/plots.js', 'page/interaction.js', 'page/exports.js', 'page/report.js', 'page/examples.js', 'page/app.js'];
 
 test('assemble inlines the wasm byte for byte and builds the worker from glue, schema and worker', () => {
   const dir = mkdtempSync(join(tmpdir(), 'davar-build-'));

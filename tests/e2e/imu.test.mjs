@@ -3,7 +3,9 @@
 // and a real ROS bag's IMU topic (../shared/realdata, skipped where it is absent).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdtempSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { createHash } from 'node:crypto';
+import { pathToFileURL } from 'node:url';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { launch, openPage, download, inkedFraction, root } from './browser.mjs';
@@ -60,6 +62,30 @@ test('six axes in °/s and g with a temperature: units guessed, two ADEV plots, 
   assert.ok(Math.abs(value('accelerometer_noise_density') / 9.807e-4 - 1) < 0.15, yaml.text);
   assert.ok(value('gyroscope_random_walk') > 0 && /update_rate: 100\.0/.test(yaml.text), yaml.text);
   assert.match(yaml.text, /# acc_n: /);
+
+  // The report: the recording's identity, the version, the settings, the numbers the exports hold, the plots inline.
+  const report = await download(page, 'export-report');
+  assert.equal(report.name, 'imu-report.html');
+  const sha = createHash('sha256').update(readFileSync(file)).digest('hex');
+  assert.ok(report.text.includes(sha), 'the SHA-256 of the recording');
+  assert.match(report.text, /davar \d+\.\d+\.\d+/);
+  assert.match(report.text, /<td>window<\/td><td>2000<\/td>/);
+  assert.ok(report.text.includes('gyroscope_noise_density: '), 'the noise parameters');
+  const overall = (await download(page, 'export-overall')).text.trim().split('\n').slice(1).map((l) => l.split(','));
+  const first = overall.find((r) => r[0] === 'gyro_x_dps' && r[1] === 'oadev');
+  assert.ok(report.text.includes(`<td>${Number(first[5]).toPrecision(6)}</td>`), `ADEV at τ = ${first[3]} s as exported`);
+  assert.ok((report.text.match(/<img /g) || []).length >= 4, 'the plots inline');
+  assert.doesNotMatch(report.text, /<script|src="(?!data:)|href=/, 'no script, no reference outside the document');
+  // Opened from disk it makes no request but for itself.
+  const reportPath = join(dir, 'report.html');
+  writeFileSync(reportPath, report.text);
+  const viewer = await page.context().newPage();
+  const requests = [];
+  viewer.on('request', (r) => requests.push(r.url()));
+  await viewer.goto(pathToFileURL(reportPath).href);
+  assert.ok(await viewer.locator('img').first().evaluate((img) => img.complete && img.naturalWidth > 0));
+  assert.deepEqual(requests.filter((u) => !u.startsWith('data:')), [pathToFileURL(reportPath).href]);
+  await viewer.close();
   assert.deepEqual(problems, []);
   await page.close();
 });

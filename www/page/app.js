@@ -1,5 +1,5 @@
 // Main thread: the page's start and the wiring of its controls. The page's scripts, by concern: dom.js, options.js,
-// bridge.js (engine workers), results.js, plots.js, interaction.js, exports.js, examples.js, then this one.
+// bridge.js (engine workers), results.js, plots.js, interaction.js, exports.js, report.js, examples.js, then this one.
 'use strict';
 
 // A run waits for the preview of its file: the zip entry to read is chosen there.
@@ -73,6 +73,7 @@ for (const field of [ui.surface, ui.temperatureValue]) {
   });
 }
 ui.exportNoise.addEventListener('click', exportNoise);
+ui.exportReport.addEventListener('click', exportReport);
 ui.channel.addEventListener('change', () => {
   if (run) drawAll(run);
   setState(ui.status.dataset.state, ui.status.textContent);

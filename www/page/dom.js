@@ -11,7 +11,7 @@ const ui = {
   events: $('events'),
   progress: $('progress'), status: $('status'), error: $('error'), memory: $('memory'),
   adev: $('plot-adev'), plotSurface: $('plot-surface'), coeffs: $('plot-coeffs'), fitTable: $('fit-table'),
-  units: $('opt-units'), temperature: $('opt-temperature'), topic: $('opt-topic'), topicBox: $('topic-box'), inflate: $('opt-inflate'), exportNoise: $('export-noise'),
+  units: $('opt-units'), temperature: $('opt-temperature'), topic: $('opt-topic'), topicBox: $('topic-box'), inflate: $('opt-inflate'), exportNoise: $('export-noise'), exportReport: $('export-report'),
   adevAccel: $('plot-adev-accel'), adevAccelBox: $('adev-accel-box'), temperaturePlot: $('plot-temperature'), temperatureBox: $('temperature-box'), temperatureValue: $('opt-temperature-value'), temperatureEffect: $('temperature-effect'),
   readings: $('line-readings'), preview: $('preview'), surface3d: $('plot-surface-3d'), readout: $('readout'), zoomReset: $('zoom-reset'), applyDetected: $('apply-detected'), previewBox: $('preview-box'), detected: $('detected'), exportJson: $('export-json'), exportSettings: $('export-settings'), settingsInput: $('settings-input'),
 };
@@ -32,6 +32,7 @@ function setState(state, text) {
   ui.exportJson.disabled = ui.exportEvents.disabled;
   ui.exportOverall.disabled = ui.exportEvents.disabled;
   ui.exportNoise.disabled = ui.exportEvents.disabled;
+  ui.exportReport.disabled = ui.exportEvents.disabled;
   for (const b of document.querySelectorAll('button.example, button.png[data-canvas]')) b.disabled = b.classList.contains('example') ? running : !run;
 }
 

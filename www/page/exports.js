@@ -184,32 +184,36 @@ async function exportCsv() {
 
 /**
  * The filter noise parameters of the run's gyro and accelerometer channels (`noiseParameters`, from their
- * whole-record fits over the fit's τ range): Kalibr's imu.yaml, with the VINS keys after it as comments.
+ * whole-record fits over the fit's τ range); throws, saying why, where there are none.
  */
-async function exportNoise() {
-  if (!run) return;
-  const range = safeFitRange();
+async function noiseParametersOf(current, range) {
   const axes = { gyro: [], accel: [] };
   const units = { gyro: new Set(), accel: new Set() };
-  for (const c of run.channels) {
-    const unit = unitOf(run, c);
+  for (const c of current.channels) {
+    const unit = unitOf(current, c);
     // A dimensionless rate (a clock's fractional frequency) has no filter parameters.
     if (unit === 'none') continue;
-    const f = await noiseFit(run, c, range);
+    const f = await noiseFit(current, c, range);
     if (!f || !f.fit) continue;
     const kind = kindOfUnit(unit);
     axes[kind].push(f.fit);
     units[kind].add(unit);
   }
   for (const kind of ['gyro', 'accel']) {
-    if (units[kind].size > 1) return fail(`option units: the ${kind} channels have different units (${[...units[kind]].join(', ')}); give them one`);
+    if (units[kind].size > 1) throw new Error(`option units: the ${kind} channels have different units (${[...units[kind]].join(', ')}); give them one`);
   }
-  if (axes.gyro.length + axes.accel.length === 0) return fail('option units: no gyro or accelerometer channel has a whole-record fit to take noise parameters from');
+  if (axes.gyro.length + axes.accel.length === 0) throw new Error('option units: no gyro or accelerometer channel has a whole-record fit to take noise parameters from');
+  return engine.tools.call('noiseParameters', {
+    gyro: axes.gyro, accel: axes.accel, gyroUnit: [...units.gyro][0], accelUnit: [...units.accel][0],
+    rateHz: 1 / current.tau0, inflate: Number(ui.inflate.value), ...(current.options.topic ? { topic: current.options.topic } : {}),
+  });
+}
+
+/** Kalibr's imu.yaml of the run, with the VINS keys after it as comments. */
+async function exportNoise() {
+  if (!run) return;
   try {
-    const p = await engine.tools.call('noiseParameters', {
-      gyro: axes.gyro, accel: axes.accel, gyroUnit: [...units.gyro][0], accelUnit: [...units.accel][0],
-      rateHz: 1 / run.tau0, inflate: Number(ui.inflate.value), ...(run.options.topic ? { topic: run.options.topic } : {}),
-    });
+    const p = await noiseParametersOf(run, safeFitRange());
     const vins = p.vins.split('\n').map((line) => (line ? `# ${line}` : line)).join('\n');
     download(exportName('imu', 'yaml', true), `${p.kalibr}\n# VINS-Mono / VINS-Fusion keys (the same continuous-time values):\n${vins}`, 'text/yaml');
   } catch (e) {
