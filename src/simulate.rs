@@ -165,7 +165,7 @@ pub fn gyro(samples: usize, tau0: f64, terms: NoiseTerms, seed: u64) -> Vec<f64>
 /// The bundled FOG example, after the paper's experiment: 400 Hz, three gyros (°/h), static 0–330 s, vibration
 /// 330–630 s (white noise ×6 plus a 37 Hz line), static again to 930 s, and the telemetry words of 432–450 s
 /// unreadable (`####`). The tool warms from 40 to 90 °C as it goes down, and each gyro's white noise (its N) rises
-/// with it, by 0.5 % a °C. Text with a time column: `t_s,gx,gy,gz,temp_c`.
+/// with it, by 2 % a °C (twice as noisy at 90 °C). Text with a time column: `t_s,gx,gy,gz,temp_c`.
 pub fn fog_example_csv(seed: u64) -> Vec<u8> {
     use std::io::Write;
     const RATE_HZ: f64 = 400.0;
@@ -184,7 +184,7 @@ pub fn fog_example_csv(seed: u64) -> Vec<u8> {
         let lost = (432.0..450.0).contains(&t);
         write!(out, "{t:.4}").expect("writing to memory");
         let celsius = 40.0 + 50.0 * t / SECONDS;
-        let warming = 1.0 + 0.005 * (celsius - 40.0);
+        let warming = 1.0 + 0.02 * (celsius - 40.0);
         for (c, &(bias, sigma)) in channels.iter().enumerate() {
             let sigma = sigma * warming;
             // A slow bias wander (rate random walk), the same in both regimes.

@@ -8,6 +8,7 @@ pub mod edf;
 pub mod events;
 pub mod input;
 mod integrated;
+pub mod masks;
 pub mod noise_fit;
 pub mod noise_parameters;
 mod prefix;

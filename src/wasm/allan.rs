@@ -199,3 +199,28 @@ pub fn preprocess(
         ("log", log.into()),
     ]))
 }
+
+/// An ITU-T wander mask ("G.811 PRC", "G.813 SEC", "G.8272 PRTC-A", "G.8272 PRTC-B", "G.8272.1 ePRTC") of
+/// `quantity` ("tdev" or "mtie") against a curve (`values`, seconds of time error, at `tau`): `{ limit, pass }`,
+/// limit NaN and pass null where the mask says nothing; `masks` lists the names.
+#[wasm_bindgen(js_name = maskCheck, unchecked_return_type = "{ limit: Float64Array; pass: (boolean | null)[] }")]
+pub fn mask_check(mask: &str, quantity: &str, tau: &[f64], values: &[f64]) -> Result<JsValue, JsError> {
+    use stats::masks::{check, Mask, MaskQuantity};
+    if tau.len() != values.len() {
+        return Err(error("maskCheck: tau and values must have the same length"));
+    }
+    let (limit, pass) = check(
+        Mask::from_name(mask).map_err(error)?,
+        MaskQuantity::from_name(quantity).map_err(error)?,
+        tau,
+        values,
+    );
+    let pass: js_sys::Array = pass.iter().map(|p| p.map_or(JsValue::NULL, JsValue::from)).collect();
+    Ok(object(vec![("limit", f64s(&limit)), ("pass", pass.into())]))
+}
+
+/// The names of the ITU-T masks `maskCheck` knows.
+#[wasm_bindgen]
+pub fn masks() -> Vec<String> {
+    stats::masks::Mask::ALL.iter().map(|m| m.name().to_string()).collect()
+}
