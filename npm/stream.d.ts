@@ -24,6 +24,13 @@ export interface AnalysisOptions {
   estimator?: "avar" | "hvar" | "mvar";
   /** Further whole-record curves, streamed beside the Allan one (`overall` events carry them in `extras`). */
   curves?: ("hvar" | "mvar")[];
+  /** The unit of each column (or one for all): a rate unit (gyro), g | mg | ug | m/s2 (accelerometer), degC. */
+  units?: string | string[];
+  /** A temperature column, carried and averaged per window (windows events' `temperature`). */
+  temperature?: ColumnRef;
+  /** A bag's or MCAP file's sensor_msgs/Imu topic, and a sensor_msgs/Temperature topic joined as `temperature`. */
+  topic?: string;
+  temperatureTopic?: string;
 }
 
 export interface MetaEvent {

@@ -10,14 +10,6 @@ function exportEvents() {
   download(`${run.file.name.replace(/\.[^.]*$/, '')}-events.csv`, lines.join('\n') + '\n');
 }
 
-const CSV_HEADER = 'window,t_centre_s,m,tau_s,avar,adev,terms_valid,terms_total';
-
-// The terms a full window holds at m (W + 1 angle points: N − 2m second differences, N − 3m third differences,
-// N − 3m + 1 modified sums).
-function termsPerWindow(options, m) {
-  return options.window + 1 - (options.estimator === 'avar' ? 2 * m : options.estimator === 'hvar' ? 3 * m : 3 * m - 1);
-}
-
 // Rows of a CSV built per task: a long record's export (millions of rows) never freezes the page.
 const CSV_ROWS_PER_TASK = 20_000;
 
@@ -40,11 +32,7 @@ async function csvBlob(header, count, perWindow, row) {
 function davarCsv(current, channel) {
   const w = windowsOf(channel);
   const { m, tau } = current;
-  return csvBlob(CSV_HEADER, w.k.length, m.length, (i, j) => {
-    const cell = i * m.length + j;
-    const avar = w.avar[cell];
-    return `${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${avar},${w.adev[cell]},${w.termsValid[cell]},${termsPerWindow(current.options, m[j])}`;
-  });
+  return csvBlob(DAVAR_CSV_HEADER, w.k.length, m.length, (i, j) => davarCsvRow(w, i, j, m, tau, current.options));
 }
 
 function download(name, data, type = 'text/csv') {

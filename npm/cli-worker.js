@@ -1,0 +1,75 @@
+// A worker thread of davar's command line: one recording's analysis (the same analysis code as the page) and its
+// exports, written here so that the windows never cross to the main thread.
+import { createWriteStream } from 'node:fs';
+import { writeFile } from 'node:fs/promises';
+import { basename, join } from 'node:path';
+import { parentPort, workerData } from 'node:worker_threads';
+import { analyse } from './stream-node.js';
+import { WindowStore, DAVAR_CSV_HEADER, davarCsvRow } from './client.js';
+
+const { file, options, json, csv } = workerData;
+const base = basename(file).replace(/\.[^.]*$/, '');
+
+/** NaN and ±∞ as JSON null; typed arrays as arrays. */
+const plain = (key, value) => (ArrayBuffer.isView(value) ? Array.from(value) : typeof value === 'number' && !Number.isFinite(value) ? null : value);
+
+/** A channel's DAVAR CSV, as the page's export writes it, streamed to `path`. */
+function writeCsv(path, w, m, tau) {
+  return new Promise((resolve, reject) => {
+    const out = createWriteStream(path);
+    out.on('error', reject);
+    out.write(`${DAVAR_CSV_HEADER}\n`);
+    const rows = [];
+    for (let i = 0; i < w.k.length; i++) {
+      for (let j = 0; j < m.length; j++) rows.push(davarCsvRow(w, i, j, m, tau, options));
+      if (rows.length >= 20_000) out.write(`${rows.splice(0).join('\n')}\n`);
+    }
+    if (rows.length) out.write(`${rows.join('\n')}\n`);
+    out.end(resolve);
+  });
+}
+
+(async () => {
+  let meta = null;
+  let stores = [];
+  const overall = [];
+  let done = null;
+  let last = 0;
+  for await (const event of analyse(file, options, { workers: 1 })) {
+    if (event.type === 'meta') {
+      meta = event;
+      stores = event.channels.map(() => new WindowStore());
+    } else if (event.type === 'windows') stores[event.channel].add(event);
+    else if (event.type === 'overall') overall[event.channel] = event;
+    else if (event.type === 'progress' && Date.now() - last > 200) {
+      last = Date.now();
+      parentPort.postMessage({ type: 'progress', fraction: event.total > 0 && Number.isFinite(event.total) ? event.bytes / event.total : 0, samples: event.samples });
+    } else if (event.type === 'done') done = event;
+  }
+  if (!meta) throw new Error(`${basename(file)} holds no samples`);
+  const written = [];
+  try {
+    if (csv) {
+      for (const [c, name] of meta.channels.entries()) {
+        const path = join(csv, meta.channels.length > 1 ? `${base}-${name}-davar.csv` : `${base}-davar.csv`);
+        await writeCsv(path, stores[c].view(), meta.m, meta.tau);
+        written.push(path);
+      }
+    }
+    if (json) {
+      const channels = meta.channels.map((name, c) => {
+        const { adev, adevMin, adevMax, ...windows } = stores[c].view();
+        const o = overall[c] || {};
+        return { name, unit: meta.units?.[c] ?? null, windows, overall: o.result ?? null, extras: o.extras ?? {}, fit: o.fit ?? null, events: done?.events?.[c] ?? null };
+      });
+      const result = { file: basename(file), options, tau0: meta.tau0, m: meta.m, tau: meta.tau, terms: ['Q', 'N', 'B', 'K', 'R'], channels, report: done?.report ?? null };
+      const path = join(json, `${base}.json`);
+      await writeFile(path, JSON.stringify(result, plain));
+      written.push(path);
+    }
+  } catch (e) {
+    parentPort.postMessage({ type: 'failed', message: e.message, output: true });
+    return;
+  }
+  parentPort.postMessage({ type: 'done', samples: done?.samples ?? 0, windows: stores[0]?.count ?? 0, written });
+})().catch((e) => parentPort.postMessage({ type: 'failed', message: e.message || String(e) }));
