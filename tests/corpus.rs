@@ -182,9 +182,57 @@ fn field_formats() -> Vec<Case> {
     ]
 }
 
+/// ROS 1 bags and MCAP files, broken in the ways they break: cut inside a chunk, a length made huge, a chunk's
+/// bytes flipped under its CRC, an IMU topic of an unknown encoding, and the formats refused by name.
+fn robotics() -> Vec<Case> {
+    use common::ros_files::{cdr_imu, ros1_imu, Bag, Mcap};
+    let imu = |i: i64| 1_700_000_000_000_000_000 + i * 10_000_000;
+    let bag = Bag {
+        connections: vec![(0, "/imu".into(), "sensor_msgs/Imu".into())],
+        messages: (0..300).map(|i| (0, imu(i) as u64, ros1_imu(imu(i), [i as f64; 6]))).collect(),
+        compression: "bz2",
+        messages_per_chunk: 100,
+    }
+    .bytes();
+    let mcap = |encoding: &str| Mcap {
+        schemas: vec![(1, "sensor_msgs/msg/Imu".into())],
+        channels: vec![(1, 1, "/imu".into(), encoding.into())],
+        messages: (0..300).map(|i| (1, imu(i) as u64, cdr_imu(imu(i), [i as f64; 6]))).collect(),
+        compression: "lz4",
+        crc: true,
+        messages_per_chunk: 100,
+    }
+    .bytes();
+    let good = mcap("cdr");
+    let mut flipped = good.clone();
+    // Inside the first chunk's compressed records (after the magic, the header record and the chunk's fields).
+    flipped[8 + 9 + 4 + 4 + 4 + 11 + 9 + 60] ^= 0x40;
+    let mut huge = bag.clone();
+    // The first chunk record's data length (after the magic and the 4096-byte bag header record).
+    let chunk = 13 + 4096;
+    let header_len = u32::from_le_bytes(huge[chunk..chunk + 4].try_into().unwrap()) as usize;
+    huge[chunk + 4 + header_len..chunk + 8 + header_len].copy_from_slice(&u32::MAX.to_le_bytes());
+    vec![
+        with("a bz2 bag", bag.clone(), ReaderOptions::default(), Read { samples: 300, unreadable: 0, first_warning: "" }),
+        with("an lz4 MCAP", good.clone(), ReaderOptions::default(), Read { samples: 300, unreadable: 0, first_warning: "" }),
+        with("a bag cut inside a chunk", bag[..bag.len() / 2].to_vec(), ReaderOptions::default(), Error("the bag is cut short: its record at byte")),
+        with("a bag chunk of 4 GiB", huge, ReaderOptions::default(), Error("declares 4294967295 bytes of data, more than a chunk holds")),
+        with("an MCAP chunk flipped under its CRC", flipped, ReaderOptions::default(), Error("an MCAP chunk")),
+        with("an MCAP IMU in JSON", mcap("json"), ReaderOptions::default(), Error("topic /imu is not serialized as ROS 1 or CDR")),
+        with("a ROS 2 db3", b"SQLite format 3\0".iter().copied().chain([0u8; 100]).collect::<Vec<u8>>(), ReaderOptions::default(), Error("convert it to MCAP")),
+        with(
+            "an MCAP read as a bag",
+            good,
+            ReaderOptions { format: Format::from_name("rosbag").unwrap(), ..Default::default() },
+            Error("it is not a ROS 1 bag of format 2.0"),
+        ),
+    ]
+}
+
 fn corpus() -> Vec<Case> {
     let html = "<img src=x onerror=alert(1)>";
     let mut cases = field_formats();
+    cases.extend(robotics());
     cases.extend(vec![
         text(
             "empty file",
