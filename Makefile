@@ -5,18 +5,22 @@ export PATH := $(CURDIR)/node_modules/.bin:$(HOME)/.cargo/bin:$(PATH)
 
 WASM_PACK_FLAGS := --release --target no-modules --out-dir pkg/no-modules
 
-.PHONY: setup dist npm examples demo test test-native test-wasm test-e2e bench
+.PHONY: setup setup-demo dist npm examples demo test test-native test-wasm test-e2e bench
 
+# Every tool of the tests (the three browser engines); the demo needs only Chromium of them.
 setup:
 	bash scripts/setup.sh
 
-dist: setup
+setup-demo:
+	bash scripts/setup.sh demo
+
+dist: setup-demo
 	wasm-pack build $(WASM_PACK_FLAGS)
 	node scripts/build-dist.mjs
 	$(MAKE) --no-print-directory examples
 
 # The npm package (web, bundler and Node builds, streaming helper, custom element) in pkg/npm.
-npm: setup
+npm: setup-demo
 	node scripts/build-npm.mjs
 
 examples:
@@ -29,7 +33,7 @@ examples:
 demo: dist
 	node scripts/demo.mjs
 
-test: dist npm
+test: setup dist npm
 	$(MAKE) --no-print-directory test-native test-wasm test-e2e
 
 test-native:
@@ -42,5 +46,5 @@ test-wasm:
 test-e2e:
 	node --test --test-reporter=spec tests/e2e/
 
-bench: dist npm
+bench: setup dist npm
 	node benches/run.mjs

@@ -1,10 +1,39 @@
 #!/usr/bin/env bash
 # Installs the build and test tools that are missing; skips what is present at the right version.
 # Everything comes from package registries (crates.io, npm, Debian apt, rustup targets).
+#   scripts/setup.sh demo   what `make demo` needs: the wasm tools, Chromium, the npm packages
+#   scripts/setup.sh        all of it: also Firefox ESR, WebKitGTK's WebDriver and xvfb for the three-engine tests
+# The Debian packages and the npm packages download while cargo compiles the wasm tools, side by side.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+what=${1:-test}
 
 step() { printf '\n== setup: %s\n' "$*"; }
+
+pids=()
+# Debian's browsers, in the background.
+missing=()
+command -v chromium >/dev/null || missing+=(chromium)
+if [ "$what" != demo ]; then
+  command -v firefox-esr >/dev/null || missing+=(firefox-esr)
+  command -v WebKitWebDriver >/dev/null || missing+=(webkit2gtk-driver)
+  command -v xvfb-run >/dev/null || missing+=(xvfb xauth)
+fi
+if [ ${#missing[@]} -gt 0 ]; then
+  step "apt-get install ${missing[*]} (in the background)"
+  (
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq && apt-get install -y -qq "${missing[@]}" >/dev/null
+  ) &
+  pids+=($!)
+fi
+
+# The npm packages (playwright-core, binaryen's wasm-opt, …), in the background.
+if [ ! -d node_modules/playwright-core ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
+  step "npm ci (in the background)"
+  npm ci --no-audit --no-fund --loglevel=error &
+  pids+=($!)
+fi
 
 if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
   step "rustup target add wasm32-unknown-unknown"
@@ -26,21 +55,9 @@ if ! command -v wasm-pack >/dev/null; then
   cargo install --locked wasm-pack
 fi
 
-# The three browser engines the end-to-end tests drive, all from Debian: Chromium, Firefox ESR (WebDriver BiDi) and
-# WebKitGTK's WebKitWebDriver with its MiniBrowser, which needs an X display (xvfb-run).
-missing=()
-command -v chromium >/dev/null || missing+=(chromium)
-command -v firefox-esr >/dev/null || missing+=(firefox-esr)
-command -v WebKitWebDriver >/dev/null || missing+=(webkit2gtk-driver)
-command -v xvfb-run >/dev/null || missing+=(xvfb xauth)
-if [ ${#missing[@]} -gt 0 ]; then
-  step "apt-get install ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq "${missing[@]}" >/dev/null
-fi
-
-if [ ! -d node_modules/playwright-core ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
-  step "npm ci"
-  npm ci --no-audit --no-fund
+status=0
+for pid in "${pids[@]}"; do wait "$pid" || status=$?; done
+if [ "$status" -ne 0 ]; then
+  echo "setup: an install in the background failed (exit $status)" >&2
+  exit "$status"
 fi
