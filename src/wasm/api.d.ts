@@ -458,8 +458,10 @@ type NoiseParameterKey = "gyroscope_noise_density" | "gyroscope_random_walk" | "
  *  worst axis × inflate, every axis', and which are upper bounds (the term is not identifiable in the record). */
 export interface NoiseParameters extends Record<NoiseParameterKey, number> {
   update_rate: number;
-  perAxis: Record<NoiseParameterKey, Float64Array>;
-  bounded: Record<NoiseParameterKey, boolean>;
+  perAxis: Record<NoiseParameterKey, number[]>;
+  /** The random walks that are upper bounds (K not identifiable), and likewise the noise densities (N). */
+  bounded: { gyroscope_random_walk: boolean; accelerometer_random_walk: boolean };
+  densityBounded: { gyroscope_noise_density: boolean; accelerometer_noise_density: boolean };
   perAxisBounded: Record<NoiseParameterKey, boolean[]>;
   /** Kalibr's imu.yaml, with the discrete-time values at the rate in comments. */
   kalibr: string;

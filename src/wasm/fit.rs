@@ -244,22 +244,24 @@ pub fn noise_parameters(
         ("accelerometer_noise_density", &p.accelerometer_noise_density),
         ("accelerometer_random_walk", &p.accelerometer_random_walk),
     ];
+    let numbers = |values: Vec<JsValue>| JsValue::from(values.into_iter().collect::<js_sys::Array>());
     let per_axis = keys
         .iter()
-        .map(|&(k, q)| (k, f64s(&q.per_axis.iter().map(|v| v.value).collect::<Vec<_>>())))
+        .map(|&(k, q)| (k, numbers(q.per_axis.iter().map(|v| v.value.into()).collect())))
         .collect();
     let per_axis_bounded = keys
         .iter()
-        .map(|&(k, q)| {
-            let flags: js_sys::Array = q.per_axis.iter().map(|v| JsValue::from(v.bounded)).collect();
-            (k, flags.into())
-        })
+        .map(|&(k, q)| (k, numbers(q.per_axis.iter().map(|v| v.bounded.into()).collect())))
         .collect();
-    let bounded = keys.iter().map(|&(k, q)| (k, JsValue::from(q.bounded))).collect();
+    // `bounded` holds the random walks (shared/DESIGN.md §2c); the densities' flags are beside it.
+    let flags = |names: [usize; 2]| {
+        object(names.iter().map(|&i| (keys[i].0, JsValue::from(keys[i].1.bounded))).collect())
+    };
     let mut entries: Vec<(&str, JsValue)> = keys.iter().map(|&(k, q)| (k, q.value.into())).collect();
     entries.push(("update_rate", p.update_rate.into()));
     entries.push(("perAxis", object(per_axis)));
-    entries.push(("bounded", object(bounded)));
+    entries.push(("bounded", flags([1, 3])));
+    entries.push(("densityBounded", flags([0, 2])));
     entries.push(("perAxisBounded", object(per_axis_bounded)));
     entries.push(("kalibr", p.kalibr.as_str().into()));
     entries.push(("vins", p.vins.as_str().into()));
