@@ -40,7 +40,10 @@ ui.settingsInput.addEventListener('change', async () => {
   const file = ui.settingsInput.files[0];
   if (!file) return;
   try {
-    applySettings(parseSettings(await file.text()));
+    const settings = parseSettings(await file.text());
+    applySettings(settings);
+    // Loaded settings are the user's: a file chosen after them proposes no other window or step.
+    for (const key of ['window', 'step']) if (key in settings) ui[key].dataset.typed = 'settings';
     ui.error.textContent = '';
     setState(ui.status.dataset.state === 'running' ? 'running' : 'idle', `Settings loaded from ${file.name}.`);
   } catch (e) {
@@ -94,6 +97,8 @@ engine.ready = loadEngine().then(
   },
   (e) => fail(`The engine could not start: ${e.message}`),
 );
+// What the user types in the window and step wins over the proposal made when a file is chosen.
+for (const field of [ui.window, ui.step]) field.addEventListener('input', () => { field.dataset.typed = 'yes'; });
 ui.taus.addEventListener('change', () => {
   ui.mList.disabled = ui.taus.value !== 'list';
   if (!ui.mList.disabled) ui.mList.focus();

@@ -79,6 +79,8 @@ async function preview(file) {
   if (seen && seen.lines) lines = seen.lines.map((l) => (l.length > 200 ? `${l.slice(0, 200)}…` : l));
   else if (seen) lines = Array.from(seen.samples, (v) => String(v));
   if (report.unreadable > 0) notes.push(`${report.unreadable} unreadable value(s) in the first ${PREVIEW_BYTES / 1024} KiB`);
+  const proposed = proposeWindow(file, bytes.length, report);
+  if (proposed) notes.push(proposed);
   ui.detected.textContent = `${file.name}: ${notes.join('; ')}`;
   ui.preview.textContent = lines.join('\n');
   ui.previewBox.hidden = false;
@@ -105,6 +107,34 @@ async function listZipEntries(file, head) {
   ui.entry.replaceChildren(...entries.map((name) => new Option(name, name)));
   if (entries.includes(previous)) ui.entry.value = previous;
   ui.entryBox.hidden = entries.length === 0;
+}
+
+// The proposal for a record of N samples: windows of a twentieth of it, a tenth of a window apart (about 190
+// windows whatever the length), so that the surface spans the run's τ.
+const PROPOSED_WINDOWS_PER_RECORD = 20;
+const PROPOSED_STEPS_PER_WINDOW = 10;
+
+/**
+ * Proposes a window and a step in samples from the record's length, estimated from its size and what the preview
+ * read, into the fields the user has not typed in (what they type wins); returns what it proposed, or null.
+ */
+function proposeWindow(file, previewed, report) {
+  let samples = NaN;
+  // A bag's or MCAP file's IMU messages are listed from its index; another file's samples scale with its size
+  // (a compressed one's do not: it is not proposed for).
+  const listed = !ui.topicBox.hidden && ui.topic.selectedOptions[0];
+  if (listed) samples = Number(listed.textContent.match(/\(([\d,]+) messages\)/)?.[1].replace(/,/g, ''));
+  else if (!['rosbag', 'mcap'].includes(report.format) && !report.container && report.samples > 0 && previewed > 0) samples = (report.samples * file.size) / previewed;
+  if (!(samples >= 4 * PROPOSED_WINDOWS_PER_RECORD)) return null;
+  const window = Math.max(4, Math.round(samples / PROPOSED_WINDOWS_PER_RECORD));
+  const step = Math.max(1, Math.round(window / PROPOSED_STEPS_PER_WINDOW));
+  const proposals = [];
+  for (const [field, value] of [[ui.window, window], [ui.step, step]]) {
+    if (field.dataset.typed) continue;
+    field.value = String(value);
+    proposals.push(`${field === ui.window ? 'window' : 'step'} ${value.toLocaleString('en')}`);
+  }
+  return proposals.length ? `about ${Math.round(samples).toLocaleString('en')} samples: proposed ${proposals.join(' and ')} samples` : null;
 }
 
 /**
