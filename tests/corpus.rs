@@ -216,7 +216,7 @@ fn robotics() -> Vec<Case> {
         with("a bz2 bag", bag.clone(), ReaderOptions::default(), Read { samples: 300, unreadable: 0, first_warning: "" }),
         with("an lz4 MCAP", good.clone(), ReaderOptions::default(), Read { samples: 300, unreadable: 0, first_warning: "" }),
         with("a bag cut inside a chunk", bag[..bag.len() / 2].to_vec(), ReaderOptions::default(), Error("the bag is cut short: its record at byte")),
-        with("a bag chunk of 4 GiB", huge, ReaderOptions::default(), Error("declares 4294967295 bytes of data, more than a chunk holds")),
+        with("a bag chunk of 4 GiB", huge, ReaderOptions::default(), Error("a bag record declares 4294967295 bytes, more than a chunk holds")),
         with("an MCAP chunk flipped under its CRC", flipped, ReaderOptions::default(), Error("an MCAP chunk")),
         with("an MCAP IMU in JSON", mcap("json"), ReaderOptions::default(), Error("topic /imu is not serialized as ROS 1 or CDR")),
         with("a ROS 2 db3", b"SQLite format 3\0".iter().copied().chain([0u8; 100]).collect::<Vec<u8>>(), ReaderOptions::default(), Error("convert it to MCAP")),

@@ -10,6 +10,8 @@ function showEvents(channel) {
     return `variance ${span}: ${how}`;
   };
   ui.events.replaceChildren(...channel.events.map((e) => Object.assign(document.createElement('li'), { textContent: describe(e) })));
+  // Episodes come with the run's end: before it there are none yet, after it none were found.
+  ui.events.classList.toggle('final', Boolean(run && run.results.done));
 }
 
 // Redraws while results stream in: at least 4 a second while the file streams, to watch them grow. A redraw's

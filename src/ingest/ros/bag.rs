@@ -4,7 +4,7 @@
 //! records (0x05, compressed as a whole); the index (0x04) and chunk-info (0x06) records are skipped while
 //! streaming and read only to list the topics.
 
-use super::chunk::{decompress, MAX_CHUNK_BYTES};
+use super::chunk::decompress;
 use super::messages::Encoding;
 use super::{Next, Records, Sink, Topic};
 use crate::ingest::{ReadError, ReadReport};
@@ -188,16 +188,9 @@ impl BagParser {
                 .map_err(|e| at_byte(format!("a bag record's header: {e}")))?;
             let op = fields.op().map_err(|e| at_byte(format!("a bag record: {e}")))?;
             let total = 8 + header_len + data_len;
-            if !matches!(op, OP_MESSAGE | OP_CHUNK | OP_CONNECTION) {
-                return Ok(Next::Skip(total));
-            }
-            if data_len > MAX_CHUNK_BYTES {
-                return Err(at_byte(format!(
-                    "a bag record declares {data_len} bytes of data, more than a chunk holds ({MAX_CHUNK_BYTES}): the file is corrupt"
-                )));
-            }
-            if (rest.len() as u64) < total {
-                return Ok(Next::More);
+            let wanted = matches!(op, OP_MESSAGE | OP_CHUNK | OP_CONNECTION);
+            if let Some(next) = Next::framing(wanted, data_len, total, rest.len(), || format!("byte {at}: a bag record"))? {
+                return Ok(next);
             }
             let data = &rest[8 + header_len as usize..total as usize];
             if op == OP_CHUNK {

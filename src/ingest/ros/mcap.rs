@@ -6,7 +6,7 @@
 
 use std::collections::HashMap;
 
-use super::chunk::{decompress, MAX_CHUNK_BYTES};
+use super::chunk::decompress;
 use super::messages::Encoding;
 use super::{Next, Records, Sink, Topic};
 use crate::ingest::{ReadError, ReadReport};
@@ -208,16 +208,10 @@ impl McapParser {
             if op == OP_DATA_END || op == OP_FOOTER {
                 return Ok(Next::End);
             }
-            if !matches!(op, OP_SCHEMA | OP_CHANNEL | OP_MESSAGE | OP_CHUNK) {
-                return Ok(Next::Skip(total));
-            }
-            if len > MAX_CHUNK_BYTES {
-                return Err(ReadError(format!(
-                    "byte {at}: an MCAP record (opcode 0x{op:02x}) declares {len} bytes, more than a chunk holds ({MAX_CHUNK_BYTES}): the file is corrupt"
-                )));
-            }
-            if (rest.len() as u64) < total {
-                return Ok(Next::More);
+            let wanted = matches!(op, OP_SCHEMA | OP_CHANNEL | OP_MESSAGE | OP_CHUNK);
+            let what = || format!("byte {at}: an MCAP record (opcode 0x{op:02x})");
+            if let Some(next) = Next::framing(wanted, len, total, rest.len(), what)? {
+                return Ok(next);
             }
             let content = &rest[RECORD_PREFIX..total as usize];
             if op == OP_CHUNK {

@@ -83,6 +83,31 @@ pub(super) enum Next {
     End,
 }
 
+impl Next {
+    /// What to do with a record of `total` bytes (`declared` of them its body) that `available` bytes have
+    /// arrived of: skip it if not `wanted`, refuse a body beyond a chunk's bound (`what` names the record), wait
+    /// for the rest; None once it is complete and wanted.
+    pub fn framing(
+        wanted: bool,
+        declared: u64,
+        total: u64,
+        available: usize,
+        what: impl Fn() -> String,
+    ) -> Result<Option<Next>, ReadError> {
+        if !wanted {
+            return Ok(Some(Next::Skip(total)));
+        }
+        if declared > chunk::MAX_CHUNK_BYTES {
+            return Err(ReadError(format!(
+                "{} declares {declared} bytes, more than a chunk holds ({}): the file is corrupt",
+                what(),
+                chunk::MAX_CHUNK_BYTES
+            )));
+        }
+        Ok(((available as u64) < total).then_some(Next::More))
+    }
+}
+
 /// A file's bytes as they arrive, cut into records after its magic: each record is handed over once complete, so
 /// the bytes held are at most one record.
 pub(super) struct Records {
