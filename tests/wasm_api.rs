@@ -604,8 +604,8 @@ fn stability_computes_the_family_and_refuses_what_it_does_not() {
         .zip(f64s(&t, "devHi"))
         .all(|(lo, hi)| *lo < hi));
     assert_rejected(
-        stability(&w, opts(r#"{"tau0": 0.1, "estimator": "theoh"}"#)),
-        "theoh",
+        stability(&w, opts(r#"{"tau0": 0.1, "estimator": "theo2"}"#)),
+        "theo2",
         "unknown estimator",
     );
     assert_rejected(

@@ -539,8 +539,8 @@ mod tests {
         .unwrap();
         assert!(omit.terms[0] < zero.terms[0] && omit.dev.iter().all(|v| v.is_finite()));
         assert!(zero.dev[0] > omit.dev[0] * 0.9);
-        let e = Estimator::from_name("theoh").unwrap_err();
-        assert!(e.to_string().contains("unknown estimator \"theoh\""), "{e}");
+        let e = Estimator::from_name("theo2").unwrap_err();
+        assert!(e.to_string().contains("unknown estimator \"theo2\""), "{e}");
         assert_eq!(
             Estimator::from_name("allan").unwrap_err().option,
             "estimator"
