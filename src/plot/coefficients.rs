@@ -130,6 +130,7 @@ pub fn draw_coefficients<DB: DrawingBackend>(
             .y_labels(3)
             .y_label_formatter(&|v| format!("{v:.1e}"))
             .x_desc("window centre (s)")
+            .x_label_formatter(&|v| super::tick(*v))
             .draw()
             .map_err(plot_error)?;
         // Runs of consecutive significant windows, so that lines never bridge a gap.

@@ -91,6 +91,7 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         .configure_mesh()
         .disable_mesh()
         .x_desc(map.across.unwrap_or("window centre (s)"))
+        .x_label_formatter(&|v| super::tick(*v))
         .y_desc("τ (s)")
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .draw()

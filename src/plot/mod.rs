@@ -65,3 +65,32 @@ fn placeholder<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, message: &str)
     area.draw(&Text::new(message, (20, 20), ("sans-serif", 16)))
         .map_err(plot_error)
 }
+
+/// A linear axis' tick as a reader writes it: no needless decimals ("1000", "2.5", "0.125"), at most four
+/// significant digits.
+fn tick(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let digits = (4 - 1 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+#[cfg(test)]
+mod tick_tests {
+    #[test]
+    fn ticks_have_no_needless_decimals() {
+        assert_eq!(super::tick(1000.0), "1000");
+        assert_eq!(super::tick(2000.0000000001), "2000");
+        assert_eq!(super::tick(2.5), "2.5");
+        assert_eq!(super::tick(0.125), "0.125");
+        assert_eq!(super::tick(-350.0), "-350");
+        assert_eq!(super::tick(0.0), "0");
+        assert_eq!(super::tick(12345.0), "12345");
+    }
+}
