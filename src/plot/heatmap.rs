@@ -160,6 +160,16 @@ fn colour_bar<DB: DrawingBackend>(
     let label = |text: String, at: (i32, i32)| area.draw(&Text::new(text, at, font.clone()));
     label(format!("{hi:.2}"), (x + width + 3, y)).map_err(plot_error)?;
     label(format!("{lo:.2}"), (x + width + 3, y + h - 11)).map_err(plot_error)?;
+    // Ticks at round values between the ends, labelled where they clear the end labels.
+    let row = |v: f64| y + ((hi - v) / (hi - lo) * h as f64).round() as i32;
+    for v in bar_ticks(lo, hi) {
+        let at = row(v);
+        area.draw(&PathElement::new(vec![(x + width, at), (x + width + 3, at)], BLACK))
+            .map_err(plot_error)?;
+        if at - y > 14 && y + h - at > 16 {
+            label(super::tick(v), (x + width + 5, at - 5)).map_err(plot_error)?;
+        }
+    }
     let missing = y + h + 6;
     area.draw(&Rectangle::new(
         [(x, missing), (x + width, missing + 10)],
@@ -167,6 +177,24 @@ fn colour_bar<DB: DrawingBackend>(
     ))
     .map_err(plot_error)?;
     label("none".into(), (x + width + 3, missing)).map_err(plot_error)
+}
+
+/// Round values strictly between `lo` and `hi` (log10 units), three to six of them where the span allows.
+fn bar_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let span = hi - lo;
+    if !(span > 0.0 && span.is_finite()) {
+        return Vec::new();
+    }
+    let step = [0.05, 0.1, 0.2, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .find(|s| span / s <= 6.0)
+        .unwrap_or(10.0);
+    let first = (lo / step).floor() as i64 + 1;
+    (first..)
+        .map(|i| i as f64 * step)
+        .take_while(|v| *v < hi)
+        .filter(|v| *v > lo)
+        .collect()
 }
 
 /// RGBA pixels of the plotting area, `(width, height)`, over time `t0..t1` across and τ between `tau_edges` (log)
@@ -241,6 +269,13 @@ fn edges_log(tau: &[f64]) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_colour_bar_has_round_ticks_between_its_ends() {
+        assert_eq!(bar_ticks(-2.17, -0.46), [-2.0, -1.5, -1.0, -0.5]);
+        assert_eq!(bar_ticks(0.0, 0.3), [0.05, 0.1, 0.15000000000000002, 0.2, 0.25]);
+        assert!(bar_ticks(1.0, 1.0).is_empty());
+    }
 
     #[test]
     fn each_pixel_takes_the_cell_under_its_centre() {
