@@ -1,13 +1,15 @@
 // A worker thread of davar's command line: one recording's analysis (the same analysis code as the page) and its
 // exports, written here so that the windows never cross to the main thread.
 import { createWriteStream } from 'node:fs';
-import { writeFile } from 'node:fs/promises';
+import { open, stat, writeFile } from 'node:fs/promises';
+import { createRequire } from 'node:module';
 import { basename, join } from 'node:path';
 import { parentPort, workerData } from 'node:worker_threads';
 import { analyse } from './stream-node.js';
-import { WindowStore, DAVAR_CSV_HEADER, davarCsvRow } from './client.js';
+import { WindowStore, DAVAR_CSV_HEADER, davarCsvRow, reportDocument } from './client.js';
 
-const { file, options, json, csv } = workerData;
+const api = createRequire(import.meta.url)('./node/davar.js');
+const { file, options, json, csv, report } = workerData;
 const base = basename(file).replace(/\.[^.]*$/, '');
 
 /** NaN and ±∞ as JSON null; typed arrays as arrays. */
@@ -27,6 +29,58 @@ function writeCsv(path, w, m, tau) {
     if (rows.length) out.write(`${rows.join('\n')}\n`);
     out.end(resolve);
   });
+}
+
+/** The SHA-256 of the file, read 4 MiB at a time. */
+async function digest(path) {
+  const handle = await open(path, 'r');
+  const hasher = new api.Sha256();
+  try {
+    const buffer = new Uint8Array(4 << 20);
+    for (;;) {
+      const { bytesRead } = await handle.read(buffer, 0, buffer.length, null);
+      if (bytesRead === 0) return hasher.hex();
+      hasher.update(buffer.subarray(0, bytesRead));
+    }
+  } finally {
+    hasher.free();
+    await handle.close();
+  }
+}
+
+const ACCEL_UNITS = ['g', 'mg', 'ug', 'm/s2'];
+
+/** The report's input (www/shared/report.js) from the run's events: no plots, which are the page's. */
+async function reportRun(meta, overall, done) {
+  const rows = (e) => (e ? Array.from(e.start, (start, i) => ({ kind: e.kind[i], start, end: e.end[i], strength: e.strength[i] })) : []);
+  const fits = { gyro: [], accel: [] };
+  const units = { gyro: [], accel: [] };
+  const channels = meta.channels.map((name, c) => {
+    // A channel whose unit nothing names is taken in the page's default, °/h.
+    const unit = meta.units?.[c] ?? 'deg/h';
+    const kind = ACCEL_UNITS.includes(unit) ? 'accel' : 'gyro';
+    const fit = overall[c]?.fit?.fit ?? null;
+    let terms = null;
+    if (fit) {
+      const sheet = (f) => api.datasheetTerms(f.Q, f.N, f.B, f.K, f.R, unit);
+      const values = sheet(fit);
+      terms = { values: values.values, errors: sheet(fit.err).values, units: values.units, tauLo: fit.tauLo, tauHi: fit.tauHi };
+      if (unit !== 'none') {
+        fits[kind].push(fit);
+        units[kind].push(unit);
+      }
+    }
+    return { name, unit, kind, overall: overall[c]?.result ?? null, terms, events: rows(done?.events?.[c]) };
+  });
+  let noiseParameters;
+  if (fits.gyro.length + fits.accel.length > 0 && new Set(units.gyro).size <= 1 && new Set(units.accel).size <= 1) {
+    noiseParameters = api.noiseParameters({ gyro: fits.gyro, accel: fits.accel, gyroUnit: units.gyro[0], accelUnit: units.accel[0], rateHz: 1 / meta.tau0, ...(options.topic ? { topic: options.topic } : {}) }).kalibr;
+  }
+  const { size } = await stat(file);
+  return {
+    file: { name: basename(file), size, sha256: await digest(file) }, version: api.version(), settings: options,
+    tau0: meta.tau0, samples: done?.samples ?? 0, channels, noiseParameters,
+  };
 }
 
 (async () => {
@@ -55,6 +109,11 @@ function writeCsv(path, w, m, tau) {
         await writeCsv(path, stores[c].view(), meta.m, meta.tau);
         written.push(path);
       }
+    }
+    if (report) {
+      const path = join(report, `${base}-report.html`);
+      await writeFile(path, reportDocument(await reportRun(meta, overall, done)));
+      written.push(path);
     }
     if (json) {
       const channels = meta.channels.map((name, c) => {

@@ -10,7 +10,8 @@ import { availableParallelism } from 'node:os';
 import { Worker } from 'node:worker_threads';
 
 const USAGE = `usage: davar analyse FILE… [--settings S.json] [--columns C,…] [--units U,…] [--temperature COLUMN]
-       [--topic TOPIC] [--tau0 S] [--window N] [--step N] [--json DIR] [--csv DIR] [--workers N] [--quiet]
+       [--topic TOPIC] [--tau0 S] [--window N] [--step N] [--json DIR] [--csv DIR] [--report DIR] [--workers N]
+       [--quiet]
 
   --settings S.json  the page's settings file (Export settings); the flags below override it
   --columns C,…      the columns (index or header name) analysed side by side
@@ -19,6 +20,7 @@ const USAGE = `usage: davar analyse FILE… [--settings S.json] [--columns C,…
   --topic TOPIC      a bag's or MCAP file's sensor_msgs/Imu topic
   --json DIR         write FILE.json: every channel's windows, whole-record curve, fit and episodes
   --csv DIR          write the DAVAR CSV of each channel, as the page's Export DAVAR CSV
+  --report DIR       write FILE-report.html: the page's report (its tables; the plots are the page's)
   --workers N        files analysed at once, a worker thread each (default: the cores)
 
 exit codes: 0 every file analysed; 1 a file could not be read or analysed; 2 the command line or settings are
@@ -57,7 +59,7 @@ export function parseArguments(argv) {
   if (command !== 'analyse' && command !== 'analyze') throw new UsageError(command ? `unknown command "${command}"` : 'no command');
   const files = [];
   const flags = {};
-  const valued = ['settings', 'columns', 'units', 'temperature', 'topic', 'tau0', 'window', 'step', 'json', 'csv', 'workers'];
+  const valued = ['settings', 'columns', 'units', 'temperature', 'topic', 'tau0', 'window', 'step', 'json', 'csv', 'report', 'workers'];
   for (let i = 0; i < rest.length; i++) {
     const arg = rest[i];
     if (arg === '--quiet') flags.quiet = true;
@@ -69,7 +71,7 @@ export function parseArguments(argv) {
     } else files.push(arg);
   }
   if (files.length === 0) throw new UsageError('no FILE to analyse');
-  if (!flags.json && !flags.csv) throw new UsageError('nothing to write: give --json DIR, --csv DIR or both');
+  if (!flags.json && !flags.csv && !flags.report) throw new UsageError('nothing to write: give --json DIR, --csv DIR or --report DIR');
   const workers = flags.workers === undefined ? availableParallelism() : Number(flags.workers);
   if (!Number.isInteger(workers) || workers < 1) throw new UsageError(`option --workers: "${flags.workers}" is not a whole number ≥ 1`);
   return { files, flags, workers };
@@ -135,7 +137,7 @@ export async function main(argv) {
   try {
     run = parseArguments(argv);
     run.options = await optionsOf(run.flags);
-    for (const dir of [run.flags.json, run.flags.csv].filter(Boolean)) await mkdir(dir, { recursive: true });
+    for (const dir of [run.flags.json, run.flags.csv, run.flags.report].filter(Boolean)) await mkdir(dir, { recursive: true });
   } catch (e) {
     process.stderr.write(`davar: ${e.message}\n${e instanceof UsageError ? `\n${USAGE}\n` : ''}`);
     return e instanceof UsageError ? EXIT.USAGE : EXIT.OUTPUT;
@@ -145,7 +147,7 @@ export async function main(argv) {
   let worst = EXIT.OK;
   const one = (file) => new Promise((resolve) => {
     const thread = new Worker(new URL('./cli-worker.js', import.meta.url), {
-      workerData: { file, options: run.options, json: run.flags.json, csv: run.flags.csv },
+      workerData: { file, options: run.options, json: run.flags.json, csv: run.flags.csv, report: run.flags.report },
     });
     thread.on('message', (msg) => {
       if (msg.type === 'progress') bar.update(file, `${(100 * msg.fraction).toFixed(0)} %, ${msg.samples.toLocaleString('en')} samples`);

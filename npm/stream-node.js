@@ -13,6 +13,9 @@ import { abortError, eventQueue, normalise, splitOptions, workerRun } from './qu
 
 const api = createRequire(import.meta.url)('./node/davar.js');
 
+// The report of a run as one self-contained HTML document (the page and the command line write it too).
+export { reportDocument as report } from './client.js';
+
 export async function pathSource(path) {
   const handle = await open(path, 'r');
   const { size } = await handle.stat();

@@ -99,3 +99,34 @@ export function analyse(
   options: AnalysisOptions,
   init?: { signal?: AbortSignal; workers?: number },
 ): AsyncIterableIterator<AnalysisEvent>;
+
+/** A channel of a report: its unit and kind, whole-record curve, fit in datasheet units, and episodes. */
+export interface ReportChannel {
+  name: string;
+  unit: string;
+  kind: "gyro" | "accel";
+  overall: { m: ArrayLike<number>; tau: ArrayLike<number>; adev: ArrayLike<number>; adevLo: ArrayLike<number>; adevHi: ArrayLike<number>; edf: ArrayLike<number> } | null;
+  /** The whole-record fit in datasheet units (datasheetTerms of the fit and of its err), with its τ span. */
+  terms: { values: ArrayLike<number>; errors: ArrayLike<number>; units: string[]; tauLo: number; tauHi: number } | null;
+  events: { kind: string; start: number; end: number; strength: number }[];
+}
+
+/** What a report holds: the recording's identity, the settings, the channels, and optional text and plots. */
+export interface ReportRun {
+  file: { name: string; size: number; sha256: string };
+  version: string;
+  date?: string;
+  settings: Record<string, unknown>;
+  tau0: number;
+  samples: number;
+  channels: ReportChannel[];
+  readings?: string;
+  /** Kalibr's imu.yaml (noiseParameters().kalibr). */
+  noiseParameters?: string;
+  temperature?: string;
+  /** Plots as data: URLs, by the section they belong to. */
+  images?: { caption: string; src: string; section: "adev" | "temperature" | "surface" }[];
+}
+
+/** The report of a run as one self-contained HTML document: no request of any kind, a print stylesheet. */
+export function report(run: ReportRun): string;

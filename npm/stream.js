@@ -3,6 +3,9 @@
 // same analysis code as the page.
 import { normalise, splitOptions, workerRun } from './queue.js';
 
+// The report of a run as one self-contained HTML document (the page and the command line write it too).
+export { reportDocument as report } from './client.js';
+
 export function analyse(source, options, { signal, workers = navigator.hardwareConcurrency || 1 } = {}) {
   if (!(source instanceof Blob)) throw new TypeError('analyse: in a browser the source must be a File or Blob');
   if (!Number.isInteger(workers) || workers < 1) throw new TypeError(`analyse: workers must be a whole number of at least 1 (got ${workers})`);

@@ -40,7 +40,7 @@ test('assemble inlines the wasm byte for byte and builds the worker from glue, s
 test('the built page loads only its own files and the built wasm', () => {
   const html = readFileSync(join(root, 'dist', 'index.html'), 'utf8');
   const sources = [...html.matchAll(/(?:src|href)="([^"]+)"/g)].map((m) => m[1]);
-  assert.deepEqual(sources, ['style.css', 'manifest.webmanifest', 'icon.svg', 'davar.js', 'bundle.js', 'shared/messages.js', 'client/results.js', ...PAGE_SCRIPTS]);
+  assert.deepEqual(sources, ['style.css', 'manifest.webmanifest', 'icon.svg', 'davar.js', 'bundle.js', 'shared/messages.js', 'shared/csv.js', 'shared/report.js', 'client/results.js', ...PAGE_SCRIPTS]);
   assert.doesNotMatch(html, /type="module"/, 'module scripts are blocked from file://');
   const bundle = readFileSync(join(root, 'dist', 'bundle.js'), 'utf8');
   const b64 = bundle.match(/DAVAR_WASM_BASE64 = "([^"]+)"/)[1];

@@ -5,6 +5,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { createHash } from 'node:crypto';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { launch, openPage, analyse, download } from './browser.mjs';
@@ -36,7 +37,7 @@ test('npx davar analyse writes the page\'s DAVAR CSV byte for byte, for files an
   await page.close();
 
   const out = join(dir, 'out');
-  const run = davar('analyse', file, join(dir, 'second.csv'), '--settings', settings.path, '--csv', out, '--json', out, '--workers', '2');
+  const run = davar('analyse', file, join(dir, 'second.csv'), '--settings', settings.path, '--csv', out, '--json', out, '--report', out, '--workers', '2');
   assert.equal(run.status, 0, run.stderr);
   assert.match(run.stderr, /bench\.csv: done, 8,000 samples/);
   assert.equal(readFileSync(join(out, 'bench-gy-davar.csv'), 'utf8'), fromPage.text);
@@ -44,6 +45,13 @@ test('npx davar analyse writes the page\'s DAVAR CSV byte for byte, for files an
   assert.deepEqual(json.channels.map((c) => c.name), ['gx', 'gy']);
   assert.equal(json.report.unreadable, 1);
   assert.ok(readFileSync(join(out, 'second-gx-davar.csv'), 'utf8').startsWith('window,t_centre_s,m,tau_s,avar,adev,terms_valid,terms_total\n'));
+  // The report: the recording's SHA-256, the version, the ADEV the JSON holds, no reference outside itself.
+  const report = readFileSync(join(out, 'bench-report.html'), 'utf8');
+  assert.ok(report.includes(createHash('sha256').update(readFileSync(file)).digest('hex')));
+  assert.match(report, /davar \d+\.\d+\.\d+/);
+  assert.ok(report.includes(`<td>${json.channels[0].overall.adev[0].toPrecision(6)}</td>`));
+  assert.match(report, /angle random walk/);
+  assert.doesNotMatch(report, /<script|src="(?!data:)|href=/);
 });
 
 test('the exit code says what failed: a file (1), the command line (2), an output (3)', () => {

@@ -40,10 +40,9 @@ function scheduleDraw(current) {
   }, wait);
 }
 
-const FIT_TERMS = [['Q', 'quantization'], ['N', 'angle random walk'], ['B', 'bias instability'], ['K', 'rate random walk'], ['R', 'rate ramp']];
-// An accelerometer's terms as IEEE Std 1293 names them.
-const ACCEL_TERM_NAMES = { Q: 'velocity quantization', N: 'velocity random walk', B: 'bias instability', K: 'acceleration random walk', R: 'acceleration ramp' };
-const termName = (term, name, kind) => (kind === 'accel' ? ACCEL_TERM_NAMES[term] : name);
+// The five terms and their names (shared/report.js): a gyro's as IEEE Std 952, an accelerometer's as IEEE Std 1293.
+const FIT_TERMS = Object.entries(TERM_NAMES.gyro);
+const termName = (term, name, kind) => (kind === 'accel' ? TERM_NAMES.accel[term] : name);
 
 /**
  * The fit table: per channel side by side the fitted value, its ±1σ and the Annex C reading off the curve; a term
