@@ -300,3 +300,32 @@ fn broken_bags_and_mcap_files_say_what_and_where() {
     assert!(report.warnings[0].contains("is unreadable (cut short"), "{:?}", report.warnings);
     assert_eq!(frames.len(), 200 * 6);
 }
+
+#[test]
+fn an_analysis_of_a_bag_carries_its_thermometer_beside_the_six_axes() {
+    use davar::analysis::{Analysis, AnalysisConfig};
+    use davar::stats::DavarConfig;
+    let bytes = two_imus("bz2", &regular(2000)).bytes();
+    let mut config = AnalysisConfig::new(DavarConfig::new(0.01, 400, 200));
+    config.reader = ReaderOptions { temperature_topic: Some("/temp".into()), ..six(Some("/imu0")) };
+    config.temperature = Some(ColumnSelector::Name("temperature".into()));
+    let mut analysis = Analysis::new(config).unwrap();
+    for piece in bytes.chunks(10_000) {
+        analysis.push(piece).unwrap();
+        while analysis.work(1000).unwrap() {}
+    }
+    analysis.finish().unwrap();
+    while analysis.work(1000).unwrap() {}
+    let meta = analysis.meta().unwrap().clone();
+    assert_eq!(meta.channels, SIX);
+    assert_eq!(meta.temperature.as_deref(), Some("temperature"));
+    assert_eq!(meta.units[0].map(|u| u.name()), Some("rad/s"));
+    assert_eq!(meta.units[5].map(|u| u.name()), Some("m/s2"));
+    let w = analysis.take_windows(0);
+    assert_eq!(w.temperature.len(), w.windows.count());
+    // Window k covers messages 200k … 200k + 399, whose temperatures step 0.1 °C every ten messages.
+    for (i, &k) in w.windows.k.iter().enumerate() {
+        let mean = (200 * k as usize..200 * k as usize + 400).map(|j| 20.0 + (j / 10 * 10) as f64 / 10.0).sum::<f64>() / 400.0;
+        assert!((w.temperature[i] - mean).abs() < 1e-9, "window {k}: {} vs {mean}", w.temperature[i]);
+    }
+}
