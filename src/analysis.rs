@@ -127,7 +127,7 @@ pub struct WindowBatch {
     pub windows: DavarWindows,
     pub coefficients: Vec<f64>,
     pub errors: Vec<f64>,
-    /// The temperature column's mean over each window (empty without one; NaN where a window has none).
+    /// The temperature column's mean over each window (NaN without one, or where a window has none).
     pub temperature: Vec<f64>,
 }
 
@@ -181,14 +181,14 @@ impl Channel {
             return;
         }
         let pending = &mut self.pending;
-        if let Some(t) = temperature {
-            let mean = |k: u32| {
-                (k as u64).checked_sub(t.first).and_then(|i| t.pending.get(i as usize)).copied()
-            };
-            pending
-                .temperature
-                .extend(batch.k.iter().map(|&k| mean(k).unwrap_or(f64::NAN)));
-        }
+        // One temperature a window, NaN without a temperature column or where a window has none.
+        let mean = |k: u32| {
+            let t = temperature?;
+            (k as u64).checked_sub(t.first).and_then(|i| t.pending.get(i as usize)).copied()
+        };
+        pending
+            .temperature
+            .extend(batch.k.iter().map(|&k| mean(k).unwrap_or(f64::NAN)));
         self.next_window = batch.k.last().map_or(self.next_window, |&k| k as u64 + 1);
         if let Some(fitter) = &self.fitter {
             let fits = fitter.fit_rows(&batch.avar, &batch.terms_valid);

@@ -268,7 +268,7 @@ async function drawAll(current) {
         quantity = `ADEV, ${ui.surface.value === 'lo' ? 'lower' : 'upper'} 68.3 % bound`;
       }
     }
-    if (ui.surface.value === 'temperature' && w.temperature.length > 0) {
+    if (ui.surface.value === 'temperature' && w.temperature.some(Number.isFinite)) {
       // τ × temperature: the windows in view binned by their mean temperature.
       const bins = await awaitFree(engine.tools.call('temperatureBins', w.temperature, w.avar, w.taus, TEMPERATURE_BINS));
       if (superseded()) return busy;
