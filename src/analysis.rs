@@ -34,6 +34,7 @@ use crate::stats::input::ToRate;
 use crate::stats::noise_fit::{fit_noise, FitSettings, NoiseFit};
 use crate::stats::readings::{annex_c_readings, line_readings, LineReadings, Reading};
 use crate::stats::{AllanResult, AllanStream, Davar, DavarConfig, DavarEstimator, DavarWindows};
+use crate::stats::spectrum::{Spectrum, WelchStream};
 use crate::stats::temperature::WindowMeans;
 use crate::stats::units::ChannelUnit;
 use crate::stats::{InputKind, TauGrid};
@@ -44,6 +45,12 @@ use std::rc::Rc;
 
 /// Largest m of the whole-record curves: a stream holds about 2·m samples (16 MiB a channel at this cap).
 pub const OVERALL_MAX_M: u32 = 1 << 20;
+
+/// The whole-record PSD's segments (Welch): of this many samples (fewer in a short record), and at most about
+/// `PSD_MOST_SEGMENTS` of them, spread evenly over the record where its size is known, so that its cost stays a few
+/// milliseconds whatever the length.
+const PSD_SEGMENT: u64 = 4096;
+const PSD_MOST_SEGMENTS: u64 = 256;
 
 /// What to compute. The page runs the windows and the whole-record curves in two workers, one core each.
 #[derive(Debug, Clone, PartialEq)]
@@ -166,6 +173,8 @@ struct Channel {
     /// for together, and computing it (with its intervals) is the costly part.
     curve: RefCell<Option<(u64, Rc<AllanResult>)>>,
     extras: Vec<(DavarEstimator, AllanStream)>,
+    /// The whole record's PSD (Welch), beside its curves.
+    spectrum: Option<WelchStream>,
     /// In the band that streams the curves: the latest whole-record sums of every other band's DAVAR, by band.
     /// The curve of the DAVAR's estimator leaves the m they keep to them (and to this band's own DAVAR).
     given: Vec<Vec<RecordSums>>,
@@ -342,6 +351,11 @@ impl Analysis {
             Ok::<_, OptionError>(curve)
         };
         let ranges = Band::ranges(c.band.count, m.len(), self.curve_taus(max_m, &kept));
+        // The samples the size allows (as max_m takes them, 4 bytes each: an upper bound): a short record gets
+        // shorter segments, a long one every stride-th.
+        let most_samples = c.size_bytes.map(|size| size / 4 / self.width.max(1) as u64);
+        let segment = most_samples.map_or(PSD_SEGMENT, |n| (n / 8).clamp(64, PSD_SEGMENT).next_power_of_two().min(PSD_SEGMENT));
+        let stride = most_samples.map_or(1, |n| (n / (segment / 2)).div_ceil(PSD_MOST_SEGMENTS).max(1));
         let own = ranges.get(c.band.index).cloned().unwrap_or_default();
         // Band 0 fits and finds the episodes in the whole rows; the other bands only compute their columns.
         let whole_rows = grid.is_some() && c.band.is_lead();
@@ -388,6 +402,7 @@ impl Analysis {
             given: vec![Vec::new(); c.band.count],
             gaps: GapFinder::default(),
             next_window: 0,
+            spectrum: c.overall.then(|| WelchStream::new(segment as usize, tau0, stride)),
         })
     }
 
@@ -462,6 +477,9 @@ impl Analysis {
                 overall.push(&rate)?;
                 for (_, stream) in &mut channel.extras {
                     stream.push(&rate)?;
+                }
+                if let Some(spectrum) = &mut channel.spectrum {
+                    spectrum.push(&rate);
                 }
                 channel.gaps.push(&rate);
             }
@@ -647,6 +665,12 @@ impl Analysis {
             readings: line_readings(&o.tau, &o.adev),
             annex_c: annex_c_readings(&o.tau, &o.adev, Some(&o.edf)),
         })
+    }
+
+    /// The whole record's one-sided PSD (Welch, Hann, half-overlapping segments) of `channel` so far; None without
+    /// the overall part or before a whole segment.
+    pub fn psd(&self, channel: usize) -> Option<Spectrum> {
+        self.channels.get(channel)?.spectrum.as_ref()?.spectrum()
     }
 
     /// Episodes of `channel`: variance changes and drifts from its DAVAR (only of an Allan surface, whose law the

@@ -468,3 +468,26 @@ fn a_temperature_column_is_carried_and_averaged_per_window() {
     let only = config(Some(ColumnSelector::Name("gx".into())), vec![], &["gx"]);
     assert!(Analysis::new(only).err().unwrap().to_string().contains("temperature"));
 }
+
+#[test]
+fn the_whole_record_psd_streams_beside_the_curves() {
+    use davar::stats::spectrum::psd;
+    let w = simulate::white(50_000, 2.0, 31);
+    let text: String = w.iter().map(|v| format!("{v}\n")).collect();
+    let config = AnalysisConfig::new(DavarConfig::new(0.01, 1000, 500));
+    let a = analyse(config.clone(), text.as_bytes(), 4096, 777);
+    let s = a.psd(0).unwrap();
+    // Without the file's size every 4096-sample segment is taken: Welch's PSD of the samples as read.
+    let rate: Vec<f64> = text.lines().map(|l| l.parse().unwrap()).collect();
+    let k = (rate.len() - 4096) / 2048 + 1;
+    let whole = psd(&rate[..(k + 1) * 2048], 0.01, Some(k)).unwrap();
+    assert_eq!((s.segments, s.segment_length), (k, 4096));
+    assert!(s.psd.iter().zip(&whole.psd).all(|(a, b)| (a / b - 1.0).abs() < 1e-12));
+    // White noise of σ = 2 at 100 Hz: 2σ²τ0 = 0.08 (°/h)²/Hz.
+    let level = s.psd[100..2000].iter().sum::<f64>() / 1900.0;
+    assert!((level / 0.08 - 1.0).abs() < 0.03, "{level}");
+    // With the size known, a long record takes every stride-th segment, at most about 256 of them.
+    let sized = AnalysisConfig { size_bytes: Some(4 * 50_000_000), ..config };
+    let spread = analyse(sized, text.as_bytes(), 4096, 777).psd(0).unwrap();
+    assert!(spread.segments < s.segments && spread.segments >= 1, "{}", spread.segments);
+}

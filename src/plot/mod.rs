@@ -3,11 +3,13 @@
 mod adev;
 pub mod coefficients;
 mod heatmap;
+mod spectrum;
 pub mod surface3d;
 
 pub use adev::{draw_adev, AdevCurve, AdevPlot, FitLine};
 pub use coefficients::{draw_coefficients, CoefficientTraces};
 pub use heatmap::{draw_heatmap, Heatmap};
+pub use spectrum::draw_psd;
 pub use surface3d::{draw_surface_3d, Surface3d};
 
 /// Where a chart's plotting area landed on the drawing area (pixels) and the data ranges it shows, for hover

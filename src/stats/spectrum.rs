@@ -53,57 +53,173 @@ pub fn psd(rate: &[f64], tau0: f64, segments: Option<usize>) -> Result<Spectrum,
             ),
         ));
     }
-    let window: Vec<f64> = (0..length)
-        .map(|n| 0.5 * (1.0 - (2.0 * std::f64::consts::PI * n as f64 / length as f64).cos()))
-        .collect();
-    let power: f64 = window.iter().map(|w| w * w).sum();
-    let fs = 1.0 / tau0;
-    let fft = FftPlanner::new().plan_fft_forward(length);
-    let bins = length / 2 + 1;
-    let mut sum = vec![0.0; bins];
-    let mut used = 0usize;
-    let mut buffer = vec![Complex::new(0.0, 0.0); length];
-    let hop = length / 2;
-    let mut start = 0;
-    while start + length <= rate.len() {
-        let segment = &rate[start..start + length];
-        start += hop;
-        if segment.iter().any(|v| !v.is_finite()) {
-            continue;
-        }
-        let mean = segment.iter().sum::<f64>() / length as f64;
-        for ((b, &x), &w) in buffer.iter_mut().zip(segment).zip(&window) {
-            *b = Complex::new((x - mean) * w, 0.0);
-        }
-        fft.process(&mut buffer);
-        for (s, b) in sum.iter_mut().zip(&buffer) {
-            *s += b.norm_sqr();
-        }
-        used += 1;
-    }
-    if used == 0 {
-        return Err(OptionError::new(
+    let mut welch = WelchStream::new(length, tau0, 1);
+    welch.push(rate);
+    welch.spectrum().ok_or_else(|| {
+        OptionError::new(
             "data",
             "every segment holds a missing sample: no PSD (use fewer segments, or fill the gaps)",
-        ));
+        )
+    })
+}
+
+/// Welch's averaging as the samples stream: every `stride`-th half-overlapping segment of `length` samples (every
+/// one for a stride of 1) is transformed and its periodogram added. At most one segment's samples are held, and
+/// samples no segment taken covers are passed over without a copy.
+pub struct WelchStream {
+    length: usize,
+    tau0: f64,
+    stride: u64,
+    window: Vec<f64>,
+    power: f64,
+    fft: std::sync::Arc<dyn rustfft::Fft<f64>>,
+    /// Samples of the next segment taken, from its start on.
+    pending: Vec<f64>,
+    /// That segment's number (a multiple of the stride), and the samples seen.
+    next: u64,
+    position: u64,
+    sum: Vec<f64>,
+    used: usize,
+    buffer: Vec<Complex<f64>>,
+}
+
+impl WelchStream {
+    pub fn new(length: usize, tau0: f64, stride: u64) -> Self {
+        let length = length.max(4);
+        let window: Vec<f64> = (0..length)
+            .map(|n| 0.5 * (1.0 - (2.0 * std::f64::consts::PI * n as f64 / length as f64).cos()))
+            .collect();
+        Self {
+            power: window.iter().map(|w| w * w).sum(),
+            window,
+            fft: FftPlanner::new().plan_fft_forward(length),
+            length,
+            tau0,
+            stride: stride.max(1),
+            pending: Vec::with_capacity(length),
+            next: 0,
+            position: 0,
+            sum: vec![0.0; length / 2 + 1],
+            used: 0,
+            buffer: vec![Complex::new(0.0, 0.0); length],
+        }
     }
-    let nyquist = length % 2 == 0;
-    let scale = 1.0 / (fs * power * used as f64);
-    let rho1 = 1.0 / 6.0;
-    let kf = used as f64;
-    let edf = 2.0 * kf / (1.0 + 2.0 * (1.0 - 1.0 / kf).max(0.0) * rho1 * rho1);
-    let mut out = Spectrum {
-        segments: used,
-        segment_length: length,
-        ..Spectrum::default()
+
+    pub fn push(&mut self, mut samples: &[f64]) {
+        let hop = (self.length / 2) as u64;
+        while !samples.is_empty() {
+            let start = self.next * hop;
+            if self.pending.is_empty() && self.position < start {
+                let skip = (start - self.position).min(samples.len() as u64) as usize;
+                samples = &samples[skip..];
+                self.position += skip as u64;
+                continue;
+            }
+            let take = (self.length - self.pending.len()).min(samples.len());
+            self.pending.extend_from_slice(&samples[..take]);
+            samples = &samples[take..];
+            self.position += take as u64;
+            if self.pending.len() == self.length {
+                self.add_segment();
+                self.next += self.stride;
+                // The next segment taken starts stride·hop later: inside this one only for a stride of 1.
+                let offset = (self.stride * hop) as usize;
+                if offset < self.length {
+                    self.pending.drain(..offset);
+                } else {
+                    self.pending.clear();
+                }
+            }
+        }
+    }
+
+    /// The periodogram of the full segment held, unless it holds a missing sample.
+    fn add_segment(&mut self) {
+        let segment = &self.pending[..self.length];
+        if segment.iter().any(|v| !v.is_finite()) {
+            return;
+        }
+        let mean = segment.iter().sum::<f64>() / self.length as f64;
+        for ((b, &x), &w) in self.buffer.iter_mut().zip(segment).zip(&self.window) {
+            *b = Complex::new((x - mean) * w, 0.0);
+        }
+        self.fft.process(&mut self.buffer);
+        for (s, b) in self.sum.iter_mut().zip(&self.buffer) {
+            *s += b.norm_sqr();
+        }
+        self.used += 1;
+    }
+
+    /// The PSD of the segments so far; None before the first.
+    pub fn spectrum(&self) -> Option<Spectrum> {
+        if self.used == 0 {
+            return None;
+        }
+        let (length, bins) = (self.length, self.sum.len());
+        let fs = 1.0 / self.tau0;
+        let nyquist = length % 2 == 0;
+        let scale = 1.0 / (fs * self.power * self.used as f64);
+        // Neighbouring segments overlap by half (correlation 1/6 with Hann); a stride of 2 or more leaves none.
+        let rho1 = if self.stride == 1 { 1.0 / 6.0 } else { 0.0 };
+        let kf = self.used as f64;
+        let edf = 2.0 * kf / (1.0 + 2.0 * (1.0 - 1.0 / kf).max(0.0) * rho1 * rho1);
+        let mut out = Spectrum {
+            segments: self.used,
+            segment_length: length,
+            ..Spectrum::default()
+        };
+        for (i, s) in self.sum.iter().enumerate() {
+            let edge = i == 0 || (nyquist && i == bins - 1);
+            out.f.push(i as f64 * fs / length as f64);
+            out.psd.push(s * scale * if edge { 1.0 } else { 2.0 });
+            out.edf.push(if edge { edf / 2.0 } else { edf });
+        }
+        Some(out)
+    }
+}
+
+/// The power law S(f) ∝ f^α the PSD follows over each decade of frequency (least squares of log S against log f,
+/// DC left out): `(f_lo, f_hi, α)`; decades with fewer than 4 bins are skipped.
+pub fn power_law_slopes(f: &[f64], psd: &[f64]) -> Vec<(f64, f64, f64)> {
+    let points: Vec<(f64, f64)> = f
+        .iter()
+        .zip(psd)
+        .filter(|(f, s)| **f > 0.0 && **s > 0.0)
+        .map(|(f, s)| (f.log10(), s.log10()))
+        .collect();
+    let Some((first, last)) = points.first().zip(points.last()) else {
+        return Vec::new();
     };
-    for (i, s) in sum.iter().enumerate() {
-        let edge = i == 0 || (nyquist && i == bins - 1);
-        out.f.push(i as f64 * fs / length as f64);
-        out.psd.push(s * scale * if edge { 1.0 } else { 2.0 });
-        out.edf.push(if edge { edf / 2.0 } else { edf });
+    let mut out = Vec::new();
+    let mut decade = first.0.floor();
+    while decade < last.0 {
+        let inside: Vec<&(f64, f64)> = points.iter().filter(|p| p.0 >= decade && p.0 < decade + 1.0).collect();
+        if inside.len() >= 4 {
+            let n = inside.len() as f64;
+            let (mx, my) = (inside.iter().map(|p| p.0).sum::<f64>() / n, inside.iter().map(|p| p.1).sum::<f64>() / n);
+            let sxy: f64 = inside.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+            let sxx: f64 = inside.iter().map(|p| (p.0 - mx).powi(2)).sum();
+            if sxx > 0.0 {
+                let lo = inside[0].0.max(decade);
+                let hi = inside[inside.len() - 1].0;
+                out.push((10f64.powf(lo), 10f64.powf(hi), sxy / sxx));
+            }
+        }
+        decade += 1.0;
     }
-    Ok(out)
+    out
+}
+
+/// The power-law noise a PSD slope α of a rate (or fractional frequency) is, rounded to the nearest of the five
+/// (SP 1065 Table 5: S_y ∝ f^α; for a gyro's rate α = 0 is angle random walk, −2 rate random walk).
+pub fn noise_of_slope(alpha: f64) -> &'static str {
+    match alpha.round().clamp(-2.0, 2.0) as i32 {
+        2 => "white PM (white angle noise)",
+        1 => "flicker PM",
+        0 => "white FM (angle random walk)",
+        -1 => "flicker FM (bias instability)",
+        _ => "random-walk FM (rate random walk)",
+    }
 }
 
 /// Which deviation `psd_to_deviation` gives.
@@ -285,5 +401,25 @@ mod tests {
         let mut gappy = x.clone();
         gappy[100] = f64::NAN;
         assert_eq!(psd(&gappy, 0.01, Some(15)).unwrap().segments, 14);
+        // Streamed in any pieces, the same spectrum; every other segment: half of them, no overlap in the EDF.
+        let mut streamed = WelchStream::new(s.segment_length, 0.01, 1);
+        for piece in x.chunks(777) {
+            streamed.push(piece);
+        }
+        assert_eq!(streamed.spectrum().unwrap(), s);
+        let mut sparse = WelchStream::new(s.segment_length, 0.01, 2);
+        sparse.push(&x);
+        let sparse = sparse.spectrum().unwrap();
+        assert_eq!((sparse.segments, sparse.edf[5]), (8, 16.0));
+    }
+
+    #[test]
+    fn slopes_read_the_power_law() {
+        let f: Vec<f64> = (0..=4000).map(|i| i as f64 * 0.025).collect();
+        let s: Vec<f64> = f.iter().map(|&x| 3.0 * x.powi(-2)).collect();
+        let slopes = power_law_slopes(&f, &s);
+        assert!(!slopes.is_empty() && slopes.iter().all(|(_, _, a)| (a + 2.0).abs() < 1e-9), "{slopes:?}");
+        assert_eq!(noise_of_slope(-1.9), "random-walk FM (rate random walk)");
+        assert_eq!(noise_of_slope(0.2), "white FM (angle random walk)");
     }
 }

@@ -222,6 +222,34 @@ impl AnalysisJs {
         ]))
     }
 
+    /// The whole record's PSD of `channel` so far (Welch): `{ f, psd, edf, segments, segmentLength, slopes }`,
+    /// slopes `{ fLo, fHi, alpha, noise }` a decade; null without the overall part or before a whole segment.
+    #[wasm_bindgen(unchecked_return_type = "AnalysisPsd | null")]
+    pub fn psd(&self, channel: usize) -> JsValue {
+        let Some(s) = self.inner.psd(channel) else {
+            return JsValue::NULL;
+        };
+        let slopes: js_sys::Array = stats::spectrum::power_law_slopes(&s.f, &s.psd)
+            .into_iter()
+            .map(|(lo, hi, alpha)| {
+                object(vec![
+                    ("fLo", lo.into()),
+                    ("fHi", hi.into()),
+                    ("alpha", alpha.into()),
+                    ("noise", stats::spectrum::noise_of_slope(alpha).into()),
+                ])
+            })
+            .collect();
+        object(vec![
+            ("f", f64s(&s.f)),
+            ("psd", f64s(&s.psd)),
+            ("edf", f64s(&s.edf)),
+            ("segments", JsValue::from(s.segments as f64)),
+            ("segmentLength", JsValue::from(s.segment_length as f64)),
+            ("slopes", slopes.into()),
+        ])
+    }
+
     /// Episodes of `channel` (variance changes and drifts of an Allan surface, lost data), sorted by start.
     #[wasm_bindgen(unchecked_return_type = "Events")]
     pub fn events(&self, channel: usize) -> JsValue {

@@ -505,3 +505,8 @@ export interface Preprocessed {
     { op: "outliers"; k: number; median: number; mad: number; threshold: number; count: number; indices: Float64Array } |
     { op: "average"; factor: number; tau0: number })[];
 }
+
+/** Analysis.psd(): the whole record's Welch PSD so far, with the power law read over each decade. */
+export interface AnalysisPsd extends Psd {
+  slopes: { fLo: number; fHi: number; alpha: number; noise: string }[];
+}

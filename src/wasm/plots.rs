@@ -250,3 +250,18 @@ pub fn plot_limits() -> JsValue {
         ),
     ])
 }
+
+/// Draws the whole record's PSD (`f` Hz, `psd` unit²/Hz, as `Analysis.psd` or `psd()` give them) on log-log axes,
+/// with the five power laws as guides and the slope read over each decade.
+#[wasm_bindgen(js_name = drawPsd)]
+pub fn draw_psd(
+    canvas: HtmlCanvasElement,
+    f: &[f64],
+    psd: &[f64],
+    #[wasm_bindgen(js_name = yLabel)] y_label: &str,
+) -> Result<(), JsError> {
+    if f.len() != psd.len() {
+        return Err(error("drawPsd: f and psd must have the same length"));
+    }
+    on_canvas(canvas, "drawPsd", |area, _, _| plot::draw_psd(area, f, psd, y_label))
+}

@@ -49,6 +49,8 @@ test('six axes in °/s and g with a temperature: units guessed, two ADEV plots, 
   assert.ok(await inkedFraction(page, 'plot-adev-accel') > 0.02);
   await page.waitForFunction(() => document.querySelector('[data-testid=temperature-effect]').textContent.includes('per window'));
   assert.ok(await inkedFraction(page, 'plot-temperature') > 0.01);
+  // The shown channel's PSD, with its guides.
+  assert.ok(await inkedFraction(page, 'plot-psd') > 0.02);
   assert.match(await page.textContent('[data-testid=temperature-effect]'), /slope .* °\/√h\/°C; Spearman ρ = .*independent of \d+ windows/);
   // An accelerometer on display: the fit table in IEEE-1293 terms and units.
   await page.selectOption('[data-testid=opt-channel]', '3');

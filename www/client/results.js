@@ -126,6 +126,8 @@ class ChannelResults {
     this.overall = null;
     this.extras = {};
     this.fit = null;
+    /** The whole record's PSD (Analysis.psd), as last sent. */
+    this.psd = null;
     /** The interval surfaces as last asked for, and the window count they are of (the page's). */
     this.intervals = null;
     /** Episodes, { kind, start, end, strength }, sorted by start, once the run is done. */
@@ -174,7 +176,7 @@ class RunResults {
         return false;
       case MSG.OVERALL: {
         // With its fit over every τ in °/h, the default view's.
-        const curves = { overall: msg.result, extras: msg.extras || {}, fit: { of: msg.result, key: fitKey(null, 'deg/h'), value: msg.fit } };
+        const curves = { overall: msg.result, extras: msg.extras || {}, fit: { of: msg.result, key: fitKey(null, 'deg/h'), value: msg.fit }, psd: msg.psd || null };
         if (this.channels[msg.channel]) Object.assign(this.channels[msg.channel], curves);
         else this.early[msg.channel] = curves;
         return false;

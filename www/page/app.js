@@ -32,6 +32,8 @@ ui.fitRangeReset.addEventListener('click', () => {
   ui.fitLo.value = '';
   ui.fitHi.value = '';
   clearFieldMarks();
+  // Every τ is a valid range: its message goes at once, not with the redraw.
+  clearFitRangeError();
   if (run) drawAll(run);
 });
 ui.exportJson.addEventListener('click', exportJson);

@@ -12,7 +12,7 @@ const ui = {
   progress: $('progress'), status: $('status'), error: $('error'), memory: $('memory'),
   adev: $('plot-adev'), plotSurface: $('plot-surface'), coeffs: $('plot-coeffs'), fitTable: $('fit-table'),
   units: $('opt-units'), temperature: $('opt-temperature'), topic: $('opt-topic'), topicBox: $('topic-box'), inflate: $('opt-inflate'), exportNoise: $('export-noise'), exportReport: $('export-report'),
-  adevAccel: $('plot-adev-accel'), adevAccelBox: $('adev-accel-box'), temperaturePlot: $('plot-temperature'), temperatureBox: $('temperature-box'), temperatureValue: $('opt-temperature-value'), temperatureEffect: $('temperature-effect'),
+  proposal: $('proposal'), psd: $('plot-psd'), adevAccel: $('plot-adev-accel'), adevAccelBox: $('adev-accel-box'), temperaturePlot: $('plot-temperature'), temperatureBox: $('temperature-box'), temperatureValue: $('opt-temperature-value'), temperatureEffect: $('temperature-effect'),
   readings: $('line-readings'), preview: $('preview'), surface3d: $('plot-surface-3d'), readout: $('readout'), zoomReset: $('zoom-reset'), applyDetected: $('apply-detected'), previewBox: $('preview-box'), detected: $('detected'), exportJson: $('export-json'), exportSettings: $('export-settings'), settingsInput: $('settings-input'),
 };
 
@@ -34,6 +34,11 @@ function setState(state, text) {
   ui.exportNoise.disabled = ui.exportEvents.disabled;
   ui.exportReport.disabled = ui.exportEvents.disabled;
   for (const b of document.querySelectorAll('button.example, button.png[data-canvas]')) b.disabled = b.classList.contains('example') ? running : !run;
+}
+
+/** Clears the message of an invalid fit range, once the range is valid again. */
+function clearFitRangeError() {
+  if (ui.error.textContent.startsWith('option fit τ range')) ui.error.textContent = '';
 }
 
 function fail(message) {

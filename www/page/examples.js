@@ -79,8 +79,7 @@ async function preview(file) {
   if (seen && seen.lines) lines = seen.lines.map((l) => (l.length > 200 ? `${l.slice(0, 200)}…` : l));
   else if (seen) lines = Array.from(seen.samples, (v) => String(v));
   if (report.unreadable > 0) notes.push(`${report.unreadable} unreadable value(s) in the first ${PREVIEW_BYTES / 1024} KiB`);
-  const proposed = proposeWindow(file, bytes.length, report);
-  if (proposed) notes.push(proposed);
+  ui.proposal.textContent = proposeWindow(file, bytes.length, report) || '';
   ui.detected.textContent = `${file.name}: ${notes.join('; ')}`;
   ui.preview.textContent = lines.join('\n');
   ui.previewBox.hidden = false;
@@ -134,7 +133,7 @@ function proposeWindow(file, previewed, report) {
     field.value = String(value);
     proposals.push(`${field === ui.window ? 'window' : 'step'} ${value.toLocaleString('en')}`);
   }
-  return proposals.length ? `about ${Math.round(samples).toLocaleString('en')} samples: proposed ${proposals.join(' and ')} samples` : null;
+  return proposals.length ? `${proposals.join(' and ')} samples proposed for about ${Math.round(samples).toLocaleString('en')} samples` : null;
 }
 
 /**

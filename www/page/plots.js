@@ -162,7 +162,7 @@ let adevShown = null;
 
 // Plots draw in CSS pixels on a backing store of devicePixelRatio device pixels each, so they stay sharp on
 // high-DPI screens; the canvases' width and height attributes give their CSS size.
-const PLOTS = ['plot-adev', 'plot-adev-accel', 'plot-surface', 'plot-surface-3d', 'plot-coeffs', 'plot-temperature'].map((id) => $(id));
+const PLOTS = ['plot-adev', 'plot-adev-accel', 'plot-psd', 'plot-surface', 'plot-surface-3d', 'plot-coeffs', 'plot-temperature'].map((id) => $(id));
 
 function sizeForDevice() {
   const ratio = window.devicePixelRatio || 1;
@@ -208,7 +208,7 @@ async function drawAll(current) {
     let range = null;
     try {
       range = fitRange();
-      if (ui.error.textContent.startsWith('option fit τ range')) ui.error.textContent = '';
+      clearFitRangeError();
     } catch (e) {
       ui.error.textContent = e.message;
       markField(e.message);
@@ -300,6 +300,12 @@ async function drawAll(current) {
     await awaitFree(nextTask());
     if (superseded()) return busy;
     await awaitFree(drawTemperature(current, c, latest, unit));
+    // The PSD of the rate in its own unit, redrawn when a new one arrives with the curve.
+    if (c.psd !== current.psdDrawn) {
+      const rate = labels.rateUnit === 'dimensionless' ? '1' : `(${labels.rateUnit})²`;
+      wasm_bindgen.drawPsd(ui.psd, c.psd ? c.psd.f : none, c.psd ? c.psd.psd : none, `S(f) (${rate}/Hz)`);
+      current.psdDrawn = c.psd;
+    }
   } catch (e) {
     fail(`Drawing failed: ${e.message}`);
   }

@@ -48,6 +48,7 @@ async function reportRun(current) {
     images: [
       ...plotImage(ui.adev, 'Allan deviation with its 68.3 % intervals and IEEE-952 fit', 'adev'),
       ...plotImage(ui.adevAccel, 'Allan deviation of the accelerometers', 'adev'),
+      ...plotImage(ui.psd, `power spectral density of ${shown(current).name}, with the power laws as guides`, 'adev'),
       ...plotImage(ui.temperaturePlot, 'per-window value against the window mean temperature', 'temperature'),
       ...plotImage(ui.plotSurface, `DAVAR surface of ${shown(current).name}: window time across, τ up, colour log10 ADEV`, 'surface'),
       ...plotImage(ui.coeffs, 'IEEE-952 coefficients of every window over time', 'surface'),

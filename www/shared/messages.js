@@ -12,7 +12,7 @@ const MSG = Object.freeze({
   // worker → page
   META: 'meta', // (windows part) { channels: string[], m: Uint32Array, tau: Float64Array, tau0, tau0Source: 'option' | 'time column' }
   WINDOWS: 'windows', // (windows part) { channel, count, k, tCentre, avar, adev, termsValid, coefficients, errors: Float64Array (count × 5: Q…R) }
-  OVERALL: 'overall', // (overall part) { channel, result: allan()-shaped result of everything read so far, extras: { hvar?, mvar?: the same for the further curves asked for }, fit: Analysis.noiseFit over every τ, in °/h }
+  OVERALL: 'overall', // (overall part) { channel, result: allan()-shaped result of everything read so far, extras: { hvar?, mvar?: the same for the further curves asked for }, fit: Analysis.noiseFit over every τ, in °/h, psd: Analysis.psd (the whole record's Welch PSD) or null }
   PROGRESS: 'progress', // { bytes, total, samples, wasmBytes }
   DONE: 'done', // { parts, report, samples, events: per channel { start, end, kind, strength } (the windows part's variance and drift episodes, the overall part's lost data), lost: the lost data alone ([] without the overall part), wasmBytes }
   ANSWER: 'answer', // { id, value } or { id, error }: the answer to a CALL

@@ -233,7 +233,7 @@ async function stream(api, analysis, source, parts, bands, emit, pause) {
   const sendOverall = () => {
     bands.take(analysis);
     // With the IEEE-952 fit over every τ (another τ range is a call away, see worker.js).
-    for (let channel = 0; channel < channels; channel++) emit(MSG.OVERALL, { channel, ...analysis.overall(channel), fit: analysis.noiseFit(channel) });
+    for (let channel = 0; channel < channels; channel++) emit(MSG.OVERALL, { channel, ...analysis.overall(channel), fit: analysis.noiseFit(channel), psd: analysis.psd(channel) });
     lastOverall = Date.now();
   };
 
