@@ -50,16 +50,17 @@ pub fn draw_psd<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, f: &[f64], ps
     chart
         .draw_series(LineSeries::new(points.iter().copied(), CURVE.stroke_width(2)))
         .map_err(plot_error)?;
+    // The slope read over each decade, one line each in the plot's top left corner.
     let font = ("sans-serif", 11).into_font().color(&BLACK);
-    for (lo, hi, alpha) in power_law_slopes(f, psd) {
-        let at = (lo * hi).sqrt();
-        let s = points
-            .iter()
-            .min_by(|a, b| (a.0 / at).ln().abs().total_cmp(&(b.0 / at).ln().abs()))
-            .map_or(sm, |p| p.1);
-        let text = format!("α {alpha:.1}: {}", noise_of_slope(alpha));
-        chart
-            .draw_series(std::iter::once(Text::new(text, (at, (s * 3.0).min(y1)), font.clone())))
+    let (left, top) = chart.backend_coord(&(x0, y1));
+    for (i, (lo, hi, alpha)) in power_law_slopes(f, psd).into_iter().enumerate() {
+        let text = format!(
+            "{}–{} Hz: α {alpha:.1}, {}",
+            super::tick(lo),
+            super::tick(hi),
+            noise_of_slope(alpha)
+        );
+        area.draw(&Text::new(text, (left + 8, top + 6 + 14 * i as i32), font.clone()))
             .map_err(plot_error)?;
     }
     Ok(())

@@ -235,9 +235,13 @@ async function drawAll(current) {
       const { rateUnit } = await awaitFree(labelsOf(first));
       if (superseded()) return busy;
       const curves = adevCurves(group.map((x) => x.ch), group.map((x) => x.f));
+      // The shown channel's ADEV as its PSD implies it (SP 1065 eq. 65), over the τ the PSD's segments resolve.
+      const implied = group.some((x) => x.ch === c) ? await awaitFree(psdDeviation(c)) : null;
+      if (superseded()) return busy;
+      if (implied) curves.push({ name: `${c.name} from its PSD`, tau: c.overall.tau, adev: implied, adevLo: implied, adevHi: implied, fit: null });
       const yLabel = `σ(τ)${rateUnit === 'dimensionless' ? '' : ` (${rateUnit})`}`;
       // Redrawn only when something on it changed: the curves arrive less often than the windows.
-      const drawnFrom = [...group.flatMap(({ ch }) => [ch.overall, ...Object.values(ch.extras || {}), ch.fit && ch.fit.value]), yLabel, String(range), canvas.width];
+      const drawnFrom = [...group.flatMap(({ ch }) => [ch.overall, ...Object.values(ch.extras || {}), ch.fit && ch.fit.value]), implied, yLabel, String(range), canvas.width];
       const key = `adevFrom ${canvas.id}`;
       if (!current[key] || drawnFrom.length !== current[key].length || drawnFrom.some((v, i) => v !== current[key][i])) {
         const frame = wasm_bindgen.drawAdev(canvas, curves, yLabel, range ? Float64Array.from(range, (v) => Math.min(Math.max(v, 1e-300), 1e300)) : none);
@@ -335,6 +339,21 @@ function warmUpDrawing() {
   wasm_bindgen.drawSurface3d(canvas, t, tau, cells, 'ADEV', 0.6, 0.35);
   const terms = Float64Array.from({ length: 15 }, (_, i) => 0.01 * (1 + (i % 5)));
   wasm_bindgen.drawCoefficients(canvas, t, terms, terms.map((v) => v / 10), none, none, 'deg/h');
+}
+
+/**
+ * The ADEV a channel's PSD implies at its curve's τ (`psdToDeviation`), NaN outside 2τ0 … a quarter of a segment
+ * (the PSD knows nothing slower than its segments); asked once per PSD, null without one.
+ */
+async function psdDeviation(channel) {
+  const { psd, overall } = channel;
+  if (!psd || !overall || overall.tau.length === 0) return null;
+  if (channel.psdCurve && channel.psdCurve.of === psd) return channel.psdCurve.value;
+  const tau0 = 1 / (2 * psd.f[psd.f.length - 1]);
+  const value = await engine.tools.call('psdToDeviation', psd.f, psd.psd, overall.tau, 'adev').catch(() => null);
+  if (value) value.forEach((v, i) => { if (overall.tau[i] < 2 * tau0 || overall.tau[i] > (psd.segmentLength * tau0) / 4) value[i] = NaN; });
+  channel.psdCurve = { of: psd, value };
+  return value;
 }
 
 /**

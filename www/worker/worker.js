@@ -53,6 +53,7 @@ const CALLS = {
   guessUnits: (...args) => wasm_bindgen.guessUnits(...args),
   temperatureEffect: (...args) => wasm_bindgen.temperatureEffect(...args),
   temperatureBins: (...args) => wasm_bindgen.temperatureBins(...args),
+  psdToDeviation: (...args) => wasm_bindgen.psdToDeviation(...args),
   noiseParameters: (...args) => wasm_bindgen.noiseParameters(...args),
   datasheetTerms: (...args) => wasm_bindgen.datasheetTerms(...args),
   simulateGyro: (...args) => wasm_bindgen.simulateGyro(...args),
