@@ -238,7 +238,7 @@ async function drawAll(current) {
       // The shown channel's ADEV as its PSD implies it (SP 1065 eq. 65), over the τ the PSD's segments resolve.
       const implied = group.some((x) => x.ch === c) ? await awaitFree(psdDeviation(c)) : null;
       if (superseded()) return busy;
-      if (implied) curves.push({ name: `${c.name} from its PSD`, tau: c.overall.tau, adev: implied, adevLo: implied, adevHi: implied, fit: null });
+      if (implied) curves.push({ name: `${c.name} from its PSD`, tau: implied.tau, adev: implied.adev, adevLo: implied.adev, adevHi: implied.adev, fit: null });
       const yLabel = `σ(τ)${rateUnit === 'dimensionless' ? '' : ` (${rateUnit})`}`;
       // Redrawn only when something on it changed: the curves arrive less often than the windows.
       const drawnFrom = [...group.flatMap(({ ch }) => [ch.overall, ...Object.values(ch.extras || {}), ch.fit && ch.fit.value]), implied, yLabel, String(range), canvas.width];
@@ -342,7 +342,8 @@ function warmUpDrawing() {
 }
 
 /**
- * The ADEV a channel's PSD implies at its curve's τ (`psdToDeviation`), NaN outside 2τ0 … a quarter of a segment
+ * The ADEV a channel's PSD implies at its curve's τ (`psdToDeviation`): `{ tau, adev }` of the curve and PSD as
+ * they were when asked (new ones may arrive while the engine answers), NaN outside 2τ0 … a quarter of a segment
  * (the PSD knows nothing slower than its segments); asked once per PSD, null without one.
  */
 async function psdDeviation(channel) {
@@ -350,8 +351,14 @@ async function psdDeviation(channel) {
   if (!psd || !overall || overall.tau.length === 0) return null;
   if (channel.psdCurve && channel.psdCurve.of === psd) return channel.psdCurve.value;
   const tau0 = 1 / (2 * psd.f[psd.f.length - 1]);
-  const value = await engine.tools.call('psdToDeviation', psd.f, psd.psd, overall.tau, 'adev').catch(() => null);
-  if (value) value.forEach((v, i) => { if (overall.tau[i] < 2 * tau0 || overall.tau[i] > (psd.segmentLength * tau0) / 4) value[i] = NaN; });
+  // Only the τ the PSD resolves are asked for: beyond, the integral would follow thousands of the kernel's
+  // oscillations per bin for nothing.
+  const resolved = (tau) => tau >= 2 * tau0 && tau <= (psd.segmentLength * tau0) / 4;
+  const taus = Float64Array.from(Array.from(overall.tau).filter(resolved));
+  const found = taus.length ? await engine.tools.call('psdToDeviation', psd.f, psd.psd, taus, 'adev').catch(() => null) : null;
+  let next = 0;
+  const adev = found && Float64Array.from(overall.tau, (tau) => (resolved(tau) ? found[next++] : NaN));
+  const value = adev && { tau: overall.tau, adev };
   channel.psdCurve = { of: psd, value };
   return value;
 }
