@@ -129,7 +129,8 @@ function proposeWindow(file, previewed, report) {
   const step = Math.max(1, Math.round(window / PROPOSED_STEPS_PER_WINDOW));
   const proposals = [];
   for (const [field, value] of [[ui.window, window], [ui.step, step]]) {
-    if (field.dataset.typed) continue;
+    // A field the user is in, or has typed in, is theirs: a value written under their typing would mix with it.
+    if (field.dataset.typed || document.activeElement === field) continue;
     field.value = String(value);
     proposals.push(`${field === ui.window ? 'window' : 'step'} ${value.toLocaleString('en')}`);
   }
