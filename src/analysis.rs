@@ -47,8 +47,8 @@ use std::rc::Rc;
 pub const OVERALL_MAX_M: u32 = 1 << 20;
 
 /// The whole-record PSD's segments (Welch): of this many samples (fewer in a short record), and at most about
-/// `PSD_MOST_SEGMENTS` of them, spread evenly over the record where its size is known, so that its cost stays a few
-/// milliseconds whatever the length.
+/// `PSD_MOST_SEGMENTS` of them, spread evenly over the record where its size is known, so that the transforms do
+/// not grow with the record's length.
 const PSD_SEGMENT: u64 = 4096;
 const PSD_MOST_SEGMENTS: u64 = 256;
 
@@ -270,17 +270,13 @@ impl Analysis {
         }
         config.band.check(config.windows)?;
         let mut config = config;
-        let columns = &mut config.reader.columns;
-        let celsius = |j: usize| {
-            let units = &config.reader.units;
-            units.get(j).or(units.first().filter(|_| units.len() == 1)) == Some(&ChannelUnit::Celsius)
-        };
+        let reader = &mut config.reader;
         let temperature_column = match &config.temperature {
-            Some(t) => Some(columns.iter().position(|c| c == t).unwrap_or_else(|| {
-                columns.push(t.clone());
-                columns.len() - 1
+            Some(t) => Some(reader.columns.iter().position(|c| c == t).unwrap_or_else(|| {
+                reader.columns.push(t.clone());
+                reader.columns.len() - 1
             })),
-            None => (0..columns.len()).find(|&j| celsius(j)),
+            None => (0..reader.columns.len()).find(|&j| reader.unit_of(j) == Some(ChannelUnit::Celsius)),
         };
         if temperature_column.is_some() && config.reader.columns.len() < 2 {
             return Err(OptionError::new(

@@ -94,6 +94,16 @@ pub struct ReaderOptions {
     pub units: Vec<ChannelUnit>,
 }
 
+impl ReaderOptions {
+    /// The unit the options give chosen column `j`: one unit stands for every column, else one per column.
+    pub fn unit_of(&self, j: usize) -> Option<ChannelUnit> {
+        match self.units.as_slice() {
+            [one] => Some(*one),
+            many => many.get(j).copied(),
+        }
+    }
+}
+
 impl Default for ReaderOptions {
     fn default() -> Self {
         Self {
@@ -450,10 +460,8 @@ impl Reader {
             .iter()
             .enumerate()
             .map(|(j, c)| {
-                let units = &self.options.units;
-                let given = if units.len() == 1 { units.first() } else { units.get(j) };
-                if let Some(u) = given {
-                    return Some(*u);
+                if let Some(u) = self.options.unit_of(j) {
+                    return Some(u);
                 }
                 let i = index(c)?;
                 let named = r.units.as_ref().and_then(|u| u.get(i));
