@@ -456,11 +456,9 @@ impl Sink {
         if !channel.chosen {
             return Ok(());
         }
-        let (role, encoding, topic) = (
-            channel.role,
-            channel.encoding,
-            self.topics[channel.topic].topic.clone(),
-        );
+        let (role, encoding, topic_index) = (channel.role, channel.encoding, channel.topic);
+        // The topic's name, only for a finding: not copied for every message.
+        let topic = |s: &Self| s.topics[topic_index].topic.clone();
         if role == Role::Temperature {
             match messages::temperature(data, encoding) {
                 Ok((stamp, t)) => {
@@ -469,7 +467,7 @@ impl Sink {
                     }
                     self.temperatures.push_back((stamp, t));
                 }
-                Err(e) => warn(report, format!("{}: a {topic} message is unreadable ({e})", at())),
+                Err(e) => warn(report, format!("{}: a {} message is unreadable ({e})", at(), topic(self))),
             }
             return Ok(());
         }
@@ -481,7 +479,7 @@ impl Sink {
                 report.unreadable += self.slots.len() as u64;
                 warn(
                     report,
-                    format!("message {number} ({topic}, {}) is unreadable ({e}); its time becomes a dropout", at()),
+                    format!("message {number} ({}, {}) is unreadable ({e}); its time becomes a dropout", topic(self), at()),
                 );
                 return Ok(());
             }
@@ -492,7 +490,7 @@ impl Sink {
             if self.zero_stamps == 1 {
                 warn(
                     report,
-                    format!("message {number} ({topic}): header.stamp is 0; the record time is used where it is"),
+                    format!("message {number} ({}): header.stamp is 0; the record time is used where it is", topic(self)),
                 );
             }
             stamp = record_time.min(i64::MAX as u64) as i64;
