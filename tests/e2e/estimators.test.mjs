@@ -28,6 +28,7 @@ test('another estimator over the ADEV, and TDEV and MTIE against a mask, as stab
   await page.waitForFunction(() => document.querySelector('[data-testid=estimators-note]').textContent === '');
   // The curve the page draws is the engine's TheoH of the same samples.
   const [drawn, direct] = await page.evaluate(async (t) => {
+    const { run, drawAll } = davarPage;
     const c = run.channels[0];
     await drawAll(run);
     const drawnCurve = c.stability.get('theoh');

@@ -6,6 +6,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { launch, openPage, analyse, download, exportCsv, inkedFraction } from './browser.mjs';
 import { gaussian, davarRows, octave, decade } from './reference.mjs';
+import { WindowStore, heatmapInput } from '../../www/client/run-results.js';
 
 const dir = mkdtempSync(join(tmpdir(), 'davar-e2e-'));
 let browser;
@@ -202,9 +203,8 @@ test('the whole-record curve takes its short τ from the DAVAR of whichever work
   assert.equal(compared, 11);
 });
 
-test('a surface of more windows than pixel columns draws one a column, coloured over every window', async () => {
-  const { page } = await openPage(browser);
-  const input = await page.evaluate(() => {
+test('a surface of more windows than pixel columns draws one a column, coloured over every window', () => {
+  const input = (() => {
     // 10 windows of 2 τ; window 4 (not drawn at 4 columns) holds the smallest and the largest value.
     const values = Float64Array.from({ length: 20 }, (_, i) => 1 + (i % 5) / 10);
     values[8] = 0.01;
@@ -223,7 +223,7 @@ test('a surface of more windows than pixel columns draws one a column, coloured 
       return { k: Array.from(h.k), scale: Array.from(h.scale), values: Array.from(h.values).slice(0, 4) };
     };
     return { fromStore: shown(4, [w.adevMin, w.adevMax]), fromCells: shown(4, null), all: shown(10, null) };
-  });
+  })();
   assert.deepEqual(input.fromStore, { k: [0, 3, 6, 9], scale: [0.01, 100], values: [1, 1.1, NaN, 1.2] });
   assert.deepEqual(input.fromCells, input.fromStore);
   assert.deepEqual(input.all.k, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]);

@@ -132,7 +132,7 @@ test('the surface reads out the value under the mouse, and a drag zooms both tim
   await page.click('[data-testid=example-x2]');
   assert.equal(await finished(page), 'done');
   const box = await page.locator('[data-testid=plot-surface]').boundingBox();
-  const frame = await page.evaluate(() => surfaceShown.frame);
+  const frame = await page.evaluate(() => davarPage.surfaceShown.frame);
   const scale = box.width / ((await page.$eval('[data-testid=plot-surface]', (c) => c.width)) / frame.scale);
   // Canvas pixel (x, y) of the plotting area → page coordinates.
   const at = (fx, fy) => [box.x + (frame.x + fx * frame.width) * scale, box.y + (frame.y + fy * frame.height) * scale];
@@ -150,19 +150,19 @@ test('the surface reads out the value under the mouse, and a drag zooms both tim
   await page.mouse.move(...at(0.5, 0.5));
   await page.mouse.up();
   await page.waitForFunction(() => !document.querySelector('[data-testid=zoom-reset]').disabled);
-  await page.waitForFunction(() => surfaceShown.tCentre.length < 1000);
-  const zoomed = await page.evaluate(() => [surfaceShown.tCentre[0], surfaceShown.tCentre[surfaceShown.tCentre.length - 1], surfaceShown.tCentre.length]);
+  await page.waitForFunction(() => davarPage.surfaceShown.tCentre.length < 1000);
+  const zoomed = await page.evaluate(() => [davarPage.surfaceShown.tCentre[0], davarPage.surfaceShown.tCentre[davarPage.surfaceShown.tCentre.length - 1], davarPage.surfaceShown.tCentre.length]);
   const span = frame.t1 - frame.t0;
   assert.ok(Math.abs(zoomed[0] - (frame.t0 + 0.25 * span)) < 0.01 * span, `zoom starts at ${zoomed[0]}`);
   assert.ok(Math.abs(zoomed[1] - (frame.t0 + 0.5 * span)) < 0.01 * span, `zoom ends at ${zoomed[1]}`);
   await page.click('[data-testid=zoom-reset]');
-  await page.waitForFunction(() => surfaceShown.tCentre.length === 1994);
+  await page.waitForFunction(() => davarPage.surfaceShown.tCentre.length === 1994);
   // From the keyboard: + shows the middle half, 0 the whole record again.
   await page.focus('[data-testid=plot-surface]');
   await page.keyboard.press('+');
-  await page.waitForFunction(() => surfaceShown.tCentre.length < 1100 && surfaceShown.tCentre.length > 900);
+  await page.waitForFunction(() => davarPage.surfaceShown.tCentre.length < 1100 && davarPage.surfaceShown.tCentre.length > 900);
   await page.keyboard.press('0');
-  await page.waitForFunction(() => surfaceShown.tCentre.length === 1994);
+  await page.waitForFunction(() => davarPage.surfaceShown.tCentre.length === 1994);
   // Exports stay whole whatever the zoom.
   assert.equal(new Set((await exportCsv(page)).trim().split('\n').slice(1).map((l) => l.split(',')[0])).size, 1994);
 });
@@ -207,7 +207,7 @@ test('on a high-DPI screen the plots draw at device resolution and the readout s
   assert.equal(await finished(page), 'done');
   const sizes = await page.$eval('[data-testid=plot-surface]', (c) => [c.width, c.height, c.getBoundingClientRect().width]);
   assert.deepEqual(sizes, [1280, 840, 640]);
-  const frame = await page.evaluate(() => surfaceShown.frame);
+  const frame = await page.evaluate(() => davarPage.surfaceShown.frame);
   assert.equal(frame.scale, 2);
   assert.ok(frame.width < 640, 'the frame is in CSS pixels');
   assert.ok(await inkedFraction(page, 'plot-surface') > 0.3);

@@ -42,7 +42,7 @@ test('an engine panic is reported with its message and the next run works', asyn
   await page.click('[data-testid=run]');
   // Mid-run: the worker hands its event loop back often enough to take the message within its 50 ms.
   await page.waitForFunction(() => document.querySelector('[data-testid=progress]').value > 0, null, { timeout: 60_000 });
-  await page.evaluate(() => run.worker.post({ type: MSG.DEBUG_PANIC }));
+  await page.evaluate(() => davarPage.run.worker.post({ type: davarPage.MSG.DEBUG_PANIC }));
   await page.waitForFunction(() => document.querySelector('[data-testid=status]').dataset.state === 'error', null, { timeout: 30_000 });
   assert.match(await page.textContent('[data-testid=error]'), /internal error in the davar engine: .*debugPanic\(\) was called.*restarted/s);
   const small = join(dir, 'small.txt');

@@ -64,16 +64,12 @@ test('a 200 MB recording streams with bounded memory, a responsive page, growing
   await page.setInputFiles('[data-testid=file-input]', file);
   await page.fill('[data-testid=opt-window]', '4000');
   await page.fill('[data-testid=opt-step]', '4000');
-  // Every main-thread task over 50 ms is a long task; count redraws; fingerprint the surface as it grows.
+  // Every main-thread task over 50 ms is a long task; count redraws (the page's "davar draw" measures); fingerprint
+  // the surface as it grows.
   await page.evaluate(() => {
     window.longTasks = [];
     new PerformanceObserver((list) => window.longTasks.push(...list.getEntries().map((e) => e.duration))).observe({ type: 'longtask' });
-    const draw = window.drawAll;
-    window.draws = 0;
-    window.drawAll = (...args) => {
-      window.draws++;
-      return draw(...args);
-    };
+    window.drawsBefore = performance.getEntriesByName('davar draw').length;
   });
   // The surface shrunk to 64 × 42 pixels (reading the whole canvas back would itself be a long task).
   const fingerprint = () => page.$eval('[data-testid=plot-surface]', (c) => {
@@ -99,7 +95,7 @@ test('a 200 MB recording streams with bounded memory, a responsive page, growing
     await page.waitForTimeout(250);
   }
   const seconds = (Date.now() - started) / 1000;
-  const draws = await page.evaluate(() => window.draws);
+  const draws = await page.evaluate(() => performance.getEntriesByName('davar draw').length - window.drawsBefore);
   assert.ok(states.size >= 3, `the surface showed ${states.size} distinct states while streaming`);
   assert.ok(draws / seconds >= 4, `${draws} redraws in ${seconds.toFixed(1)} s`);
   const wasmBytes = Number(await page.getAttribute('[data-testid=memory]', 'data-bytes'));

@@ -1,14 +1,15 @@
 // Main thread, shared by the page and <davar-surface>: a run's results as the engine workers' messages (MSG,
-// shared/messages.js) build them, and the ADEV plot's curves. The page loads it as a classic script; the npm
-// package as an ES module (scripts/build-npm.mjs).
+// shared/messages.js) build them, and the ADEV plot's curves. Bundled into the page and into the npm package's
+// client.js (scripts/build-npm.mjs).
 // @ts-check
-'use strict';
+
+import { MSG } from '../shared/messages.js';
 
 /**
  * A typed array that grows by the WINDOWS messages' arrays appended to it: its capacity doubles, so appending
  * costs O(1) a value however long the run, and `view()` is the values so far without a copy.
  */
-class GrowingArray {
+export class GrowingArray {
   constructor(Type) {
     this.data = new Type(1024);
     this.length = 0;
@@ -40,7 +41,7 @@ const WINDOW_ARRAYS = [['k', Uint32Array], ['tCentre', Float64Array], ['avar', F
  * and largest positive ADEV as the engine gives them (`adevMin`, `adevMax`: the surface's colour scale over any run
  * of windows without reading their cells again), `count`.
  */
-class WindowStore {
+export class WindowStore {
   constructor() {
     this.arrays = Object.fromEntries(WINDOW_ARRAYS.map(([key, Type]) => [key, new GrowingArray(Type)]));
     this.count = 0;
@@ -78,7 +79,7 @@ function extremesPerRow(values, rows) {
  * Every stride-th row (`width` values each) of `rows`, stride = ⌈windows / most⌉: the windows a thinned plot
  * draws, so only those are copied into the drawing code (the arrays themselves when every window is drawn).
  */
-function thinned(windows, most, arrays) {
+export function thinned(windows, most, arrays) {
   const stride = Math.ceil(windows / most);
   if (stride <= 1) return arrays.map(([a]) => a);
   return arrays.map(([a, width]) => {
@@ -95,7 +96,7 @@ function thinned(windows, most, arrays) {
  * window's values, from `extremes` ([adevMin, adevMax] of the same rows) where the values are the ADEV, else read
  * off the cells. A redraw then costs the same however long the record.
  */
-function heatmapInput({ tCentre, k, values, width }, columns, extremes) {
+export function heatmapInput({ tCentre, k, values, width }, columns, extremes) {
   const rows = tCentre.length;
   const [low, high] = extremes || extremesPerRow(values, rows);
   let lo = Infinity;
@@ -110,10 +111,10 @@ function heatmapInput({ tCentre, k, values, width }, columns, extremes) {
 }
 
 /** The key of a fit over `range` (null: every τ) in `unit`, under which a channel keeps its last fit. */
-const fitKey = (range, unit) => `${range ? range.join(',') : 'all'} ${unit}`;
+export const fitKey = (range, unit) => `${range ? range.join(',') : 'all'} ${unit}`;
 
 /** One analysed channel's results so far. */
-class ChannelResults {
+export class ChannelResults {
   /** @param {string} name */
   constructor(name) {
     this.name = name;
@@ -139,7 +140,7 @@ class ChannelResults {
  * A run's results from its workers' messages, whatever part each computes: `apply(msg)` takes META, WINDOWS,
  * OVERALL and DONE and returns true for the DONE that completes the run (one from each of `workers`).
  */
-class RunResults {
+export class RunResults {
   /** @param {number} workers how many workers share the run */
   constructor(workers) {
     this.workers = workers;
@@ -194,7 +195,7 @@ class RunResults {
 }
 
 // The deviation of each surface variance.
-const DEVIATION = { avar: 'ADEV', hvar: 'HDEV', mvar: 'MDEV' };
+export const DEVIATION = { avar: 'ADEV', hvar: 'HDEV', mvar: 'MDEV' };
 
 /**
  * The ADEV plot's curves (drawAdev's input): every channel's whole-record curve with its fit (`fits[i]`, an
@@ -202,7 +203,7 @@ const DEVIATION = { avar: 'ADEV', hvar: 'HDEV', mvar: 'MDEV' };
  * @param {ChannelResults[]} channels
  * @param {({ fit: object | null } | null)[]} fits
  */
-function adevCurves(channels, fits) {
+export function adevCurves(channels, fits) {
   const many = channels.length > 1;
   const curve = (name, x, fit) => ({ name, tau: x.tau, adev: x.adev, adevLo: x.adevLo, adevHi: x.adevHi, fit });
   const curves = channels.filter((ch) => ch.overall).map((ch) => {

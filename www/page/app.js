@@ -1,7 +1,20 @@
-// Main thread: the page's start and the wiring of its controls. The page's scripts, by concern: dom.js, options.js,
+// Main thread: the page's start and the wiring of its controls; the entry module of the page's bundle (page.js).
+// Its modules, by concern: dom.js (elements), session.js (the engine and the run on display), options.js,
 // preprocess.js, bridge.js (engine workers), run.js, plots.js, estimators.js, interaction.js, exports.js, report.js,
-// preview.js, examples.js, then this one.
-'use strict';
+// preview.js and examples.js.
+
+import { $, clearFieldMarks, clearFitRangeError, ui } from './dom.js';
+import { fillMaskChoices } from './estimators.js';
+import { runExample, runPaperExample, runSimulation } from './examples.js';
+import { exportCi, exportCoefficients, exportCsv, exportEvents, exportJson, exportNoise, exportOverall, exportPng, exportSettings } from './exports.js';
+import { applySettings, parseSettings } from './options.js';
+import { drawAll, sizeForDevice, surfaceShown, warmUpDrawing, watchRatio } from './plots.js';
+import { preview } from './preview.js';
+import { exportReport } from './report.js';
+import './interaction.js';
+import { cancel, start } from './run.js';
+import { engine, fail, loadEngine, newRun, run, setState } from './session.js';
+import { MSG } from '../shared/messages.js';
 
 // A run waits for the preview of its file: the zip entry to read is chosen there.
 let previewing = Promise.resolve();
@@ -54,8 +67,8 @@ ui.settingsInput.addEventListener('change', async () => {
   }
   ui.settingsInput.value = '';
 });
-for (const b of document.querySelectorAll('button.example')) b.addEventListener('click', () => engine.ready.then(() => runPaperExample(b.dataset.signal)));
-for (const b of document.querySelectorAll('button.png[data-canvas]')) b.addEventListener('click', () => exportPng($(b.dataset.canvas)));
+for (const b of /** @type {NodeListOf<HTMLButtonElement>} */ (document.querySelectorAll('button.example'))) b.addEventListener('click', () => engine.ready.then(() => runPaperExample(b.dataset.signal)));
+for (const b of /** @type {NodeListOf<HTMLButtonElement>} */ (document.querySelectorAll('button.png[data-canvas]'))) b.addEventListener('click', () => exportPng($(b.dataset.canvas)));
 // A recording dropped anywhere on the page is analysed with the current options.
 document.addEventListener('dragover', (e) => {
   e.preventDefault();
@@ -73,7 +86,8 @@ document.addEventListener('drop', (e) => {
     });
   }
 });
-for (const field of [ui.surface, ui.temperatureValue]) {
+// The view's choices redraw what is in; the estimators drawn over the curves are computed from the kept record.
+for (const field of [ui.surface, ui.temperatureValue, ui.estimators, ui.timeError, ui.mask]) {
   field.addEventListener('change', () => {
     if (run) drawAll(run);
   });
@@ -112,3 +126,12 @@ ui.taus.addEventListener('change', () => {
 if (location.protocol.startsWith('http') && 'serviceWorker' in navigator) {
   navigator.serviceWorker.register('sw.js').catch((e) => console.warn(`offline install unavailable: ${e.message}`));
 }
+
+// For the browser's console and the end-to-end tests, which cannot reach into the bundle's modules: the run on
+// display, the surface as drawn, the drawing and the message schema.
+globalThis.davarPage = Object.freeze({
+  get run() { return run; },
+  get surfaceShown() { return surfaceShown; },
+  drawAll,
+  MSG,
+});

@@ -1,14 +1,15 @@
 // Main thread: the typed bridge to the engine workers (worker.js). Every engine computation runs in a worker; the
 // page asks for results with `call` and gets the analysis's stream of messages through `onMessage`.
 // @ts-check
-'use strict';
+
+import { MSG } from '../shared/messages.js';
 
 /**
  * One engine worker, started from the Blob URL of its source with the wasm module's bytes.
  * `onMessage(msg, worker)` receives every message but the answers to calls; `onError(message)` a worker that
  * stopped. `stop()` (or an AbortSignal given to `start`) terminates it, failing the calls still open.
  */
-class EngineWorker {
+export class EngineWorker {
   /**
    * @param {string} url the worker source's Blob URL
    * @param {Uint8Array} wasm the engine's wasm bytes

@@ -1,8 +1,13 @@
 // Main thread: the page's elements, its status line and the marks of an invalid option.
-'use strict';
 
-const $ = (id) => document.getElementById(id);
-const ui = {
+/**
+ * An element of the page by its id: an input, a select, a button, a table or a canvas, each used as what
+ * index.html makes it (typed loosely: the DOM's types of these kinds have no common type with their properties).
+ * @param {string} id
+ * @returns {any}
+ */
+export const $ = (id) => document.getElementById(id);
+export const ui = {
   file: $('file-input'), tau0: $('opt-tau0'), window: $('opt-window'), step: $('opt-step'), taus: $('opt-taus'), mList: $('opt-m-list'),
   gaps: $('opt-gaps'), format: $('opt-format'), channels: $('opt-channels'), column: $('opt-column'), timeColumn: $('opt-time-column'), channel: $('opt-channel'),
   input: $('opt-input'), unit: $('opt-unit'), estimator: $('opt-estimator'), curveHvar: $('opt-curve-hvar'), curveMvar: $('opt-curve-mvar'), entry: $('opt-entry'), entryBox: $('entry-box'), fitLo: $('opt-fit-lo'), fitHi: $('opt-fit-hi'), fitRangeReset: $('fit-range-reset'), fitUnits: $('fit-units'), exportOverall: $('export-overall'),
@@ -18,35 +23,9 @@ const ui = {
   readings: $('line-readings'), preview: $('preview'), surface3d: $('plot-surface-3d'), readout: $('readout'), zoomReset: $('zoom-reset'), applyDetected: $('apply-detected'), previewBox: $('preview-box'), detected: $('detected'), exportJson: $('export-json'), exportSettings: $('export-settings'), settingsInput: $('settings-input'),
 };
 
-function setState(state, text) {
-  ui.status.dataset.state = state;
-  ui.status.textContent = text;
-  const running = state === 'running';
-  ui.run.disabled = running;
-  ui.example.disabled = running;
-  ui.simulate.disabled = running;
-  ui.cancel.disabled = !running;
-  ui.exportCsv.disabled = !(run && shown(run) && shown(run).count > 0 && !running);
-  // The confidence surfaces use the Allan variance's EDF.
-  ui.exportCi.disabled = ui.exportCsv.disabled || run.options.estimator !== 'avar';
-  ui.exportCoeffs.disabled = ui.exportCsv.disabled;
-  ui.exportEvents.disabled = !(run && state === 'done');
-  ui.exportJson.disabled = ui.exportEvents.disabled;
-  ui.exportOverall.disabled = ui.exportEvents.disabled;
-  ui.exportNoise.disabled = ui.exportEvents.disabled;
-  ui.exportReport.disabled = ui.exportEvents.disabled;
-  for (const b of document.querySelectorAll('button.example, button.png[data-canvas]')) b.disabled = b.classList.contains('example') ? running : !run;
-}
-
 /** Clears the message of an invalid fit range, once the range is valid again. */
-function clearFitRangeError() {
+export function clearFitRangeError() {
   if (ui.error.textContent.startsWith('option fit τ range')) ui.error.textContent = '';
-}
-
-function fail(message) {
-  ui.error.textContent = message;
-  markField(message);
-  setState('error', 'Stopped: see the message below.');
 }
 
 // An option named in an error message ("option `window`: …" from the engine, "option window: …" from the page)
@@ -58,7 +37,7 @@ const FIELD_OF_OPTION = {
   topic: 'topic', temperatureTopic: 'temperature', inflate: 'inflate', rateHz: 'tau0',
 };
 
-function markField(message) {
+export function markField(message) {
   clearFieldMarks();
   const named = message.match(/option `?([^`:]+?)`?:/);
   const key = named && FIELD_OF_OPTION[named[1]];
@@ -71,45 +50,45 @@ function markField(message) {
   field.setAttribute('aria-describedby', `${field.dataset.describedBy} ${note.id}`.trim());
 }
 
-function clearFieldMarks() {
+export function clearFieldMarks() {
   for (const note of document.querySelectorAll('.field-error')) note.remove();
-  for (const field of document.querySelectorAll('[aria-invalid=true]')) {
+  for (const field of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll('[aria-invalid=true]'))) {
     field.removeAttribute('aria-invalid');
     if (field.dataset.describedBy) field.setAttribute('aria-describedby', field.dataset.describedBy);
     else field.removeAttribute('aria-describedby');
   }
 }
 
-function formatRate(perSecond) {
+export function formatRate(perSecond) {
   if (perSecond >= 1e6) return `${(perSecond / 1e6).toFixed(1)} M`;
   if (perSecond >= 1e3) return `${(perSecond / 1e3).toFixed(1)} k`;
   return perSecond.toFixed(0);
 }
 
-function formatDuration(seconds) {
+export function formatDuration(seconds) {
   if (seconds < 60) return `${seconds.toFixed(1)} s`;
   const minutes = Math.floor(seconds / 60);
   return `${minutes} min ${Math.round(seconds - 60 * minutes)} s`;
 }
 
-function setChannels(names) {
+export function setChannels(names) {
   ui.channel.replaceChildren(...(names.length ? names : ['—']).map((name, i) => new Option(name, String(i))));
   ui.channel.disabled = names.length < 2;
 }
 
-function showMemory(bytes) {
+export function showMemory(bytes) {
   if (bytes) ui.memory.textContent = `engine memory ${(bytes / 1048576).toFixed(0)} MiB`;
   ui.memory.dataset.bytes = String(bytes || 0);
 }
 
-const precise = (v) => (Number.isFinite(v) ? v.toPrecision(3) : '—');
+export const precise = (v) => (Number.isFinite(v) ? v.toPrecision(3) : '—');
 
 // A task boundary: a MessageChannel round trip, which (unlike a nested setTimeout, clamped to 4 ms) costs no more
 // than the tasks waiting before it.
 const taskChannel = new MessageChannel();
 const taskQueue = [];
 taskChannel.port1.onmessage = () => taskQueue.shift()();
-const nextTask = () => new Promise((resolve) => {
+export const nextTask = () => new Promise((resolve) => {
   taskQueue.push(resolve);
   taskChannel.port2.postMessage(null);
 });

@@ -1,7 +1,8 @@
 // Main thread: the Stable32-family estimators of the finished run's whole record (Analysis.stability, asked of the
 // run's overall worker, which keeps the record): one of the frequency-domain deviations over the ADEV curves, and
 // the time-error plot (TDEV, TTOTDEV, MTIE, TIE rms) with an ITU-T mask's pass or fail per τ.
-'use strict';
+
+import { ui } from './dom.js';
 
 const DEVIATION_NAMES = { oadev: 'OADEV', mdev: 'MDEV', hdev: 'HDEV', ohdev: 'OHDEV', totdev: 'TOTDEV', mtotdev: 'MTOTDEV', htotdev: 'HTOTDEV', theo1: 'Thêo1', theoh: 'TheoH', pdev: 'PDEV' };
 const TIME_ERROR_NAMES = { tdev: 'TDEV', ttotdev: 'TTOTDEV', mtie: 'MTIE', tierms: 'TIE rms' };
@@ -9,7 +10,7 @@ const TIME_ERROR_NAMES = { tdev: 'TDEV', ttotdev: 'TTOTDEV', mtie: 'MTIE', tierm
 const MASK_QUANTITY = { tdev: 'tdev', ttotdev: 'tdev', mtie: 'mtie' };
 // Files whose record the page's curves worker keeps for these estimators at most: the engine keeps up to 4,194,304
 // samples over all channels (KEPT_MOST, 32 MiB), and a larger file would pay that memory for a record it then drops.
-const KEEP_RECORD_FILE_BYTES = 64 << 20;
+export const KEEP_RECORD_FILE_BYTES = 64 << 20;
 
 /**
  * `estimator` of `channel`'s whole record, computed once per run's end (the record is complete then): the
@@ -32,7 +33,7 @@ async function stabilityOf(current, channel, estimator) {
 }
 
 /** The ADEV plot's further curve: the estimator chosen in "Also draw" for the channel shown, or null. */
-async function estimatorCurve(current, channel) {
+export async function estimatorCurve(current, channel) {
   const estimator = ui.estimators.value;
   if (!estimator || !channel.overall) return null;
   const r = await stabilityOf(current, channel, estimator);
@@ -42,7 +43,7 @@ async function estimatorCurve(current, channel) {
 }
 
 /** The time-error plot of the channel shown, with the chosen mask's limit and verdict. */
-async function drawTimeError(current, channel, rateUnit) {
+export async function drawTimeError(current, channel, rateUnit) {
   const estimator = ui.timeError.value;
   const none = new Float64Array(0);
   const r = channel.overall ? await stabilityOf(current, channel, estimator) : null;
@@ -76,12 +77,7 @@ async function drawTimeError(current, channel, rateUnit) {
 
 const shortTau = (tau) => `${Number(tau.toPrecision(3))} s`;
 
-for (const field of [ui.estimators, ui.timeError, ui.mask]) {
-  field.addEventListener('change', () => {
-    if (run) drawAll(run);
-  });
-}
 /** The masks the engine knows, into the mask choice (once the engine has started). */
-function fillMaskChoices() {
+export function fillMaskChoices() {
   for (const name of wasm_bindgen.masks()) ui.mask.append(new Option(name, name));
 }

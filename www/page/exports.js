@@ -1,9 +1,15 @@
 // Main thread: the exports (CSV, JSON, PNG) of a run's results.
-'use strict';
+
+import { nextTask, ui } from './dom.js';
+import { SETTINGS_VERSION, currentSettings, kindOfUnit, safeFitRange } from './options.js';
+import { FIT_TERMS } from './plots.js';
+import { preprocessOf } from './preprocess.js';
+import { engine, fail, intervalsOf, noiseFit, run, shown, unitOf, windowsOf } from './session.js';
+import { DAVAR_CSV_HEADER, davarCsvRow } from '../shared/csv.js';
 
 const EVENTS_HEADER = 'channel,kind,start_s,end_s,strength';
 
-function exportEvents() {
+export function exportEvents() {
   if (!run) return;
   const lines = [EVENTS_HEADER];
   for (const c of run.channels) for (const e of c.events) lines.push(`${c.name},${e.kind},${e.start},${e.end},${e.strength}`);
@@ -35,7 +41,7 @@ function davarCsv(current, channel) {
   return csvBlob(DAVAR_CSV_HEADER, w.k.length, m.length, (i, j) => davarCsvRow(w, i, j, m, tau, current.options));
 }
 
-function download(name, data, type = 'text/csv') {
+export function download(name, data, type = 'text/csv') {
   const url = URL.createObjectURL(data instanceof Blob ? data : new Blob([data], { type }));
   const a = document.createElement('a');
   a.href = url;
@@ -47,19 +53,19 @@ function download(name, data, type = 'text/csv') {
 }
 
 /** An export's file name; the shown channel's name is part of it unless the export holds every channel. */
-function exportName(kind, extension = 'csv', everyChannel = false) {
+export function exportName(kind, extension = 'csv', everyChannel = false) {
   const base = run.file.name.replace(/\.[^.]*$/, '');
   return run.channels.length > 1 && !everyChannel ? `${base}-${shown(run).name}-${kind}.${extension}` : `${base}-${kind}.${extension}`;
 }
 
-function exportSettings() {
+export function exportSettings() {
   const settings = { davarSettings: SETTINGS_VERSION, ...currentSettings() };
   download('davar-settings.json', `${JSON.stringify(settings, null, 2)}\n`, 'application/json');
 }
 
 /** A result as plain JSON data: typed arrays become arrays. */
 function plain(value) {
-  if (ArrayBuffer.isView(value)) return Array.from(value);
+  if (ArrayBuffer.isView(value)) return Array.from(/** @type {ArrayLike<number>} */ (/** @type {unknown} */ (value)));
   if (Array.isArray(value)) return value.map(plain);
   if (value && typeof value === 'object') return Object.fromEntries(Object.entries(value).map(([k, v]) => [k, plain(v)]));
   return value;
@@ -78,7 +84,7 @@ async function exportedFit(c) {
 }
 
 /** Every result of the run as JSON: per channel the DAVAR windows, their fits, the whole-record curve and fit, events. */
-async function exportJson() {
+export async function exportJson() {
   if (!run) return;
   const channels = [];
   for (const c of run.channels) {
@@ -92,7 +98,7 @@ async function exportJson() {
   download(exportName('results', 'json', true), JSON.stringify(result, (k, v) => (typeof v === 'number' && !Number.isFinite(v) ? null : v)), 'application/json');
 }
 
-function exportPng(canvas) {
+export function exportPng(canvas) {
   canvas.toBlob((blob) => download(exportName(canvas.id.replace(/^plot-/, ''), 'png'), blob));
 }
 
@@ -114,7 +120,7 @@ function everyChannel(perWindow, row) {
 }
 
 /** Per window and τ of every channel: the ADEV with its 68.3 % interval and EDF. */
-async function exportCi() {
+export async function exportCi() {
   if (!run || run.channels.every((c) => c.count === 0)) return;
   const { m, tau } = run;
   const intervals = new Map();
@@ -129,7 +135,7 @@ async function exportCi() {
 }
 
 /** Coefficients per window of every channel in the fit's own units for a rate in u: Q u·s, N u·√s, B u, K u/√s, R u/s. */
-async function exportCoefficients() {
+export async function exportCoefficients() {
   if (!run || run.channels.every((c) => c.count === 0)) return;
   const terms = ['Q', 'N', 'B', 'K', 'R'];
   const [count, row] = everyChannel(1, (c, w, i) => {
@@ -141,7 +147,7 @@ async function exportCoefficients() {
 }
 
 /** Every channel's whole-record curve with its interval, EDF and noise type, and its fit's model at each τ. */
-async function exportOverall() {
+export async function exportOverall() {
   if (!run) return;
   const lines = ['channel,estimator,m,tau_s,var,dev,dev_lo,dev_hi,edf,alpha,fit_adev,in_fit_span'];
   const range = safeFitRange();
@@ -163,7 +169,7 @@ async function exportOverall() {
   download(exportName('whole-record', 'csv', true), `${lines.join('\n')}\n`);
 }
 
-async function exportCsv() {
+export async function exportCsv() {
   const channel = run && shown(run);
   if (!channel || channel.count === 0) return;
   const name = exportName(run.options.estimator === 'avar' ? 'davar' : `davar-${run.options.estimator}`);
@@ -174,7 +180,7 @@ async function exportCsv() {
  * The filter noise parameters of the run's gyro and accelerometer channels (`noiseParameters`, from their
  * whole-record fits over the fit's τ range); throws, saying why, where there are none.
  */
-async function noiseParametersOf(current, range) {
+export async function noiseParametersOf(current, range) {
   const axes = { gyro: [], accel: [] };
   const units = { gyro: new Set(), accel: new Set() };
   for (const c of current.channels) {
@@ -198,7 +204,7 @@ async function noiseParametersOf(current, range) {
 }
 
 /** Kalibr's imu.yaml of the run, with the VINS keys after it as comments. */
-async function exportNoise() {
+export async function exportNoise() {
   if (!run) return;
   try {
     const p = await noiseParametersOf(run, safeFitRange());

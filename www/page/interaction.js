@@ -1,8 +1,14 @@
 // Main thread: the plots' interaction: the surface's readout and zoom, the 3-D view's turning, the fit range dragged
 // across the ADEV plot.
-'use strict';
 
-/** The point under a mouse event in the plot's own (CSS-pixel) coordinates, `scale` device pixels each. */
+import { clearFieldMarks, ui } from './dom.js';
+import { adevShown, drawAll, drawSurface3d, surfaceShown, view3d } from './plots.js';
+import { run } from './session.js';
+
+/**
+ * The point under a mouse event in the plot's own (CSS-pixel) coordinates, `scale` device pixels each.
+ * @returns {[number, number]}
+ */
 function canvasPoint(canvas, event, scale) {
   const r = canvas.getBoundingClientRect();
   return [(event.clientX - r.left) * (canvas.width / scale / r.width), (event.clientY - r.top) * (canvas.height / scale / r.height)];

@@ -1,9 +1,12 @@
 // Main thread: the analysis options read from the form (only what the user set goes to the engine, whose own
 // types check it and fill the defaults), the fit's τ range, and settings files.
-'use strict';
+
+import { ui } from './dom.js';
+import { renderSteps } from './preprocess.js';
+import { parseSteps } from '../shared/preprocess.js';
 
 /** A column given as text: an index when it is a whole number, else a header name. */
-function columnRef(text) {
+export function columnRef(text) {
   const t = text.trim();
   return /^\d+$/.test(t) ? Number(t) : t;
 }
@@ -19,7 +22,7 @@ function mList(text) {
   });
 }
 
-function readOptions() {
+export function readOptions() {
   const number = (input, name, integer) => {
     const v = Number(input.value);
     if (input.value.trim() === '' || !Number.isFinite(v) || (integer && !Number.isInteger(v))) {
@@ -56,15 +59,16 @@ function readOptions() {
 }
 
 // The column a bag's or MCAP file's sensor_msgs/Temperature topic becomes, and the six of its sensor_msgs/Imu.
-const TEMPERATURE_COLUMN = 'temperature';
-const IMU_COLUMNS = 'gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z';
+export const TEMPERATURE_COLUMN = 'temperature';
+export const IMU_COLUMNS = 'gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z';
 
 const ACCEL_UNITS = ['g', 'mg', 'ug', 'm/s2'];
 /** What a unit says a channel is: an accelerometer, or a gyro (any rate, dimensionless included). */
-const kindOfUnit = (unit) => (ACCEL_UNITS.includes(unit) ? 'accel' : 'gyro');
+/** @type {(unit: string) => 'gyro' | 'accel'} */
+export const kindOfUnit = (unit) => (ACCEL_UNITS.includes(unit) ? 'accel' : 'gyro');
 
 /** The fit's τ range from its two fields: null for every τ; an empty field leaves that end open. */
-function fitRange() {
+export function fitRange() {
   const end = (input, open) => {
     const text = input.value.trim();
     if (text === '') return open;
@@ -80,15 +84,15 @@ function fitRange() {
 
 // The option controls, as "Export settings" saves them and "Load settings" restores them.
 const SETTINGS = ['format', 'column', 'units', 'temperature', 'timeColumn', 'channels', 'input', 'unit', 'tau0', 'window', 'step', 'taus', 'mList', 'gaps', 'estimator', 'preprocess', 'fitLo', 'fitHi'];
-const SETTINGS_VERSION = 1;
+export const SETTINGS_VERSION = 1;
 
 /** The option controls' values, by setting name. */
-function currentSettings() {
+export function currentSettings() {
   return Object.fromEntries(SETTINGS.map((k) => [k, ui[k].value]));
 }
 
 /** The settings of a file "Export settings" wrote. */
-function parseSettings(text) {
+export function parseSettings(text) {
   let settings;
   try {
     settings = JSON.parse(text);
@@ -101,7 +105,7 @@ function parseSettings(text) {
 }
 
 /** Sets the option controls; anything unknown or out of the choices is refused with its name, changing nothing. */
-function applySettings(settings) {
+export function applySettings(settings) {
   const entries = Object.entries(settings);
   for (const [key, value] of entries) {
     if (!SETTINGS.includes(key)) throw new Error(`settings file: unknown setting "${key}"`);
@@ -118,7 +122,7 @@ function applySettings(settings) {
 }
 
 /** The fit range, or every τ when its fields do not make one (the page says why). */
-function safeFitRange() {
+export function safeFitRange() {
   try {
     return fitRange();
   } catch (e) {

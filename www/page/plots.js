@@ -1,5 +1,11 @@
 // Main thread: drawing the results (the engine's plotters code on canvas) and the fit table.
-'use strict';
+
+import { ChannelResults, DEVIATION, adevCurves, heatmapInput, thinned } from '../client/run-results.js';
+import { $, clearFitRangeError, markField, nextTask, precise, ui } from './dom.js';
+import { drawTimeError, estimatorCurve } from './estimators.js';
+import { fitRange, kindOfUnit } from './options.js';
+import { engine, factorsOf, fail, intervalsOf, labelsOf, noiseFit, run, shown, unitOf, windowsOf } from './session.js';
+import { TERM_NAMES } from '../shared/report.js';
 
 function showEvents(channel) {
   const describe = (e) => {
@@ -25,7 +31,7 @@ const SURFACE_3D_EVERY_MS = 1000;
 // Temperature bins of the surface by temperature.
 const TEMPERATURE_BINS = 24;
 
-function scheduleDraw(current) {
+export function scheduleDraw(current) {
   if (current.drawPending) return;
   current.drawPending = true;
   const spacing = Math.min(REDRAW_AT_MOST_MS, Math.max(REDRAW_EVERY_MS, (current.lastDrawBusyMs || 0) / REDRAW_SHARE));
@@ -41,7 +47,7 @@ function scheduleDraw(current) {
 }
 
 // The five terms and their names (shared/report.js): a gyro's as IEEE Std 952, an accelerometer's as IEEE Std 1293.
-const FIT_TERMS = Object.entries(TERM_NAMES.gyro);
+export const FIT_TERMS = Object.entries(TERM_NAMES.gyro);
 const termName = (term, name, kind) => (kind === 'accel' ? TERM_NAMES.accel[term] : name);
 
 /**
@@ -156,15 +162,15 @@ function inView(current, w) {
 }
 
 // The surface as last drawn, for the hover readout: its frame on the canvas and the values under it.
-let surfaceShown = null;
+export let surfaceShown = null;
 // The ADEV plot's frame as last drawn, for dragging the fit's τ range.
-let adevShown = null;
+export let adevShown = null;
 
 // Plots draw in CSS pixels on a backing store of devicePixelRatio device pixels each, so they stay sharp on
 // high-DPI screens; the canvases' width and height attributes give their CSS size.
 const PLOTS = ['plot-adev', 'plot-adev-accel', 'plot-psd', 'plot-surface', 'plot-surface-3d', 'plot-coeffs', 'plot-temperature'].map((id) => $(id));
 
-function sizeForDevice() {
+export function sizeForDevice() {
   const ratio = window.devicePixelRatio || 1;
   for (const canvas of PLOTS) {
     canvas.dataset.cssWidth ||= String(canvas.width);
@@ -177,9 +183,9 @@ function sizeForDevice() {
 }
 
 // The 3-D view's orientation (radians), turned by dragging or the arrow keys.
-const view3d = { yaw: 0.6, pitch: 0.35 };
+export const view3d = { yaw: 0.6, pitch: 0.35 };
 
-function drawSurface3d(tCentre, tau, values, quantity) {
+export function drawSurface3d(tCentre, tau, values, quantity) {
   view3d.drawn = { tCentre, tau, values, quantity };
   wasm_bindgen.drawSurface3d(ui.surface3d, tCentre, tau, values, quantity, view3d.yaw, view3d.pitch);
 }
@@ -189,7 +195,19 @@ function drawSurface3d(tCentre, tau, values, quantity) {
  * the page for long; resolves when all three are drawn, with the milliseconds the main thread spent on them. A newer
  * run's drawing supersedes it.
  */
-async function drawAll(current) {
+/**
+ * Draws every plot of `current`, each in tasks short enough to keep the page answering; resolves to the main
+ * thread's time it took (ms), also recorded as the performance measure "davar draw" (seen in the browser's
+ * performance tools, and counted by the tests).
+ */
+export async function drawAll(current) {
+  const started = performance.now();
+  const busy = await drawFrame(current);
+  performance.measure('davar draw', { start: started, end: performance.now(), detail: { busy } });
+  return busy;
+}
+
+async function drawFrame(current) {
   const superseded = () => run && run !== current;
   let busy = 0;
   let since = performance.now();
@@ -323,7 +341,7 @@ async function drawAll(current) {
 }
 
 // A move to a screen of another pixel ratio (or a browser zoom) resizes the backing stores and redraws.
-function watchRatio() {
+export function watchRatio() {
   matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener('change', () => {
     sizeForDevice();
     if (run) drawAll(run);
@@ -332,7 +350,7 @@ function watchRatio() {
 }
 // The first drawing of each kind compiles its code and loads fonts (tens of ms): paid once at load, on a canvas
 // that is never shown, so that no task of a run does.
-function warmUpDrawing() {
+export function warmUpDrawing() {
   const canvas = Object.assign(document.createElement('canvas'), { width: 320, height: 200 });
   const [t, tau, none] = [Float64Array.of(1, 2, 3), Float64Array.of(0.01, 0.02), new Float64Array(0)];
   const cells = Float64Array.of(1, 0.7, 1.1, 0.8, 0.9, 0.6);

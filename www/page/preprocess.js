@@ -1,10 +1,13 @@
 // Main thread: the preprocessing steps, as a list before Run. Their text (`opt-preprocess`, shared/preprocess.js)
 // is what the settings file keeps and the engine's steps are read from; the list shows it a step a line, each
 // with its removal, and the run's log what each step removed.
-'use strict';
+
+import { ui } from './dom.js';
+import { unitOf } from './session.js';
+import { logWords, parseSteps, preprocessSummary, stepText, stepWords } from '../shared/preprocess.js';
 
 /** The steps list drawn from the text field; a text that does not parse is said under it. */
-function renderSteps() {
+export function renderSteps() {
   const list = ui.preprocessSteps;
   list.replaceChildren();
   let steps;
@@ -54,13 +57,13 @@ function addStep() {
 }
 
 /** The run's preprocessing (ReportRun's `preprocess`), or null without steps. */
-function preprocessOf(current) {
+export function preprocessOf(current) {
   const channels = current.channels.map((c) => ({ name: c.name, unit: unitOf(current, c) }));
   return preprocessSummary(current.options.preprocess || [], current.results.done, channels);
 }
 
 /** What the finished run's steps removed, per channel, under the list. */
-function showPreprocessLog(current) {
+export function showPreprocessLog(current) {
   const pre = preprocessOf(current);
   ui.preprocessLogBox.hidden = !pre;
   ui.preprocessLog.replaceChildren();

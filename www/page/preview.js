@@ -1,6 +1,9 @@
 // Main thread: the preview of a chosen file: what the reader makes of its first bytes, the zip's entries, a bag's
 // topics, the units its header names, and the window and step proposed for its length.
-'use strict';
+
+import { ui } from './dom.js';
+import { IMU_COLUMNS, TEMPERATURE_COLUMN, columnRef } from './options.js';
+import { engine } from './session.js';
 
 const PREVIEW_BYTES = 64 * 1024;
 
@@ -8,7 +11,7 @@ const PREVIEW_BYTES = 64 * 1024;
  * Shows what the reader makes of a chosen file's first 64 KiB (format, header, τ0 from a time column) and its
  * first lines; when the header's first column looks like time stamps, offers to use it as the time column.
  */
-async function preview(file) {
+export async function preview(file) {
   previewed = fileKey(file);
   const bytes = new Uint8Array(await file.slice(0, PREVIEW_BYTES).arrayBuffer());
   const notes = [];
@@ -70,8 +73,8 @@ async function preview(file) {
 }
 
 // The file last previewed: its zip entry choice applies to it alone.
-let previewed = null;
-const fileKey = (file) => `${file.name}\u0000${file.size}\u0000${file.lastModified}`;
+export let previewed = null;
+export const fileKey = (file) => `${file.name}\u0000${file.size}\u0000${file.lastModified}`;
 
 // The zip directory is at the end of the file: its last 4 MiB hold it for any archive of recordings.
 const ZIP_TAIL_BYTES = 4 << 20;

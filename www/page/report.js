@@ -1,7 +1,13 @@
 // Main thread: the report of the finished run (shared/report.js writes it) from what the page holds: the
 // recording's identity (its SHA-256 hashed here a piece at a time), the settings, the curves and fits in each
 // channel's datasheet units, the noise parameters, the episodes, the temperature view and the plots as drawn.
-'use strict';
+
+import { nextTask, ui } from './dom.js';
+import { download, exportName, noiseParametersOf } from './exports.js';
+import { currentSettings, kindOfUnit, safeFitRange } from './options.js';
+import { preprocessOf } from './preprocess.js';
+import { fail, noiseFit, run, shown, unitOf } from './session.js';
+import { reportDocument } from '../shared/report.js';
 
 const CHUNK_FOR_DIGEST = 4 << 20;
 
@@ -57,7 +63,7 @@ async function reportRun(current) {
   };
 }
 
-async function exportReport() {
+export async function exportReport() {
   if (!run) return;
   try {
     download(exportName('report', 'html', true), reportDocument(await reportRun(run)), 'text/html');

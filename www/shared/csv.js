@@ -1,9 +1,8 @@
 // The DAVAR CSV (shared/DESIGN.md §3) row by row, shared by the page's export and the command line's, so that both
 // write the same bytes: `window,t_centre_s,m,tau_s,avar,adev,terms_valid,terms_total`, one row per (window, τ).
 // @ts-check
-'use strict';
 
-const DAVAR_CSV_HEADER = 'window,t_centre_s,m,tau_s,avar,adev,terms_valid,terms_total';
+export const DAVAR_CSV_HEADER = 'window,t_centre_s,m,tau_s,avar,adev,terms_valid,terms_total';
 
 /**
  * The terms a full window holds at m (W + 1 angle points: N − 2m second differences, N − 3m third differences,
@@ -23,7 +22,7 @@ function termsPerWindow(options, m) {
  * @param {ArrayLike<number>} m @param {ArrayLike<number>} tau
  * @param {{ window: number, estimator?: string }} options
  */
-function davarCsvRow(w, i, j, m, tau, options) {
+export function davarCsvRow(w, i, j, m, tau, options) {
   const cell = i * m.length + j;
   return `${w.k[i]},${w.tCentre[i]},${m[j]},${tau[j]},${w.avar[cell]},${w.adev[cell]},${w.termsValid[cell]},${termsPerWindow(options, m[j])}`;
 }

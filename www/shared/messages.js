@@ -1,8 +1,8 @@
 // Message schema between the page (app.js) and the engine worker (worker.js); loaded by both. The npm package's
 // helpers use it too.
 // @ts-check
-'use strict';
-const MSG = Object.freeze({
+
+export const MSG = Object.freeze({
   // page → worker
   INIT: 'init', // { wasm: ArrayBuffer }: first, before anything else
   START: 'start', // { file: File, options: { tau0, window, step, taus, gaps, format, channels, columns, timeColumn, input, entry?, estimator?, preprocess?: PreprocessStep[], curves?: ('hvar' | 'mvar')[], parts?: ('windows' | 'overall')[], band?: [index, count], bandPorts?: MessagePort[] (band 0: one per other band), bandPort?: MessagePort (another band: to band 0), sharedReads?: true (band 0 reads the file for every band) } }
@@ -38,7 +38,7 @@ const MOST_WORKERS = 4;
  * @param {number} workers
  * @returns {{ parts: ('windows' | 'overall')[], band?: [number, number] }[]}
  */
-function workerLayout(workers) {
+export function workerLayout(workers) {
   const count = Math.max(1, Math.min(MOST_WORKERS, Math.floor(workers) || 1));
   if (count === 1) return [{ parts: ['windows', 'overall'] }];
   return Array.from({ length: count }, (_, index) => ({

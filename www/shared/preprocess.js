@@ -1,7 +1,6 @@
 // The preprocessing steps as their text (the page's field and settings, the command line's settings: "drift
 // linear, outliers 5, average 10") and in words (the page's list and the report), for every realm.
 // @ts-check
-'use strict';
 
 const DRIFT_MODELS = ['linear', 'quadratic', 'log', 'diffusion'];
 
@@ -10,7 +9,7 @@ const DRIFT_MODELS = ['linear', 'quadratic', 'log', 'diffusion'];
  * @param {string} text
  * @returns {({ op: 'offset' } | { op: 'drift', model: string } | { op: 'outliers', k: number } | { op: 'average', factor: number })[]}
  */
-function parseSteps(text) {
+export function parseSteps(text) {
   const parts = text.split(',').map((p) => p.trim()).filter((p) => p !== '');
   return parts.map((part, i) => {
     const [op, arg, ...rest] = part.split(/\s+/);
@@ -37,7 +36,7 @@ function parseSteps(text) {
 }
 
 /** A step as the text list writes it. @param {any} step @returns {string} */
-function stepText(step) {
+export function stepText(step) {
   if (step.op === 'drift') return `drift ${step.model}`;
   if (step.op === 'outliers') return `outliers ${step.k}`;
   if (step.op === 'average') return `average ${step.factor}`;
@@ -45,7 +44,7 @@ function stepText(step) {
 }
 
 /** A step in words, for the list and the report. @param {any} step @returns {string} */
-function stepWords(step) {
+export function stepWords(step) {
   if (step.op === 'offset') return 'remove the frequency offset (mean; on phase, the line)';
   if (step.op === 'drift') return { linear: 'remove a linear drift a + b·t', quadratic: 'remove a quadratic drift a + b·t + c·t²', log: 'remove a log drift a·ln(b·t + 1) + c', diffusion: 'remove a diffusion drift a + b·√(t + c)' }[step.model];
   if (step.op === 'outliers') return `outliers: |y − median| > ${step.k}·MAD/0.6745 become missing samples`;
@@ -59,7 +58,7 @@ function stepWords(step) {
  * @param {string | null} [unit]
  * @returns {string}
  */
-function logWords(entry, unit) {
+export function logWords(entry, unit) {
   const u = unit ? ` ${unit}` : '';
   /** @param {number} v */
   const g = (v) => (Number.isFinite(v) ? v.toPrecision(4) : String(v));
@@ -87,7 +86,7 @@ function logWords(entry, unit) {
  * @param {{ preprocessed?: object[][], passes?: number } | null} done
  * @param {{ name: string, unit: string }[]} channels
  */
-function preprocessSummary(steps, done, channels) {
+export function preprocessSummary(steps, done, channels) {
   if (steps.length === 0 || !done) return null;
   /** @param {any} entry */
   const plain = (entry) => (entry.indices ? { ...entry, indices: Array.from(entry.indices) } : entry);

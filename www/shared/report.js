@@ -3,10 +3,11 @@
 // Its Content-Security-Policy allows only inline styles and data: images: it opens anywhere offline and makes no
 // request. A print stylesheet makes it a clean PDF.
 // @ts-check
-'use strict';
+
+import { logWords, stepText, stepWords } from './preprocess.js';
 
 /** The IEEE-952 (gyro) and IEEE-1293 (accelerometer) names of the five terms. */
-const TERM_NAMES = {
+export const TERM_NAMES = {
   gyro: { Q: 'quantization', N: 'angle random walk', B: 'bias instability', K: 'rate random walk', R: 'rate ramp' },
   accel: { Q: 'velocity quantization', N: 'velocity random walk', B: 'bias instability', K: 'acceleration random walk', R: 'acceleration ramp' },
 };
@@ -50,7 +51,7 @@ function htmlTable(header, rows) {
  * @param {ReportRun} run
  * @returns {string}
  */
-function reportDocument(run) {
+export function reportDocument(run) {
   const sections = [];
   const { file } = run;
   sections.push(`<h2>Recording</h2>${htmlTable(['', ''], [

@@ -1,7 +1,8 @@
 // The analysis of one recording: its bytes streamed through one engine object (`Analysis`, src/analysis.rs),
-// results reported as they complete. Runs in the page's worker (classic script after messages.js) and in the npm
-// package's streaming helpers (the same file, as an ES module), so all take the same code path.
-'use strict';
+// results reported as they complete. Runs in the page's worker (bundled with it) and in the npm package's
+// streaming helpers (bundled into its analysis.js), so all take the same code path.
+
+import { MSG } from '../shared/messages.js';
 
 // Files are read 4 MiB at a time and decoded 1 MiB at a time, which keeps the decoder's input and output in cache;
 // a compressed file 64 KiB at a time, since deflate may expand a thousandfold.
@@ -38,7 +39,7 @@ function engineOptions(options, size) {
  * loop. Resolves to the Analysis, which still answers for its results (fits over another τ range or unit);
  * the caller frees it.
  */
-async function analyseRecording(api, source, options, emit, pause) {
+export async function analyseRecording(api, source, options, emit, pause) {
   const parts = options.parts || ['windows', 'overall'];
   const analysis = new api.Analysis(engineOptions(options, source.size));
   try {
@@ -347,12 +348,12 @@ function onlyLost(events) {
   return { start: pick(events.start), end: pick(events.end), kind: pick(events.kind), strength: pick(events.strength) };
 }
 
-function transferables(obj) {
+export function transferables(obj) {
   return Object.values(obj).filter((v) => ArrayBuffer.isView(v)).map((v) => v.buffer);
 }
 
 /** Posts a result to whoever started the worker, moving its typed arrays rather than copying them. */
-function post(type, payload = {}) {
+export function post(type, payload = {}) {
   self.postMessage({ type, ...payload }, transferables(payload));
 }
 
@@ -360,7 +361,7 @@ function post(type, payload = {}) {
 // since an open port would keep a Node process alive).
 let yieldChannel = null;
 const yieldQueue = [];
-function pause() {
+export function pause() {
   if (!yieldChannel) {
     yieldChannel = new MessageChannel();
     yieldChannel.port1.onmessage = () => yieldQueue.shift()();
@@ -376,7 +377,7 @@ function pause() {
  * `readViaPage(start, end)`, where given, takes over when this worker is refused the file at its first byte (WebKit
  * does that to a page's worker reading from disk, while the page itself may read it).
  */
-function blobSource(file, readViaPage) {
+export function blobSource(file, readViaPage) {
   const name = file.name || 'the recording';
   let viaPage = false;
   const readHere = async (start, end) => new Uint8Array(await file.slice(start, end).arrayBuffer());

@@ -1,9 +1,11 @@
-// Engine worker: runs analyseRecording (analysis.js) on the File the page sends, posts its results and answers
-// the page's calls (CALLS: the finished run's fits over another τ range, interval surfaces, previews, examples). Loaded
-// from a Blob URL after the no-modules wasm glue (wasm_bindgen), messages.js and analysis.js (whose worker helpers
-// post, pause and blobSource it uses). Where the browser refuses this worker the File (WebKit from disk), the page
+// Engine worker: runs analyseRecording (recording.js) on the File the page sends, posts its results and answers
+// the page's calls (CALLS: the finished run's fits over another τ range, interval surfaces, previews, examples).
+// The entry module of the worker's bundle (scripts/build-dist.mjs), which the page starts from a Blob URL after the
+// no-modules wasm glue (wasm_bindgen). Where the browser refuses this worker the File (WebKit from disk), the page
 // reads it and sends the bytes.
-'use strict';
+
+import { MSG } from '../shared/messages.js';
+import { analyseRecording, blobSource, pause, post, transferables } from './recording.js';
 
 // The analysis of the last run, kept to answer for its results (fits over another τ range).
 let analysis = null;
