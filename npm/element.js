@@ -69,7 +69,7 @@ export class DavarSurface extends HTMLElement {
     const controller = new AbortController();
     this.controller = controller;
     // The helper's events read as one worker's (it joins its workers' parts): one DONE completes the run.
-    const r = new RunResults(1);
+    const r = new RunResults();
     this.results = r;
     let lastDraw = 0;
     this.setStatus('running', `Reading ${file.name || 'the recording'}…`);

@@ -9,7 +9,8 @@ import { availableParallelism } from 'node:os';
 import { basename } from 'node:path';
 import { Worker } from 'node:worker_threads';
 import { analyseRecording, blobSource } from './analysis.js';
-import { abortError, eventQueue, normalise, splitOptions, workerRun } from './queue.js';
+import { splitOptions } from './client.js';
+import { abortError, eventQueue, normalise, workerRun } from './queue.js';
 
 const api = createRequire(import.meta.url)('./node/davar.js');
 

@@ -1,7 +1,8 @@
 // Browser streaming helper: the analysis of a File or Blob in module workers (stream-worker.js), as an async
 // iterator of events: a worker per core, split as the davar page splits it (splitOptions). The workers run the
 // same analysis code as the page.
-import { normalise, splitOptions, workerRun } from './queue.js';
+import { splitOptions } from './client.js';
+import { normalise, workerRun } from './queue.js';
 
 // The report of a run as one self-contained HTML document (the page and the command line write it too).
 export { reportDocument as report } from './client.js';
@@ -10,7 +11,8 @@ export function analyse(source, options, { signal, workers = navigator.hardwareC
   if (!(source instanceof Blob)) throw new TypeError('analyse: in a browser the source must be a File or Blob');
   if (!Number.isInteger(workers) || workers < 1) throw new TypeError(`analyse: workers must be a whole number of at least 1 (got ${workers})`);
   const settings = normalise(options);
-  const split = splitOptions(settings, workers);
+  // Band 0 reads the file for all, as the page's does: each read of a Blob costs the browser's other processes CPU.
+  const split = splitOptions(settings, workers, { sharedReads: true });
   let threads = [];
   const run = workerRun(split.length, signal, () => threads.forEach((w) => w.terminate()));
   run.start(() => {

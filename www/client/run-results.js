@@ -137,13 +137,11 @@ export class ChannelResults {
 }
 
 /**
- * A run's results from its workers' messages, whatever part each computes: `apply(msg)` takes META, WINDOWS,
- * OVERALL and DONE and returns true for the DONE that completes the run (one from each of `workers`).
+ * A run's results from its workers' messages, joined into one worker's stream (client/split.js joinParts):
+ * `apply(msg)` takes META, WINDOWS, OVERALL and DONE.
  */
 export class RunResults {
-  /** @param {number} workers how many workers share the run */
-  constructor(workers) {
-    this.workers = workers;
+  constructor() {
     /** @type {Uint32Array | null} */
     this.m = null;
     /** @type {Float64Array | null} */
@@ -153,43 +151,33 @@ export class RunResults {
     this.units = [];
     /** @type {ChannelResults[]} */
     this.channels = [];
-    /** Curves that arrived before the META (the overall worker may be ahead of the windows worker). */
-    this.early = [];
-    this.finished = [];
-    /** The windows part's DONE (or the only one), once the run is complete. */
+    /** The run's DONE, once it is complete. */
     this.done = null;
   }
 
-  /** @param {{ type: string, [key: string]: any }} msg @returns {boolean} */
+  /** @param {{ type: string, [key: string]: any }} msg */
   apply(msg) {
     switch (msg.type) {
       case MSG.META:
         Object.assign(this, { m: msg.m, tau: msg.tau, tau0: msg.tau0, units: msg.units || [] });
         this.channels = msg.channels.map((name) => new ChannelResults(name));
-        this.early.forEach((curves, i) => this.channels[i] && Object.assign(this.channels[i], curves));
-        return false;
+        break;
       case MSG.WINDOWS:
         this.channels[msg.channel].windows.add(msg);
-        return false;
-      case MSG.OVERALL: {
+        break;
+      case MSG.OVERALL:
         // With its fit over every τ in °/h, the default view's.
-        const curves = { overall: msg.result, extras: msg.extras || {}, fit: { of: msg.result, key: fitKey(null, 'deg/h'), value: msg.fit }, psd: msg.psd || null };
-        if (this.channels[msg.channel]) Object.assign(this.channels[msg.channel], curves);
-        else this.early[msg.channel] = curves;
-        return false;
-      }
+        Object.assign(this.channels[msg.channel], { overall: msg.result, extras: msg.extras || {}, fit: { of: msg.result, key: fitKey(null, 'deg/h'), value: msg.fit }, psd: msg.psd || null });
+        break;
       case MSG.DONE: {
-        this.finished.push(msg);
-        if (this.finished.length < this.workers) return false;
-        const rows = (e) => (e ? Array.from(e.start, (start, i) => ({ kind: e.kind[i], start, end: e.end[i], strength: e.strength[i] })) : []);
+        // Each channel's episodes as rows, by start (the variance and drift episodes, then the lost data, in one).
+        const e = msg.events;
         this.channels.forEach((c, i) => {
-          c.events = this.finished.flatMap((d) => rows(d.events[i])).sort((a, b) => a.start - b.start);
+          c.events = e[i] ? Array.from(e[i].start, (start, j) => ({ kind: e[i].kind[j], start, end: e[i].end[j], strength: e[i].strength[j] })).sort((a, b) => a.start - b.start) : [];
         });
-        this.done = this.finished.find((d) => d.parts.includes('windows')) || msg;
-        return true;
+        this.done = msg;
+        break;
       }
-      default:
-        return false;
     }
   }
 }

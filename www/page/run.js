@@ -7,7 +7,8 @@ import { readOptions } from './options.js';
 import { drawAll, scheduleDraw } from './plots.js';
 import { showPreprocessLog } from './preprocess.js';
 import { fileKey, previewed } from './preview.js';
-import { engine, fail, memoryOf, newRun, run, setRun, setState } from './session.js';
+import { WORKERS, engine, fail, newRun, run, setRun, setState } from './session.js';
+import { joinParts, splitOptions } from '../client/split.js';
 import { MSG } from '../shared/messages.js';
 
 export function start(file) {
@@ -30,24 +31,27 @@ export function start(file) {
   ui.preprocessLogBox.hidden = true;
   ui.progress.value = 0;
   drawAll(current);
-  // Band 0 hears from each other band over a port of its own.
-  const links = current.layout.slice(1).map(() => new MessageChannel());
-  current.layout.forEach(({ parts, band }, index) => {
+  // The workers' messages joined into one stream (client/split.js), as every client of the engine joins them.
+  const join = joinParts(WORKERS, (msg) => {
+    if (run === current) onRunMessage(current, msg);
+  });
+  // Band 0 reads the file for all: each read of it costs the browser's other processes CPU.
+  splitOptions(options, WORKERS, { sharedReads: true }).forEach(({ options: own, transfer }, index) => {
     const worker = new EngineWorker(engine.workerUrl, engine.wasmBytes, (msg, w) => {
-      if (run === current) onWorkerMessage(current, msg, w);
+      if (run !== current) return;
+      // A worker that may not read the File itself (WebKit from disk) asks for its bytes.
+      if (msg.type === MSG.READ) sendFileBytes(current.file, msg, w);
+      else join(index, msg);
     }, (message) => {
       if (run !== current) return;
       finishWorker(current);
       fail(message);
     });
-    const ports = index === 0 ? { bandPorts: links.map((c) => c.port1) } : { bandPort: links[index - 1].port2 };
-    // Band 0 reads the file for all: each read of it costs the browser's other processes CPU.
-    const banded = band ? { ...ports, sharedReads: true } : {};
     // The curves' worker keeps the record for the estimators that need it whole, where the file can fit.
-    const keep = parts.includes('overall') && file.size <= KEEP_RECORD_FILE_BYTES ? { keepRecord: true } : {};
-    worker.start(file, { ...options, parts, band, ...banded, ...keep }, current.controller.signal, band ? Object.values(ports).flat() : []);
+    const keep = own.parts.includes('overall') && file.size <= KEEP_RECORD_FILE_BYTES ? { keepRecord: true } : {};
+    worker.start(file, { ...own, ...keep }, current.controller.signal, transfer);
     if (index === 0) current.byPart.windows = worker;
-    if (parts.includes('overall')) current.byPart.overall = worker;
+    if (own.parts.includes('overall')) current.byPart.overall = worker;
   });
   // Band 0's worker leads: progress, cancel and the debug panic go by it.
   current.worker = current.byPart.windows;
@@ -69,12 +73,10 @@ async function sendFileBytes(file, { id, start, end }, worker) {
   }
 }
 
-function onWorkerMessage(current, msg, worker) {
-  const complete = current.results.apply(msg);
+/** A message of the run's workers, joined (joinParts): the results grow, the plots and the status follow. */
+function onRunMessage(current, msg) {
+  current.results.apply(msg);
   switch (msg.type) {
-    case MSG.READ:
-      sendFileBytes(current.file, msg, worker);
-      break;
     case MSG.META:
       setChannels(msg.channels);
       if (msg.tau0Source === 'time column') ui.tau0.value = String(msg.tau0);
@@ -84,10 +86,8 @@ function onWorkerMessage(current, msg, worker) {
       scheduleDraw(current);
       break;
     case MSG.PROGRESS: {
-      current.wasmBytes.set(worker, msg.wasmBytes);
-      if (worker !== current.worker) break;
       ui.progress.value = msg.total > 0 ? msg.bytes / msg.total : 1;
-      showMemory(memoryOf(current));
+      showMemory(msg.wasmBytes);
       const windows = current.channels.length ? current.channels[0].count : 0;
       const seconds = (performance.now() - current.started) / 1000;
       const rate = msg.samples / Math.max(seconds, 1e-3);
@@ -100,14 +100,12 @@ function onWorkerMessage(current, msg, worker) {
       break;
     }
     case MSG.DONE: {
-      current.wasmBytes.set(worker, msg.wasmBytes);
-      if (!complete) break;
       current.worker = null;
-      msg = { ...current.results.done, wasmBytes: memoryOf(current), entry: current.options.entry };
       ui.progress.value = 1;
       showMemory(msg.wasmBytes);
+      const done = { ...msg, entry: current.options.entry };
       drawAll(current).then(() => {
-        if (run === current) finishRun(current, msg);
+        if (run === current) finishRun(current, done);
       });
       break;
     }

@@ -44,7 +44,7 @@ function startTools() {
 export function newRun(file, options) {
   return {
     file, options, started: performance.now(), lastDraw: 0, controller: new AbortController(), worker: null, byPart: {},
-    layout: WORKER_LAYOUT, results: new RunResults(WORKER_LAYOUT.length), wasmBytes: new Map(), drawPending: false,
+    results: new RunResults(), drawPending: false,
     get channels() { return this.results.channels; },
     get m() { return this.results.m; },
     get tau() { return this.results.tau; },
@@ -78,12 +78,7 @@ export function shown(current) {
 
 // An analysis runs in a worker per core (up to MOST_WORKERS), each with a τ band of the DAVAR; the first also fits
 // the windows, the last also streams the whole-record curve with the lost-data runs (workerLayout, messages.js).
-const WORKER_LAYOUT = workerLayout(navigator.hardwareConcurrency || 2);
-
-/** Engine memory of all the run's workers. */
-export function memoryOf(current) {
-  return [...current.wasmBytes.values()].reduce((a, b) => a + b, 0);
-}
+export const WORKERS = workerLayout(navigator.hardwareConcurrency || 2).length;
 
 /** A channel's windows so far. */
 export function windowsOf(channel) {
