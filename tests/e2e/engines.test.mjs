@@ -79,9 +79,27 @@ const takeDownloads = async (count) => {
   return all;
 };
 
-/** Runs the page's analysis with what is set and waits for its end state. */
-async function run(page, ms = 180_000) {
-  await page.click('run');
+/** Notes the next change of the status's state: the previous run's "done" stands until the next run starts. */
+const watchState = () => {
+  const status = document.querySelector('[data-testid=status]');
+  window.stateChanged = false;
+  new MutationObserver((_, observer) => {
+    window.stateChanged = true;
+    observer.disconnect();
+  }).observe(status, { attributes: true, attributeFilter: ['data-state'] });
+  return true;
+};
+const stateChanged = (ms) => new Promise((resolve, reject) => {
+  const until = Date.now() + ms;
+  const check = () => (window.stateChanged ? resolve(true) : Date.now() > until ? reject(new Error('the run did not start')) : setTimeout(check, 20));
+  check();
+});
+
+/** Clicks `button` (Run, or an example) and waits for that run's end state. */
+async function run(page, ms = 180_000, button = 'run') {
+  await page.evaluate(watchState);
+  await page.click(button);
+  await page.evaluate(stateChanged, 60_000);
   return page.evaluate(finished, ms);
 }
 
@@ -165,13 +183,7 @@ for (const [name, engine] of Object.entries(ENGINES)) {
       });
 
       await t.test('the FOG example: three gyros, an episode found, the same DAVAR as its file read from disk', async () => {
-        await page.click('example');
-        // The previous run's "done" stands until this one starts.
-        await page.evaluate(() => new Promise((resolve) => {
-          const check = () => (document.querySelector('[data-testid=status]').textContent.startsWith('Reading fog-example') || document.querySelector('[data-testid=status]').dataset.state === 'running' ? resolve() : setTimeout(check, 20));
-          check();
-        }));
-        const end = await page.evaluate(finished, 180_000);
+        const end = await run(page, 180_000, 'example');
         assert.equal(end.state, 'done', `${end.status} ${end.error}`);
         const channels = await page.evaluate(() => document.querySelector('[data-testid=opt-channel]').options.length);
         assert.equal(channels, 3);
