@@ -2,11 +2,10 @@
 // part), with the same analysis code as the davar page's workers.
 import { createRequire } from 'node:module';
 import { parentPort, workerData } from 'node:worker_threads';
-import { analyseRecording } from './analysis.js';
+import { analyseRecording, transferables } from './analysis.js';
 import { pathSource } from './stream-node.js';
 
 const api = createRequire(import.meta.url)('./node/davar.js');
-const transferables = (payload) => Object.values(payload).filter((v) => ArrayBuffer.isView(v)).map((v) => v.buffer);
 const pause = () => new Promise((resolve) => setImmediate(resolve));
 
 (async () => {
