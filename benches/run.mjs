@@ -47,8 +47,9 @@ function allantoolsPython() {
 }
 
 /** Term evaluations each algorithm needs (DESIGN §1): classical W − 2m + 1 per window and τ; fast each term once
- * as it enters, once more as it leaves only with a step under 4 samples or over 1024 steps to a window (otherwise
- * the window takes its first segment's sum back out), and once more per re-anchoring (every ⌈8W/step⌉ windows). */
+ * as it enters, once more as it leaves only with a step of at least 18 samples and over 1024 steps to a window
+ * (otherwise the window takes its first segment's sum back out, or reads a ring's prefix and suffix sums), and once
+ * more per re-anchoring (every ⌈8W/step⌉ windows). */
 function evaluations(m, samples, window, stepSize) {
   const windows = Math.floor((samples - window) / stepSize) + 1;
   const reanchors = windows / Math.ceil((8 * window) / stepSize);
@@ -57,7 +58,7 @@ function evaluations(m, samples, window, stepSize) {
   for (const mi of m) {
     const terms = window - 2 * mi + 1;
     classical += windows * terms;
-    const leaving = stepSize < 4 || Math.ceil(window / stepSize) > 1024 ? windows * Math.min(stepSize, terms) : 0;
+    const leaving = stepSize >= 18 && Math.ceil(window / stepSize) > 1024 ? windows * Math.min(stepSize, terms) : 0;
     fast += samples - 2 * mi + 1 + leaving + reanchors * terms;
   }
   return { classical, fast };

@@ -76,11 +76,13 @@ impl Coverage {
             GapPolicy::Omit => ((self.min_coverage * total as f64).ceil() as u64).max(1),
             GapPolicy::Zero => 0,
         };
+        let two_tau_sq = 2.0 * tau * tau;
         TauCoverage {
             policy: self.policy,
             fewest_valid,
             total,
-            two_tau_sq: 2.0 * tau * tau,
+            two_tau_sq,
+            per_full: 1.0 / (two_tau_sq * total as f64),
         }
     }
 }
@@ -92,6 +94,8 @@ pub(crate) struct TauCoverage {
     fewest_valid: u64,
     total: u64,
     two_tau_sq: f64,
+    /// 1/(2τ² total): a full window's factor, a multiplication where a division would cost ten times more.
+    per_full: f64,
 }
 
 impl TauCoverage {
@@ -105,6 +109,9 @@ impl TauCoverage {
         };
         if c == 0 {
             return f64::NAN;
+        }
+        if c == self.total {
+            return sum_d2 * self.per_full;
         }
         sum_d2 / (self.two_tau_sq * c as f64)
     }

@@ -41,15 +41,15 @@ impl WindowEngine for ClassicalDavar {
             if self.buffer.len() == plan.window {
                 // Window k covers w[s..s+W-1], s = k·step (DESIGN §1): its AVAR is that of its own samples.
                 let window = Integrated::new(self.buffer.make_contiguous(), plan.tau0);
-                let sums = plan.m.iter().map(|&m| {
+                let mut row = plan.rows(self.k, 1, out);
+                for (mi, &m) in plan.m.iter().enumerate() {
                     let s = match plan.estimator {
                         DavarEstimator::Avar => window.term_sums(m as usize),
                         DavarEstimator::Hvar => window.hadamard_sums(m as usize),
                         DavarEstimator::Mvar => window.modified_sums(m as usize),
                     };
-                    (s.sum_sq, s.valid)
-                });
-                plan.emit(self.k, &sums.collect::<Vec<_>>(), out);
+                    row.put(0, mi, s.sum_sq, s.valid as u32);
+                }
                 self.k += 1;
                 self.buffer.drain(..plan.step.min(plan.window));
             }

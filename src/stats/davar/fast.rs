@@ -9,8 +9,9 @@
 //! `step`, which is where windows start), a complete segment's sum joins the window's, and a window leaving takes
 //! its first segment's sum back out, bit for bit the value it put in. With a step of a few samples, each term's
 //! square is kept instead, in a ring per τ, from when it enters until it leaves (a batch's terms evaluated in one
-//! loop, the windows then only adding and removing them). With more steps to a window than MAX_SEGMENTS, or rings
-//! that would take more than RING_BYTES, the leaving terms are evaluated again (running sums).
+//! loop), and each window's sum is read from prefix and suffix sums of those terms ([`BlockSums`]). With more steps
+//! to a window than MAX_SEGMENTS, or rings that would take more than RING_BYTES, the leaving terms are evaluated
+//! again (running sums).
 //! Missing data (the paper's improved fast DAVAR): an invalid term adds nothing, and a valid-term counter per τ
 //! is kept beside the sum so that both gap policies come from the same pass.
 //!
@@ -21,8 +22,8 @@
 //! more: their compensated sums cancel exactly enough to keep even a window whose variance is 10⁻¹⁰ of its
 //! predecessors' to 1e-12, and a sum whose error bound exceeds ACCURACY is recomputed. Running sums evaluate a
 //! leaving term again, from a buffer re-centred since it entered, so theirs are recomputed exactly at every
-//! re-centring, at an amortised cost of 1/8 of the recursion. A ring's terms leave as the values that entered, like
-//! segments, and a sum whose bound fails is recomputed from the ring.
+//! re-centring, at an amortised cost of 1/8 of the recursion. A ring's windows never subtract at all: each is a sum of
+//! non-negative terms to 1.2e-13, with no bound to test and nothing to recompute.
 //!
 //! Whole record: where windows overlap (a step shorter than a window's terms), every term of the record enters
 //! some window, so segmented sums also give the whole record's Σ D_m² as a by-product, each complete segment's sum
@@ -31,9 +32,9 @@
 
 use std::collections::VecDeque;
 
-use super::{DavarEstimator, DavarWindows, Plan, WindowEngine};
-use crate::stats::theta::streaming::PrefixBuffer;
+use super::{DavarEstimator, DavarWindows, Plan, Rows, WindowEngine};
 use crate::stats::summation::{BlockedSum, CompensatedSum, LaneSum};
+use crate::stats::theta::streaming::PrefixBuffer;
 
 /// Relative accuracy every emitted sum is guaranteed to (else it is recomputed exactly).
 const ACCURACY: f64 = 1e-12;
@@ -47,10 +48,11 @@ const SLICE: usize = 1 << 16;
 
 /// A window keeps a sum per step of terms when its step is at least MIN_SEGMENT_STEP samples and it spans at most
 /// MAX_SEGMENTS steps (their memory: that many values per τ), else it evaluates its leaving terms again. Below
-/// MIN_SEGMENT_STEP it keeps each term in a ring instead, where all the rings take at most RING_BYTES: a term added
-/// and removed one at a time costs less than a segment's bookkeeping only for a few terms a step (natively, W 2000
-/// and 10 τ: 4.7 against 5.1 ms at step 5, 4.8 against 4.5 ms at step 6).
-const MIN_SEGMENT_STEP: usize = 6;
+/// MIN_SEGMENT_STEP it keeps each term in a ring instead, where all the rings take at most RING_BYTES: a ring's
+/// window costs the same whatever its step, a segment's bookkeeping less only over enough terms a step (200 k
+/// samples, W 2000, 10 τ, ring against segments: natively 7.7 against 8.2 ms at step 16, 7.5 against 6.3 at step 20;
+/// in wasm 10.4 against 10.7 and 10.2 against 9.1).
+const MIN_SEGMENT_STEP: usize = 18;
 const MAX_SEGMENTS: usize = 1024;
 const RING_BYTES: u64 = 16 << 20;
 /// Runs of at most this many terms (a small step's entering and leaving terms) are added a term at a time,
@@ -72,7 +74,7 @@ enum Mode {
 
 impl Mode {
     fn of(plan: &Plan) -> Mode {
-        let ring_bytes = || (plan.m.iter()).map(|&m| 8 * ring_len(plan, m)).sum::<u64>();
+        let ring_bytes = || (plan.m.iter()).map(|&m| ring_bytes(plan, m)).sum::<u64>();
         if plan.step >= MIN_SEGMENT_STEP {
             if plan.window.div_ceil(plan.step) <= MAX_SEGMENTS {
                 Mode::Segmented
@@ -92,9 +94,203 @@ fn batch_windows(plan: &Plan) -> u64 {
     (BATCH_CELLS / plan.m.len().max(1)).max(1) as u64
 }
 
-/// A ring's length at m: a power of two above the terms a batch spans, from its first window's first.
+/// A ring's length at m: a power of two above the terms a batch spans, from the first term of the block (see
+/// [`BlockSums`]) its first window starts in, at most a window's terms before that window's first.
 fn ring_len(plan: &Plan, m: u32) -> u64 {
-    ((batch_windows(plan) - 1) * plan.step as u64 + plan.total_terms(m)).next_power_of_two()
+    ((batch_windows(plan) - 1) * plan.step as u64 + 2 * plan.total_terms(m)).next_power_of_two()
+}
+
+/// Bytes ring mode keeps at m: the ring, and a block's suffix and prefix sums.
+fn ring_bytes(plan: &Plan, m: u32) -> u64 {
+    8 * ring_len(plan, m) + 24 * plan.total_terms(m)
+}
+
+/// Ring mode's window sums, added up without ever subtracting (the van Herk / Gil–Werman decomposition of a sliding
+/// window, for sums). The terms at m are cut into blocks of T (a full window's terms) from term 0, so that a window
+/// starting in block b holds a suffix of block b and a prefix of block b + 1. Block b's suffix sums are scanned from
+/// the ring when the first window starts in it, and block b + 1's prefix sums as far as the windows need them. Each
+/// term is thus added twice, and a window's sum is one addition, whatever its step. Every value is a [`ScanSum`] of
+/// non-negative terms, within 1.2e-13 of exact whatever the terms before it: unlike a sum that adds and removes, it
+/// cannot lose a quiet window to the rounding of the loud ones gone.
+#[derive(Default)]
+struct BlockSums {
+    /// The block whose suffix sums are held.
+    block: Option<u64>,
+    /// `suffix[j]`: Σ of the valid terms from that block's j-th to its end; `suffix_valid[j]`: how many.
+    suffix: Vec<f64>,
+    suffix_valid: Vec<u32>,
+    /// `prefix[j]`: Σ of the valid terms among the next block's first j, for `j < prefix_len`; then how many.
+    prefix: Vec<f64>,
+    prefix_valid: Vec<u32>,
+    prefix_len: usize,
+    /// The next block's first `prefix_len − 1` terms.
+    prefix_sum: ScanSum,
+}
+
+/// The ring's terms `from..to` (at `term & (len − 1)`) as two contiguous runs, the second where the ring wraps.
+fn ring_runs(ring: &[f64], from: u64, to: u64) -> [&[f64]; 2] {
+    let (at, n) = (
+        (from & (ring.len() as u64 - 1)) as usize,
+        (to - from) as usize,
+    );
+    let first = n.min(ring.len() - at);
+    [&ring[at..at + first], &ring[..n - first]]
+}
+
+/// Terms a [`ScanSum`] adds plainly before folding them into its compensated total.
+const SCAN_RUN: usize = 1024;
+
+/// A sum of non-negative terms read after every term (prefix and suffix sums), at the cost of a plain sum: each
+/// run of SCAN_RUN terms, counted from the scan's start (so the same whatever the chunking), is summed plainly and
+/// folded into a compensated total at its end. A value is the total plus the run so far: within (SCAN_RUN − 1)u +
+/// 3u ≈ 1.2e-13 of exact (Higham 2nd ed. eq. 4.4 for the run), whatever the terms before it.
+#[derive(Default)]
+struct ScanSum {
+    total: CompensatedSum,
+    /// `total.value()`, kept for the run's reads.
+    base: f64,
+    run: f64,
+    in_run: usize,
+    /// Valid terms so far.
+    valid: u32,
+}
+
+impl ScanSum {
+    /// Adds the ring's terms (NaN for an invalid one), in order (backwards with `REVERSE`), writing the sum and the
+    /// valid count after each one to the same position of `sums` and `valid`.
+    #[inline(always)]
+    fn scan<const REVERSE: bool>(&mut self, terms: &[f64], sums: &mut [f64], valid: &mut [u32]) {
+        let mut left = terms.len();
+        while left > 0 {
+            let n = left.min(SCAN_RUN - self.in_run);
+            let done = terms.len() - left;
+            let range = if REVERSE {
+                left - n..left
+            } else {
+                done..done + n
+            };
+            let (terms, sums, valid) = (
+                &terms[range.clone()],
+                &mut sums[range.clone()],
+                &mut valid[range],
+            );
+            if REVERSE {
+                self.piece(
+                    terms.iter().rev(),
+                    sums.iter_mut().rev().zip(valid.iter_mut().rev()),
+                );
+            } else {
+                self.piece(terms.iter(), sums.iter_mut().zip(valid));
+            }
+            self.in_run += n;
+            if self.in_run == SCAN_RUN {
+                self.total.add(self.run);
+                (self.base, self.run, self.in_run) = (self.total.value(), 0.0, 0);
+            }
+            left -= n;
+        }
+    }
+
+    #[inline(always)]
+    fn piece<'a>(
+        &mut self,
+        terms: impl Iterator<Item = &'a f64>,
+        out: impl Iterator<Item = (&'a mut f64, &'a mut u32)>,
+    ) {
+        let (base, mut run, mut count) = (self.base, self.run, self.valid);
+        for (&x, (sum, valid)) in terms.zip(out) {
+            let is_valid = !x.is_nan();
+            run += if is_valid { x } else { 0.0 };
+            count += is_valid as u32;
+            (*sum, *valid) = (base + run, count);
+        }
+        (self.run, self.valid) = (run, count);
+    }
+}
+
+impl BlockSums {
+    /// Writes the cells at τ index `mi` of `count` windows from row 0, whose first terms are `first + w·step`, from
+    /// `scale·Σ` and the valid terms. Each window's T terms, and those of the block it starts in, are in `ring` (at
+    /// `term & (len − 1)`).
+    fn windows(
+        &mut self,
+        ring: &[f64],
+        (first, step, terms): (u64, u64, u64),
+        scale: f64,
+        (rows, mi, count): (&mut Rows, usize, usize),
+    ) {
+        let mut w = 0;
+        while w < count {
+            let start = first + w as u64 * step;
+            // The windows come in order: most start in the block of the one before (no division to find it).
+            let block = match self.block {
+                Some(b) if start - b * terms < terms => b,
+                _ => {
+                    let block = start / terms;
+                    self.scan(ring, block, terms);
+                    block
+                }
+            };
+            let j0 = (start - block * terms) as usize;
+            let n = ((terms as usize - j0).div_ceil(step as usize)).min(count - w);
+            let j_end = j0 + (n - 1) * step as usize + 1;
+            self.extend_prefix(ring, (block + 1) * terms, j_end);
+            let suffix = self.suffix[j0..j_end]
+                .iter()
+                .zip(&self.suffix_valid[j0..j_end]);
+            let prefix = self.prefix[j0..j_end]
+                .iter()
+                .zip(&self.prefix_valid[j0..j_end]);
+            let cell = |((x, n), (y, m)): ((&f64, &u32), (&f64, &u32))| ((x + y) * scale, n + m);
+            // A step of one reads both in lockstep, a loop without strides.
+            if step == 1 {
+                rows.put_column(w, mi, suffix.zip(prefix).map(cell));
+            } else {
+                let step = step as usize;
+                rows.put_column(
+                    w,
+                    mi,
+                    suffix.step_by(step).zip(prefix.step_by(step)).map(cell),
+                );
+            }
+            w += n;
+        }
+    }
+
+    /// Scans `block`'s suffix sums from the ring, and starts the next block's prefix.
+    fn scan(&mut self, ring: &[f64], block: u64, terms: u64) {
+        let (first, len) = (block * terms, terms as usize);
+        self.suffix.resize(len, 0.0);
+        self.suffix_valid.resize(len, 0);
+        let mut sum = ScanSum::default();
+        let [head, tail] = ring_runs(ring, first, first + terms);
+        let (suffix_head, suffix_tail) = self.suffix.split_at_mut(head.len());
+        let (valid_head, valid_tail) = self.suffix_valid.split_at_mut(head.len());
+        sum.scan::<true>(tail, suffix_tail, valid_tail);
+        sum.scan::<true>(head, suffix_head, valid_head);
+        self.block = Some(block);
+        self.prefix.resize(len, 0.0);
+        self.prefix_valid.resize(len, 0);
+        (self.prefix[0], self.prefix_valid[0], self.prefix_len) = (0.0, 0, 1);
+        self.prefix_sum = ScanSum::default();
+    }
+
+    /// Extends the next block's prefix sums (its first term `first`) to `prefix[..len]`: entry j from its first j
+    /// terms.
+    fn extend_prefix(&mut self, ring: &[f64], first: u64, len: usize) {
+        let from = self.prefix_len;
+        if len <= from {
+            return;
+        }
+        let mut at = from;
+        for run in ring_runs(ring, first + from as u64 - 1, first + len as u64 - 1) {
+            let end = at + run.len();
+            let (sums, valid) = (&mut self.prefix[at..end], &mut self.prefix_valid[at..end]);
+            self.prefix_sum.scan::<false>(run, sums, valid);
+            at = end;
+        }
+        self.prefix_len = len;
+    }
 }
 
 /// One τ's sums over the current window.
@@ -118,12 +314,12 @@ struct TauSums {
     record: CompensatedSum,
     record_valid: u64,
     recorded: u64,
-    /// Ring mode: the square of every term from the window's first to `filled_end` at `term & (len − 1)` (NaN for
-    /// an invalid one), those before `added_end` in `complete`; and the whole record's terms, summed as they are
-    /// evaluated.
+    /// Ring mode: the square of every term before `filled_end` at `term & (len − 1)` (NaN for an invalid one),
+    /// as far back as the block the window starts in; the windows' sums from them; and the whole record's terms,
+    /// summed as they are evaluated.
     ring: Vec<f64>,
     filled_end: u64,
-    added_end: u64,
+    blocks: BlockSums,
     whole: BlockedSum,
     whole_valid: u64,
 }
@@ -148,7 +344,7 @@ impl TauSums {
                 Vec::new()
             },
             filled_end: 0,
-            added_end: 0,
+            blocks: BlockSums::default(),
             whole: BlockedSum::default(),
             whole_valid: 0,
         }
@@ -263,56 +459,45 @@ impl TauSums {
             return;
         }
         let (ring, m) = (&mut self.ring, m as u64);
-        let mask = ring.len() as u64 - 1;
-        // Monomorphised per estimator, so that the term is inlined into the loop.
+        // Monomorphised per estimator, so that the term is inlined into the loop; the ring written a contiguous
+        // run at a time.
         fn fill(
             ring: &mut [f64],
-            mask: u64,
             sum: &mut BlockedSum,
             from: u64,
             to: u64,
             term: impl Fn(u64) -> Option<f64>,
         ) -> u64 {
-            sum.add_terms(from, to, |a, b, partial| {
-                let mut valid = 0;
-                for i in a..b {
-                    let x = term(i);
-                    ring[(i & mask) as usize] = x.unwrap_or(f64::NAN);
-                    if let Some(x) = x {
-                        partial.add_plain(i, x);
-                        valid += 1;
+            let (len, mut valid) = (ring.len() as u64, 0);
+            let mut at = from;
+            while at < to {
+                let slot = (at & (len - 1)) as usize;
+                let end = to.min(at + (len - slot as u64));
+                let run = &mut ring[slot..slot + (end - at) as usize];
+                valid += sum.add_terms(at, end, |a, b, partial| {
+                    let mut valid = 0;
+                    let cells = run[(a - at) as usize..(b - at) as usize].iter_mut();
+                    for (i, cell) in (a..b).zip(cells) {
+                        let x = term(i);
+                        *cell = x.unwrap_or(f64::NAN);
+                        if let Some(x) = x {
+                            partial.add_plain(i, x);
+                            valid += 1;
+                        }
                     }
-                }
-                valid
-            })
+                    valid
+                });
+                at = end;
+            }
+            valid
         }
         let sum = &mut self.whole;
         self.whole_valid += match plan.estimator {
-            DavarEstimator::Avar => fill(ring, mask, sum, from, to, |i| prefix.second_term(m, i)),
-            DavarEstimator::Hvar => fill(ring, mask, sum, from, to, |i| {
-                prefix.third_term(m, i, false)
-            }),
-            DavarEstimator::Mvar => {
-                fill(ring, mask, sum, from, to, |i| prefix.third_term(m, i, true))
-            }
+            DavarEstimator::Avar => fill(ring, sum, from, to, |i| prefix.second_term(m, i)),
+            DavarEstimator::Hvar => fill(ring, sum, from, to, |i| prefix.third_term(m, i, false)),
+            DavarEstimator::Mvar => fill(ring, sum, from, to, |i| prefix.third_term(m, i, true)),
         };
         self.filled_end = to;
-    }
-
-    /// Ring mode: adds `sign·` the valid ring terms `from..to` to the window's sum; returns how many were valid.
-    #[inline(always)]
-    fn ring_terms(&mut self, from: u64, to: u64, sign: f64) -> u64 {
-        let mask = self.ring.len() as u64 - 1;
-        let mut valid = 0;
-        for i in from..to {
-            let x = self.ring[(i & mask) as usize];
-            if !x.is_nan() {
-                self.complete.add(i, sign * x);
-                self.complete.note(x, 1);
-                valid += 1;
-            }
-        }
-        valid
     }
 
     /// Σ (D_m/τ0)² over the window's terms so far, and how many were valid.
@@ -401,8 +586,6 @@ pub(super) struct FastDavar {
     processed: u64,
     windows_until_reanchor: usize,
     reanchor_period: usize,
-    /// A batch's windows, row-major `[window][tau]`: Σ D_m² (τ0 put back) and the valid terms.
-    batch: Vec<(f64, u64)>,
 }
 
 impl FastDavar {
@@ -427,19 +610,23 @@ impl FastDavar {
             processed: 0,
             windows_until_reanchor: reanchor_period,
             reanchor_period,
-            batch: Vec::new(),
         }
     }
 
     /// Takes one τ through the batch: the windows `0..count` (the first starting at `self.start`) completed
     /// without re-centring, then the terms the samples up to `upto` complete for the window after (unless that
     /// window's sums are to be recomputed). One τ at a time, so that its sums stay in cache.
-    fn run_tau(&mut self, plan: &Plan, mi: usize, count: usize, upto: u64, recomputes: bool) {
+    fn run_tau(
+        &mut self,
+        plan: &Plan,
+        (rows, mi, count): (&mut Rows, usize, usize),
+        upto: u64,
+        recomputes: bool,
+    ) {
         let (m, window, step) = (plan.m[mi], plan.window as u64, plan.step as u64);
         let span = plan.span(m);
         let (sums, prefix) = (&mut self.sums[mi], &self.prefix);
         let tau0_sq = plan.tau0 * plan.tau0;
-        let taus = plan.m.len();
         // Adds the terms completed by samples `c` in `(from, to]`: `i = c − span`, kept if inside the window.
         let enter = |sums: &mut TauSums, start: u64, from: u64, to: u64| {
             let first = (from + 1).saturating_sub(span).max(start);
@@ -455,7 +642,7 @@ impl FastDavar {
                 sums.recompute(plan, prefix, m, start);
                 sums.window()
             });
-            self.batch[w * taus + mi] = (sum * tau0_sq, valid);
+            rows.put(w, mi, sum * tau0_sq, valid as u32);
             let next = start + step;
             sums.advance(plan, prefix, m, start);
             start = next;
@@ -466,59 +653,39 @@ impl FastDavar {
     }
 
     /// [`run_tau`](Self::run_tau) in ring mode: the batch's terms are evaluated into the ring first, in one loop,
-    /// and each window then adds its entering terms and removes its leaving ones from there.
-    fn run_tau_ring(&mut self, plan: &Plan, mi: usize, count: usize, upto: u64) {
-        let (m, step) = (plan.m[mi], plan.step as u64);
-        let terms = plan.total_terms(m);
+    /// and the windows' sums then read from their blocks' suffix and prefix sums.
+    fn run_tau_ring(
+        &mut self,
+        plan: &Plan,
+        (rows, mi, count): (&mut Rows, usize, usize),
+        upto: u64,
+    ) {
+        let m = plan.m[mi];
         let sums = &mut self.sums[mi];
-        let tau0_sq = plan.tau0 * plan.tau0;
-        let taus = plan.m.len();
         sums.fill_ring(
             plan,
             &self.prefix,
             m,
             (upto + 1).saturating_sub(plan.span(m)),
         );
-        let mut start = self.start;
-        for w in 0..count {
-            let end = start + terms;
-            sums.complete_valid += sums.ring_terms(sums.added_end, end, 1.0);
-            sums.added_end = end;
-            let (sum, valid) = sums.window_if_accurate(ACCURACY).unwrap_or_else(|| {
-                // Exactly again, from the ring's values.
-                sums.complete = LaneSum::default();
-                sums.complete_valid = sums.ring_terms(start, end, 1.0);
-                sums.window()
-            });
-            self.batch[w * taus + mi] = (sum * tau0_sq, valid);
-            // The window moves on: its first `step` terms leave (all of them, when a step is at least its terms).
-            let leaving_end = (start + step).min(end);
-            sums.complete_valid -= sums.ring_terms(start, leaving_end, -1.0);
-            sums.added_end = sums.added_end.max(start + step);
-            if sums.complete_valid == 0 {
-                sums.complete = LaneSum::default();
-            }
-            start += step;
-        }
-        // The terms of the next window complete so far.
-        let (from, to) = (sums.added_end, sums.filled_end);
-        if to > from {
-            sums.complete_valid += sums.ring_terms(from, to, 1.0);
-            sums.added_end = to;
-        }
+        sums.blocks.windows(
+            &sums.ring,
+            (self.start, plan.step as u64, plan.total_terms(m)),
+            plan.tau0 * plan.tau0,
+            (rows, mi, count),
+        );
     }
 
     /// Completes the re-anchoring window of running sums (the batch's last, starting at `self.start`): the buffer
     /// is re-centred and every τ's sums recomputed exactly from it.
-    fn reanchor(&mut self, plan: &Plan, row: usize) {
+    fn reanchor(&mut self, plan: &Plan, rows: &mut Rows, row: usize) {
         self.prefix.recentre();
-        let taus = plan.m.len();
         let tau0_sq = plan.tau0 * plan.tau0;
         for (mi, sums) in self.sums.iter_mut().enumerate() {
             let m = plan.m[mi];
             sums.recompute(plan, &self.prefix, m, self.start);
             let (sum, valid) = sums.window();
-            self.batch[row * taus + mi] = (sum * tau0_sq, valid);
+            rows.put(row, mi, sum * tau0_sq, valid as u32);
             sums.advance(plan, &self.prefix, m, self.start);
         }
     }
@@ -532,6 +699,11 @@ impl WindowEngine for FastDavar {
     fn push(&mut self, plan: &Plan, rate: &[f64], out: &mut DavarWindows) {
         let (window, step) = (plan.window as u64, plan.step as u64);
         let taus = plan.m.len();
+        // The windows these samples complete, room for all of them at once.
+        let end = self.processed + rate.len() as u64;
+        if end >= self.start + window {
+            out.reserve(((end - self.start - window) / step + 1) as usize, taus);
+        }
         let mut rest = rate;
         while !rest.is_empty() {
             // Removal and re-anchoring reach back to the window's start; entering terms never before it, but a
@@ -565,21 +737,19 @@ impl WindowEngine for FastDavar {
             // Segments and rings go through the re-anchoring window like any other; the buffer is re-centred after.
             let recomputes = reanchors && self.mode == Mode::Running;
             let plain = windows - recomputes as usize;
-            // Every cell of the batch's windows is written before it is read.
-            if self.batch.len() < windows * taus {
-                self.batch.resize(windows * taus, (0.0, 0));
-            }
+            // Every cell of the batch's windows is written, a τ at a time.
+            let mut rows = plan.rows(self.k, windows, out);
             for mi in 0..taus {
                 if self.mode == Mode::Ring {
-                    self.run_tau_ring(plan, mi, plain, upto);
+                    self.run_tau_ring(plan, (&mut rows, mi, plain), upto);
                 } else {
-                    self.run_tau(plan, mi, plain, upto, recomputes);
+                    self.run_tau(plan, (&mut rows, mi, plain), upto, recomputes);
                 }
             }
             self.start += plain as u64 * step;
             if reanchors {
                 if recomputes {
-                    self.reanchor(plan, plain);
+                    self.reanchor(plan, &mut rows, plain);
                     self.start += step;
                 } else {
                     self.prefix.recentre();
@@ -589,11 +759,7 @@ impl WindowEngine for FastDavar {
                 self.windows_until_reanchor -= plain;
             }
             self.processed = upto;
-            out.reserve(windows, taus);
-            for row in self.batch[..windows * taus].chunks_exact(taus.max(1)) {
-                plan.emit(self.k, row, out);
-                self.k += 1;
-            }
+            self.k += windows as u64;
         }
     }
 }
@@ -618,6 +784,65 @@ mod tests {
             engine.push(plan, part, &mut out);
         }
         out
+    }
+
+    /// Ring mode where a window's sum is 10⁻²⁴ of its blocks': 0, then ±10⁶ alternating (terms of 4·10¹² at odd m,
+    /// and an integral that comes back to exactly 0), then white noise of σ 10⁻⁶. A sum that took the loud terms out
+    /// again would keep nothing of the quiet windows' digits; the block sums never subtract.
+    #[test]
+    fn ring_windows_far_below_their_blocks_keep_their_digits() {
+        let mut g = Gaussian::new(5);
+        let rate: Vec<f64> = (0..1500)
+            .map(|i| match i {
+                0 => 0.0,
+                1..601 if i % 2 == 0 => 1e6,
+                1..601 => -1e6,
+                _ => 1e-6 * g.next(),
+            })
+            .collect();
+        let cfg = DavarConfig {
+            taus: TauGrid::All,
+            ..DavarConfig::new(0.01, 200, 1)
+        };
+        let plan = Plan::new(&cfg).unwrap();
+        assert_eq!(Mode::of(&plan), Mode::Ring);
+        let classical = windows(&mut ClassicalDavar::new(&plan), &plan, &rate, 1500);
+        let fast = windows(&mut FastDavar::new(&plan), &plan, &rate, 97);
+        for (a, b) in fast.avar.iter().zip(&classical.avar) {
+            assert!((a - b).abs() <= 1e-11 * b.abs(), "{a} vs {b}");
+        }
+    }
+
+    /// Ring mode with blocks longer than a scan's plain run (W 3000: T up to 2999 terms, folded at 1024 and 2048), with
+    /// gaps, against the classical DAVAR, and bit for bit the same for any chunking.
+    #[test]
+    fn ring_blocks_longer_than_a_run_equal_the_classical_davar() {
+        let mut g = Gaussian::new(11);
+        let mut rate: Vec<f64> = (0..9000)
+            .map(|i| 5.0 + g.next() * (1.0 + (i / 2000) as f64))
+            .collect();
+        rate[4100..4170].iter_mut().for_each(|w| *w = f64::NAN);
+        for step in [1, 4] {
+            let cfg = DavarConfig {
+                min_coverage: 0.0,
+                ..DavarConfig::new(0.01, 3000, step)
+            };
+            let plan = Plan::new(&cfg).unwrap();
+            assert_eq!(Mode::of(&plan), Mode::Ring);
+            let classical = windows(&mut ClassicalDavar::new(&plan), &plan, &rate, 9000);
+            let fast = windows(&mut FastDavar::new(&plan), &plan, &rate, 9000);
+            let chunked = windows(&mut FastDavar::new(&plan), &plan, &rate, 701);
+            assert_eq!(fast.terms_valid, classical.terms_valid, "step {step}");
+            assert!(fast
+                .avar
+                .iter()
+                .zip(&chunked.avar)
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
+            for (a, b) in fast.avar.iter().zip(&classical.avar) {
+                let equal = a.is_nan() && b.is_nan() || (a - b).abs() <= 1e-11 * b.abs();
+                assert!(equal, "step {step}: {a} vs {b}");
+            }
+        }
     }
 
     /// Each mode on configurations it is not chosen for, against the classical DAVAR: running sums at a few samples

@@ -273,18 +273,54 @@ impl Plan {
         self.estimator.span(m as usize) as u64
     }
 
-    /// Appends window `k` given, for each m, `Σ D_m²` and the valid-term count.
-    pub fn emit(&self, k: u64, sums: &[(f64, u64)], out: &mut DavarWindows) {
-        out.k.push(k as u32);
-        out.t_centre
-            .push((self.start(k) as f64 + self.window as f64 / 2.0) * self.tau0);
-        // Whole rows at a time, so that each column is one loop of known length.
-        let cells = self.cells.iter().zip(sums);
-        (out.avar)
-            .extend(cells.map(|(&(scale, coverage), &(sum_d2, valid))| {
-                coverage.avar(sum_d2 * scale, valid)
-            }));
-        (out.terms_valid).extend(sums.iter().map(|&(_, valid)| valid as u32));
+    /// Appends the rows of windows `k0..k0 + windows`, whose cells are then written a τ at a time.
+    pub(crate) fn rows<'a>(
+        &'a self,
+        k0: u64,
+        windows: usize,
+        out: &'a mut DavarWindows,
+    ) -> Rows<'a> {
+        let half = self.window as f64 / 2.0;
+        let ks = k0..k0 + windows as u64;
+        (out.k).extend(ks.clone().map(|k| k as u32));
+        (out.t_centre).extend(ks.map(|k| (self.start(k) as f64 + half) * self.tau0));
+        let (base, cells) = (out.avar.len(), self.cells.len() * windows);
+        out.avar.resize(base + cells, 0.0);
+        out.terms_valid.resize(base + cells, 0);
+        Rows {
+            plan: self,
+            avar: &mut out.avar[base..],
+            valid: &mut out.terms_valid[base..],
+        }
+    }
+}
+
+/// The cells of windows being appended, row-major `[window][tau]`, each written from its window's Σ D_m² (τ0 put
+/// back) and valid terms.
+pub(crate) struct Rows<'a> {
+    plan: &'a Plan,
+    avar: &'a mut [f64],
+    valid: &'a mut [u32],
+}
+
+impl Rows<'_> {
+    /// Window `w`'s cell at τ index `mi`.
+    #[inline(always)]
+    pub fn put(&mut self, w: usize, mi: usize, sum: f64, valid: u32) {
+        self.put_column(w, mi, std::iter::once((sum, valid)));
+    }
+
+    /// The cells at τ index `mi` of windows `from`, `from + 1`, … in order.
+    #[inline(always)]
+    pub fn put_column(&mut self, from: usize, mi: usize, cells: impl Iterator<Item = (f64, u32)>) {
+        let (taus, (scale, coverage)) = (self.plan.cells.len(), self.plan.cells[mi]);
+        let first = from * taus + mi;
+        let avar = self.avar[first..].iter_mut().step_by(taus);
+        let valid = self.valid[first..].iter_mut().step_by(taus);
+        for ((cell, count), (sum, v)) in avar.zip(valid).zip(cells) {
+            *cell = coverage.avar(sum * scale, v as u64);
+            *count = v;
+        }
     }
 }
 
