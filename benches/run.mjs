@@ -138,18 +138,22 @@ for (const [name, r] of rates) {
   row(name, r.toExponential(2), perWindowBound ? `${mark(r >= 1e9)} (per-window cost dominates)` : mark(r >= 1e9));
 }
 
-table(['case', 'AllanTools loop s', 'NumPy-vectorised s', 'davar, 1 worker s', `davar, ${WORKERS} workers s`, '1 worker / AllanTools (≥ 50×)',
-  '1 worker / NumPy (≥ 6×)', `${WORKERS} workers / NumPy (≥ 10×)`, `${WORKERS} workers / 1`, 'window 0 ADEV vs ours: AllanTools, NumPy']);
+// Issue 27's targets: the engine in one thread (wasm in Node, as the NumPy and AllanTools programs run in theirs)
+// ≥ 2× NumPy and ≥ 50× the AllanTools loop on every case; two workers ≥ 1.8× one on x2 all m and the dense case.
+table(['case', 'AllanTools loop s', 'NumPy-vectorised s', 'davar in one thread (wasm) s', 'davar, 1 worker s', `davar, ${WORKERS} workers s`,
+  'one thread / AllanTools (≥ 50×)', 'one thread / NumPy (≥ 2×)', `${WORKERS} workers / NumPy`, `${WORKERS} workers / 1 (≥ 1.8× on x2 all m, dense)`,
+  'window 0 ADEV vs ours: AllanTools, NumPy']);
 const npByName = Object.fromEntries(numpy.cases.map((c) => [c.name, c]));
 const bandsByName = Object.fromEntries(bands.cases.map((c) => [c.name, c]));
 for (const c of native.cases) {
-  const [a, n, b] = [atByName[c.name], npByName[c.name], bandsByName[c.name]];
-  const judged = ['x1 all m', 'x2 octave', 'x2 all m'].includes(c.name);
-  const ratio = (x, target) => `${fmt(x, 3)}×${judged ? `: ${mark(x >= target)}` : ''}`;
+  const [a, n, b, thread] = [atByName[c.name], npByName[c.name], bandsByName[c.name], wasmByName[c.name].fastSeconds];
+  const ratio = (x, target) => `${fmt(x, 3)}×${target ? `: ${mark(x >= target)}` : ''}`;
+  const scales = ['x2 all m', 'dense octave'].includes(c.name);
   if (!b.same) throw new Error(`${c.name}: the bands joined differ from one worker`);
-  row(c.name, `${fmt(a.seconds, 3)} (${a.windowsTimed} of ${a.windows} windows timed)`, fmt(n.seconds, 3), fmt(b.oneWorkerSeconds, 3), fmt(b.workersSeconds, 3),
-    ratio(a.seconds / b.oneWorkerSeconds, 50), ratio(n.seconds / b.oneWorkerSeconds, 6), ratio(n.seconds / b.workersSeconds, 10),
-    `${fmt(b.oneWorkerSeconds / b.workersSeconds, 2)}×`, `${a.firstWindowMaxRelativeDifference.toExponential(1)}, ${n.firstWindowMaxRelativeDifference.toExponential(1)}`);
+  row(c.name, `${fmt(a.seconds, 3)} (${a.windowsTimed} of ${a.windows} windows timed)`, fmt(n.seconds, 3), fmt(thread, 3), fmt(b.oneWorkerSeconds, 3),
+    fmt(b.workersSeconds, 3), ratio(a.seconds / thread, 50), ratio(n.seconds / thread, 2), ratio(n.seconds / b.workersSeconds),
+    ratio(b.oneWorkerSeconds / b.workersSeconds, scales ? 1.8 : 0),
+    `${a.firstWindowMaxRelativeDifference.toExponential(1)}, ${n.firstWindowMaxRelativeDifference.toExponential(1)}`);
 }
 
 table(['case', 'native fast s', 'wasm fast s', 'wasm / native', 'target ≤ 1.2']);
