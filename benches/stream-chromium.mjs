@@ -22,7 +22,7 @@ try {
   const wasmBytes = Number(await page.getAttribute('[data-testid=memory]', 'data-bytes'));
   const samples = statSync(path).size / 4;
   const outside = requests.filter((u) => !/^(file|blob|data):/.test(u));
-  const workers = await page.evaluate(() => WORKER_LAYOUT.length);
+  const workers = await page.evaluate(() => davarPage.workers);
   console.log(JSON.stringify({ samples, seconds, status, workers, peakWasmBytes: wasmBytes, networkRequests: outside.length }));
 } finally {
   await browser.close();

@@ -13,7 +13,7 @@ import { preview } from './preview.js';
 import { exportReport } from './report.js';
 import './interaction.js';
 import { cancel, start } from './run.js';
-import { engine, fail, loadEngine, newRun, run, setState } from './session.js';
+import { WORKERS, engine, fail, loadEngine, newRun, run, setState } from './session.js';
 import { MSG } from '../shared/messages.js';
 
 // A run waits for the preview of its file: the zip entry to read is chosen there.
@@ -127,11 +127,12 @@ if (location.protocol.startsWith('http') && 'serviceWorker' in navigator) {
   navigator.serviceWorker.register('sw.js').catch((e) => console.warn(`offline install unavailable: ${e.message}`));
 }
 
-// For the browser's console and the end-to-end tests, which cannot reach into the bundle's modules: the run on
-// display, the surface as drawn, the drawing and the message schema.
+// For the browser's console, the end-to-end tests and the benchmarks, which cannot reach into the bundle's modules:
+// the run on display, the surface as drawn, the drawing, the message schema and the number of workers a run uses.
 globalThis.davarPage = Object.freeze({
   get run() { return run; },
   get surfaceShown() { return surfaceShown; },
   drawAll,
   MSG,
+  workers: WORKERS,
 });
