@@ -459,43 +459,34 @@ impl TauSums {
             return;
         }
         let (ring, m) = (&mut self.ring, m as u64);
-        // Monomorphised per estimator, so that the term is inlined into the loop; the ring written a contiguous
-        // run at a time.
+        let mask = ring.len() as u64 - 1;
+        // Monomorphised per estimator, so that the term is inlined into the loop.
         fn fill(
             ring: &mut [f64],
+            mask: u64,
             sum: &mut BlockedSum,
             from: u64,
             to: u64,
             term: impl Fn(u64) -> Option<f64>,
         ) -> u64 {
-            let (len, mut valid) = (ring.len() as u64, 0);
-            let mut at = from;
-            while at < to {
-                let slot = (at & (len - 1)) as usize;
-                let end = to.min(at + (len - slot as u64));
-                let run = &mut ring[slot..slot + (end - at) as usize];
-                valid += sum.add_terms(at, end, |a, b, partial| {
-                    let mut valid = 0;
-                    let cells = run[(a - at) as usize..(b - at) as usize].iter_mut();
-                    for (i, cell) in (a..b).zip(cells) {
-                        let x = term(i);
-                        *cell = x.unwrap_or(f64::NAN);
-                        if let Some(x) = x {
-                            partial.add_plain(i, x);
-                            valid += 1;
-                        }
+            sum.add_terms(from, to, |a, b, partial| {
+                let mut valid = 0;
+                for i in a..b {
+                    let x = term(i);
+                    ring[(i & mask) as usize] = x.unwrap_or(f64::NAN);
+                    if let Some(x) = x {
+                        partial.add_plain(i, x);
+                        valid += 1;
                     }
-                    valid
-                });
-                at = end;
-            }
-            valid
+                }
+                valid
+            })
         }
         let sum = &mut self.whole;
         self.whole_valid += match plan.estimator {
-            DavarEstimator::Avar => fill(ring, sum, from, to, |i| prefix.second_term(m, i)),
-            DavarEstimator::Hvar => fill(ring, sum, from, to, |i| prefix.third_term(m, i, false)),
-            DavarEstimator::Mvar => fill(ring, sum, from, to, |i| prefix.third_term(m, i, true)),
+            DavarEstimator::Avar => fill(ring, mask, sum, from, to, |i| prefix.second_term(m, i)),
+            DavarEstimator::Hvar => fill(ring, mask, sum, from, to, |i| prefix.third_term(m, i, false)),
+            DavarEstimator::Mvar => fill(ring, mask, sum, from, to, |i| prefix.third_term(m, i, true)),
         };
         self.filled_end = to;
     }
