@@ -3,10 +3,9 @@ SHELL := /bin/bash
 # Tools installed by scripts/setup.sh: cargo's bin for wasm-bindgen and wasm-pack, npm's for wasm-opt (binaryen).
 export PATH := $(CURDIR)/node_modules/.bin:$(HOME)/.cargo/bin:$(PATH)
 
-# The page's engine: the crate for wasm32, its no-modules glue, and wasm-opt with the flags Cargo.toml gives
-# wasm-pack for the package's builds (one list of them).
+# The page's engine: the crate for wasm32, its no-modules glue, and wasm-opt (scripts/wasm-opt.mjs, which the
+# package's builds share).
 WASM := target/wasm32-unknown-unknown/release/davar.wasm
-WASM_OPT_FLAGS := $(shell sed -n 's/^wasm-opt = \[\(.*\)\]/\1/p' Cargo.toml | tr -d '",')
 
 .PHONY: setup setup-demo setup-package dist npm demo test test-native test-wasm test-e2e bench
 
@@ -23,7 +22,7 @@ setup-package:
 dist: setup-demo
 	cargo build --release --target wasm32-unknown-unknown --lib
 	wasm-bindgen --target no-modules --out-dir pkg/no-modules $(WASM)
-	wasm-opt $(WASM_OPT_FLAGS) pkg/no-modules/davar_bg.wasm -o pkg/no-modules/davar_bg.wasm
+	node scripts/wasm-opt.mjs pkg/no-modules/davar_bg.wasm
 	node scripts/build-dist.mjs
 	node scripts/build-examples.mjs
 

@@ -1,6 +1,6 @@
 // The estimator family of stability() in wasm under Node, on the phase records benches/allantools_family.py
 // times AllanTools on (written here to target/bench/family-*.f64): each estimator at octave τ, best of two runs.
-// Prints one JSON line. Build first: wasm-pack build --release --target nodejs --out-dir pkg/node (make bench does).
+// Prints one JSON line. Build first: make npm (pkg/node; make bench does).
 import { createRequire } from 'node:module';
 import { writeFileSync, mkdirSync } from 'node:fs';
 import { join } from 'node:path';

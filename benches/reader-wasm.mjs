@@ -1,6 +1,6 @@
 // Decoding speed of the streaming reader compiled to wasm, under Node, fed 1 MiB at a time as the page's worker
 // feeds it (the same code runs there).
-// Prints one JSON line. Build first: wasm-pack build --release --target nodejs --out-dir pkg/node (make bench does).
+// Prints one JSON line. Build first: make npm (pkg/node; make bench does).
 import { createRequire } from 'node:module';
 import { gzipSync } from 'node:zlib';
 const require = createRequire(import.meta.url);

@@ -1,7 +1,7 @@
 // Reading speed of ROS 1 bags and MCAP files in wasm, under Node, fed 1 MiB at a time as the page's worker feeds
 // them: every real recording of ../shared/realdata (skipped where it is absent), the six IMU channels decoded, with
 // the messages and time errors found and the wasm memory after. Prints one JSON line.
-// Build first: wasm-pack build --release --target nodejs --out-dir pkg/node (make bench does).
+// Build first: make npm (pkg/node; make bench does).
 import { createRequire } from 'node:module';
 import { existsSync, readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';

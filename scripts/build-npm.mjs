@@ -7,6 +7,7 @@ import { cpSync, copyFileSync, mkdirSync, readFileSync, rmSync, writeFileSync } 
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { bundle } from './modules.mjs';
+import { optimise } from './wasm-opt.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const out = join(root, 'pkg', 'npm');
@@ -18,6 +19,7 @@ rmSync(out, { recursive: true, force: true });
 for (const [dir, target] of Object.entries(TARGETS)) {
   const built = join(root, 'pkg', dir);
   execFileSync('wasm-pack', ['build', '--release', '--target', target, '--out-dir', built], { cwd: root, stdio: 'inherit' });
+  optimise(join(built, 'davar_bg.wasm'));
   mkdirSync(join(out, dir), { recursive: true });
   for (const file of ['davar.js', 'davar_bg.wasm', 'davar.d.ts', 'davar_bg.js']) {
     try {

@@ -16,6 +16,8 @@ pub(super) struct ClassicalDavar {
     next_sample: u64,
     /// Next window to complete.
     k: u64,
+    /// Room for a window's cells ([`Plan::rows`]).
+    columns: Vec<f64>,
 }
 
 impl ClassicalDavar {
@@ -24,6 +26,7 @@ impl ClassicalDavar {
             buffer: VecDeque::with_capacity(plan.window),
             next_sample: 0,
             k: 0,
+            columns: Vec::new(),
         }
     }
 }
@@ -41,7 +44,7 @@ impl WindowEngine for ClassicalDavar {
             if self.buffer.len() == plan.window {
                 // Window k covers w[s..s+W-1], s = k·step (DESIGN §1): its AVAR is that of its own samples.
                 let window = Integrated::new(self.buffer.make_contiguous(), plan.tau0);
-                let mut row = plan.rows(self.k, 1, out);
+                let mut row = plan.rows(self.k, 1, &mut self.columns, out);
                 for (mi, &m) in plan.m.iter().enumerate() {
                     let s = match plan.estimator {
                         DavarEstimator::Avar => window.term_sums(m as usize),
@@ -50,6 +53,7 @@ impl WindowEngine for ClassicalDavar {
                     };
                     row.put(0, mi, s.sum_sq, s.valid as u32);
                 }
+                row.append();
                 self.k += 1;
                 self.buffer.drain(..plan.step.min(plan.window));
             }

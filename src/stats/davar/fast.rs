@@ -710,6 +710,8 @@ pub(super) struct FastDavar {
     processed: u64,
     windows_until_reanchor: usize,
     reanchor_period: usize,
+    /// Room for a batch's cells ([`Plan::rows`]).
+    columns: Vec<f64>,
 }
 
 impl FastDavar {
@@ -730,6 +732,7 @@ impl FastDavar {
             processed: 0,
             windows_until_reanchor: reanchor_period,
             reanchor_period,
+            columns: Vec::new(),
         }
     }
 
@@ -852,7 +855,8 @@ impl WindowEngine for FastDavar {
             let recomputes = reanchors && self.mode == Mode::Running;
             let plain = windows - recomputes as usize;
             // Every cell of the batch's windows is written, a τ at a time.
-            let mut rows = plan.rows(self.k, windows, out);
+            let mut columns = std::mem::take(&mut self.columns);
+            let mut rows = plan.rows(self.k, windows, &mut columns, out);
             for mi in 0..taus {
                 if self.mode == Mode::Ring {
                     self.run_tau_ring(plan, (&mut rows, mi, plain), upto);
@@ -872,6 +876,8 @@ impl WindowEngine for FastDavar {
             } else {
                 self.windows_until_reanchor -= plain;
             }
+            rows.append();
+            self.columns = columns;
             self.processed = upto;
             self.k += windows as u64;
         }

@@ -287,25 +287,32 @@ impl Plan {
         self.estimator.span(m as usize) as u64
     }
 
-    /// Appends the rows of windows `k0..k0 + windows`, whose cells are then written a τ at a time.
+    /// Appends the rows of windows `k0..k0 + windows`, whose cells are then written a τ at a time: their AVAR into
+    /// `columns`, appended to the rows by [`Rows::append`].
     pub(crate) fn rows<'a>(
         &'a self,
         k0: u64,
         windows: usize,
+        columns: &'a mut Vec<f64>,
         out: &'a mut DavarWindows,
     ) -> Rows<'a> {
         let half = self.window as f64 / 2.0;
         let ks = k0..k0 + windows as u64;
         (out.k).extend(ks.clone().map(|k| k as u32));
         (out.t_centre).extend(ks.map(|k| (self.start(k) as f64 + half) * self.tau0));
-        let (base, cells) = (out.avar.len(), self.cells.len() * windows);
-        out.avar.resize(base + cells, 0.0);
+        let (base, cells) = (out.terms_valid.len(), self.cells.len() * windows);
+        // Every cell is written before it is read: the columns keep what they held, unchanged in length.
+        if columns.len() < cells {
+            columns.resize(cells, 0.0);
+        }
         // Each cell's valid terms start as a full window's, so that a full window's cell needs only its AVAR.
         repeat_rows(&mut out.terms_valid, &self.full_valid, windows);
         Rows {
             plan: self,
-            avar: &mut out.avar[base..],
+            windows,
+            columns: &mut columns[..cells],
             valid: &mut out.terms_valid[base..],
+            avar: &mut out.avar,
         }
     }
 }
@@ -323,12 +330,17 @@ fn repeat_rows(v: &mut Vec<u32>, row: &[u32], rows: usize) {
     }
 }
 
-/// The cells of windows being appended, row-major `[window][tau]`, each written from its window's Σ D_m² (τ0 put
-/// back) and valid terms.
+/// The cells of windows being appended, each written from its window's Σ D_m² (τ0 put back) and valid terms. A τ's
+/// AVAR cells go to a column, contiguous (`[tau][window]`), and the rows (`[window][tau]`) are appended from the
+/// columns in tiles that stay in cache, rather than a strided store a cell into the rows (the dense case 7 % faster
+/// natively, 4.5 % in wasm).
 pub(crate) struct Rows<'a> {
     plan: &'a Plan,
-    avar: &'a mut [f64],
+    windows: usize,
+    columns: &'a mut [f64],
+    /// The rows' valid terms, row-major.
     valid: &'a mut [u32],
+    avar: &'a mut Vec<f64>,
 }
 
 impl Rows<'_> {
@@ -342,7 +354,10 @@ impl Rows<'_> {
     #[inline(always)]
     pub fn put_column(&mut self, from: usize, mi: usize, cells: impl Iterator<Item = (f64, u32)>) {
         let (scale, coverage) = self.plan.cells[mi];
-        for ((avar, valid), (sum, v)) in self.column(from, mi).zip(cells) {
+        let taus = self.plan.cells.len();
+        let column = &mut self.columns[mi * self.windows + from..(mi + 1) * self.windows];
+        let rows_valid = self.valid[from * taus..].chunks_exact_mut(taus).map(|row| &mut row[mi]);
+        for ((avar, valid), (sum, v)) in column.iter_mut().zip(rows_valid).zip(cells) {
             (*avar, *valid) = (coverage.avar(sum * scale, v as u64), v);
         }
     }
@@ -353,20 +368,34 @@ impl Rows<'_> {
     pub fn put_full_column(&mut self, from: usize, mi: usize, sums: impl Iterator<Item = f64>) {
         let (scale, coverage) = self.plan.cells[mi];
         let per_full = coverage.per_full();
-        for ((avar, _), sum) in self.column(from, mi).zip(sums) {
+        let column = &mut self.columns[mi * self.windows + from..(mi + 1) * self.windows];
+        for (avar, sum) in column.iter_mut().zip(sums) {
             // The same operations as `coverage.avar`, so that either way a cell has the same bits.
             *avar = sum * scale * per_full;
         }
     }
 
-    /// The cells at τ index `mi` of windows `from`, `from + 1`, …
-    #[inline(always)]
-    fn column(&mut self, from: usize, mi: usize) -> impl Iterator<Item = (&mut f64, &mut u32)> {
-        let taus = self.plan.cells.len();
-        let rows = from * taus..;
-        (self.avar[rows.clone()].chunks_exact_mut(taus))
-            .zip(self.valid[rows].chunks_exact_mut(taus))
-            .map(move |(avar, valid)| (&mut avar[mi], &mut valid[mi]))
+    /// Appends the windows' AVAR rows, once every cell is written.
+    pub fn append(self) {
+        let (windows, taus, cells) = (self.windows, self.plan.cells.len(), self.columns.len());
+        if cells == 0 {
+            return;
+        }
+        self.avar.reserve(cells);
+        // Window w's row is the w-th cell of every column; TILE rows at a time, read from each column in turn.
+        // Written into the spare room, not cleared first: clearing made the dense case 6 % slower in wasm.
+        const TILE: usize = 8;
+        let rows = self.avar.spare_capacity_mut()[..cells].chunks_mut(TILE * taus);
+        for (tile, w) in rows.zip((0..windows).step_by(TILE)) {
+            for (mi, column) in self.columns.chunks_exact(windows).enumerate() {
+                for (row, &cell) in tile.chunks_exact_mut(taus).zip(&column[w..]) {
+                    row[mi].write(cell);
+                }
+            }
+        }
+        // SAFETY: the tiles cover the `cells` cells, `windows` rows of `taus`, and every cell of each of their rows
+        // was written above (from its column).
+        unsafe { self.avar.set_len(self.avar.len() + cells) };
     }
 }
 
