@@ -133,23 +133,11 @@ impl DavarEstimator {
 
     /// The variance family of its EDF (Greenhall & Riley).
     pub(crate) fn variance(self) -> crate::stats::uncertainty::edf::Variance {
-        use crate::stats::uncertainty::edf::Variance;
+        use crate::stats::uncertainty::edf::{MODIFIED_ALLAN, OVERLAPPING_ALLAN, OVERLAPPING_HADAMARD};
         match self {
-            Self::Avar => Variance {
-                d: 2,
-                overlapping: true,
-                modified: false,
-            },
-            Self::Hvar => Variance {
-                d: 3,
-                overlapping: true,
-                modified: false,
-            },
-            Self::Mvar => Variance {
-                d: 2,
-                overlapping: true,
-                modified: true,
-            },
+            Self::Avar => OVERLAPPING_ALLAN,
+            Self::Hvar => OVERLAPPING_HADAMARD,
+            Self::Mvar => MODIFIED_ALLAN,
         }
     }
 

@@ -17,7 +17,10 @@ mod total_modified;
 
 pub use comparison::{gcodev, three_cornered_hat, Codeviation, ThreeCorneredHat};
 
-use crate::stats::uncertainty::edf::{edf_greenhall, identify_noise, CiModel, Variance, CONFIDENCE};
+use crate::stats::uncertainty::edf::{
+    edf_greenhall, identify_noise, CiModel, Variance, ALLAN, CONFIDENCE, HADAMARD, MODIFIED_ALLAN, OVERLAPPING_ALLAN,
+    OVERLAPPING_HADAMARD,
+};
 use super::input::{to_rate, InputKind};
 use super::taus::TauGrid;
 use super::GapPolicy;
@@ -107,21 +110,14 @@ impl Estimator {
 
     /// The variance whose Greenhall EDF the interval uses.
     fn variance(self) -> Option<Variance> {
-        let v = |d, overlapping, modified| {
-            Some(Variance {
-                d,
-                overlapping,
-                modified,
-            })
-        };
         match self {
-            Self::Adev => v(2, false, false),
-            Self::Oadev => v(2, true, false),
+            Self::Adev => Some(ALLAN),
+            Self::Oadev => Some(OVERLAPPING_ALLAN),
             // PVAR is a least-squares (parabolic) weighting of the phase, close to MVAR's triangular one: its
             // EDF is taken as MVAR's (Vernotte et al. 2016 find the two within a few % for every noise type).
-            Self::Mdev | Self::Tdev | Self::Pdev => v(2, true, true),
-            Self::Hdev => v(3, false, false),
-            Self::Ohdev => v(3, true, false),
+            Self::Mdev | Self::Tdev | Self::Pdev => Some(MODIFIED_ALLAN),
+            Self::Hdev => Some(HADAMARD),
+            Self::Ohdev => Some(OVERLAPPING_HADAMARD),
             // The total family and Thêo1 have published EDFs of their own (`interval_edf`).
             _ => None,
         }

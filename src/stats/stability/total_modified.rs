@@ -5,7 +5,7 @@
 //! OHDEV itself at m = 1); TTOTDEV = τ/√3 · MTOTDEV.
 
 use super::{folded, Estimate, Phase};
-use crate::stats::uncertainty::edf::{edf_greenhall, CiModel, Variance};
+use crate::stats::uncertainty::edf::{edf_greenhall, CiModel, MODIFIED_ALLAN, OVERLAPPING_HADAMARD};
 
 pub(super) fn mtotdev(p: &Phase, m: usize) -> Estimate {
     let n = p.len();
@@ -98,15 +98,3 @@ pub(super) fn htot_edf(alpha: i32, m: usize, points: usize, terms: u64, model: C
         _ => edf_greenhall(alpha, OVERLAPPING_HADAMARD, m as u32, terms, model),
     }
 }
-
-const MODIFIED_ALLAN: Variance = Variance {
-    d: 2,
-    overlapping: true,
-    modified: true,
-};
-
-const OVERLAPPING_HADAMARD: Variance = Variance {
-    d: 3,
-    overlapping: true,
-    modified: false,
-};

@@ -144,12 +144,26 @@ pub struct Variance {
     pub modified: bool,
 }
 
+impl Variance {
+    const fn new(d: u32, overlapping: bool, modified: bool) -> Self {
+        Self {
+            d,
+            overlapping,
+            modified,
+        }
+    }
+}
+
+/// The Allan variance, non-overlapping.
+pub const ALLAN: Variance = Variance::new(2, false, false);
 /// The overlapping Allan variance.
-pub const OVERLAPPING_ALLAN: Variance = Variance {
-    d: 2,
-    overlapping: true,
-    modified: false,
-};
+pub const OVERLAPPING_ALLAN: Variance = Variance::new(2, true, false);
+/// The modified Allan variance (overlapping).
+pub const MODIFIED_ALLAN: Variance = Variance::new(2, true, true);
+/// The Hadamard variance, non-overlapping.
+pub const HADAMARD: Variance = Variance::new(3, false, false);
+/// The overlapping Hadamard variance.
+pub const OVERLAPPING_HADAMARD: Variance = Variance::new(3, true, false);
 
 /// EDF of the overlapping Allan variance (d = 2, F = S = m) at averaging factor `m` with `terms` valid second
 /// differences, for noise exponent `alpha`, by Greenhall & Riley (2003), their cases 2–4 and Tables 2–3.
