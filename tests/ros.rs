@@ -299,6 +299,20 @@ fn broken_bags_and_mcap_files_say_what_and_where() {
     assert_eq!(report.unreadable, 6, "{:?}", report.warnings);
     assert!(report.warnings[0].contains("is unreadable (cut short"), "{:?}", report.warnings);
     assert_eq!(frames.len(), 200 * 6);
+    // Unreadable messages before the first readable one and after the last are outside the record: not counted,
+    // not dropouts, and a warning says where the record starts and ends.
+    let imu0: Vec<usize> = (one_short.messages.iter().enumerate()).filter(|m| m.1 .0 == 0).map(|m| m.0).collect();
+    for &at in [&imu0[..2], &imu0[imu0.len() - 3..]].concat().iter() {
+        one_short.messages[at].2.truncate(100);
+    }
+    for piece in [7, 5000] {
+        let (frames, report) = read(&one_short.bytes(), six(Some("/imu0")), piece).unwrap();
+        assert_eq!(report.unreadable, 6, "{:?}", report.warnings);
+        assert_eq!(frames.len(), (200 - 5) * 6);
+        let said = |text: &str| report.warnings.iter().any(|w| w.contains(text));
+        assert!(said("the record starts at message 3 of /imu0, the first readable one: the 2 before it are unreadable"), "{:?}", report.warnings);
+        assert!(said("the record ends at message 197, the last readable one: the 3 after it are unreadable"), "{:?}", report.warnings);
+    }
 }
 
 #[test]

@@ -286,6 +286,10 @@ pub(super) struct Sink {
     /// The first IMU stamp: times are counted from it, so that they keep nanosecond resolution in f64.
     origin: Option<Stamp>,
     imu_messages: u64,
+    /// IMU messages unreadable since the last readable one (or the start). Between readable messages their times
+    /// become a dropout and their values are counted unreadable; before the first readable one or after the last
+    /// they are outside the record, which a warning says.
+    unreadable_since: u64,
     zero_stamps: u64,
     /// Temperatures not yet reached by the IMU's stamps, and the latest one that was.
     temperatures: VecDeque<(Stamp, f64)>,
@@ -340,6 +344,7 @@ impl Sink {
             topics: Vec::new(),
             origin: None,
             imu_messages: 0,
+            unreadable_since: 0,
             zero_stamps: 0,
             temperatures: VecDeque::new(),
             temperature: f64::NAN,
@@ -476,14 +481,27 @@ impl Sink {
         let imu = match messages::imu(data, encoding) {
             Ok(imu) => imu,
             Err(e) => {
-                report.unreadable += self.slots.len() as u64;
+                self.unreadable_since += 1;
                 warn(
                     report,
-                    format!("message {number} ({}, {}) is unreadable ({e}); its time becomes a dropout", topic(self), at()),
+                    format!(
+                        "message {number} ({}, {}) is unreadable ({e}); between readable messages its time becomes a dropout",
+                        topic(self),
+                        at()
+                    ),
                 );
                 return Ok(());
             }
         };
+        let skipped = std::mem::take(&mut self.unreadable_since);
+        if skipped > 0 && self.origin.is_some() {
+            report.unreadable += skipped * self.slots.len() as u64;
+        } else if skipped > 0 {
+            warn(
+                report,
+                format!("the record starts at message {number} of {}, the first readable one: the {skipped} before it are unreadable", topic(self)),
+            );
+        }
         let mut stamp = imu.stamp;
         if stamp == 0 {
             self.zero_stamps += 1;
@@ -513,6 +531,11 @@ impl Sink {
     }
 
     fn finish(&mut self, out: &mut Vec<f64>, report: &mut ReadReport) -> Result<(), ReadError> {
+        let skipped = self.unreadable_since;
+        if skipped > 0 && self.origin.is_some() {
+            let last = self.imu_messages - skipped;
+            warn(report, format!("the record ends at message {last}, the last readable one: the {skipped} after it are unreadable"));
+        }
         self.timeline.finish(out, report);
         let listed = || {
             self.topics
