@@ -204,6 +204,25 @@ fn robotics() -> Vec<Case> {
     }
     .bytes();
     let good = mcap("cdr");
+    // IMU messages cut short: the first (before any readable one), the 151st (between readable ones: a dropout)
+    // and the last two (after the last readable one): the record runs from message 2 to 298.
+    let cut_short = Mcap {
+        schemas: vec![(1, "sensor_msgs/msg/Imu".into())],
+        channels: vec![(1, 1, "/imu".into(), "cdr".into())],
+        messages: (0..300)
+            .map(|i| {
+                let mut data = cdr_imu(imu(i), [i as f64; 6]);
+                if [0, 150, 298, 299].contains(&i) {
+                    data.truncate(20);
+                }
+                (1, imu(i) as u64, data)
+            })
+            .collect(),
+        compression: "zstd",
+        crc: true,
+        messages_per_chunk: 100,
+    }
+    .bytes();
     let mut flipped = good.clone();
     // Inside the first chunk's compressed records (after the magic, the header record and the chunk's fields).
     flipped[8 + 9 + 4 + 4 + 4 + 11 + 9 + 60] ^= 0x40;
@@ -217,6 +236,12 @@ fn robotics() -> Vec<Case> {
         with("an lz4 MCAP", good.clone(), ReaderOptions::default(), Read { samples: 300, unreadable: 0, first_warning: "" }),
         with("a bag cut inside a chunk", bag[..bag.len() / 2].to_vec(), ReaderOptions::default(), Error("the bag is cut short: its record at byte")),
         with("a bag chunk of 4 GiB", huge, ReaderOptions::default(), Error("a bag record declares 4294967295 bytes, more than a chunk holds")),
+        with(
+            "an MCAP with IMU messages cut short at its start, middle and end",
+            cut_short,
+            ReaderOptions::default(),
+            Read { samples: 297, unreadable: 1, first_warning: "message 1 (/imu, byte" },
+        ),
         with("an MCAP chunk flipped under its CRC", flipped, ReaderOptions::default(), Error("an MCAP chunk")),
         with("an MCAP IMU in JSON", mcap("json"), ReaderOptions::default(), Error("topic /imu is not serialized as ROS 1 or CDR")),
         with("a ROS 2 db3", b"SQLite format 3\0".iter().copied().chain([0u8; 100]).collect::<Vec<u8>>(), ReaderOptions::default(), Error("convert it to MCAP")),
